@@ -1,0 +1,92 @@
+# Representative cement-mill side drive: motor, flexible coupling, two-stage gearbox with a power
+# split to two output shafts, each output pinion on a gear coupling and meshing with the mill's
+# girth gear (taken as the rigid frame). Plausible data, not any manufacturer's.
+name: Cement mill side drive, 6 MW (representative)
+
+materials:
+  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3}
+
+shafts:
+  input:
+    material: steel
+    sections:
+      - {length: 200 mm, outer_diameter: 160 mm, elements: 2}
+      - {length: 550 mm, outer_diameter: 190 mm, elements: 4}
+      - {length: 400 mm, outer_diameter: 240 mm, elements: 4}
+      - {length: 500 mm, outer_diameter: 170 mm, elements: 4}
+    stations: {coupling: 0, pinion: 8, aux_coupling: 13}
+  intermediate:
+    material: steel
+    sections:
+      - {length: 300 mm, outer_diameter: 220 mm, elements: 3}
+      - {length: 450 mm, outer_diameter: 260 mm, elements: 4}
+      - {length: 500 mm, outer_diameter: 240 mm, elements: 5}
+    stations: {wheel: 3, pinion: 9}
+  output_a: &output
+    material: steel
+    sections:
+      - {length: 350 mm, outer_diameter: 280 mm, elements: 3}
+      - {length: 600 mm, outer_diameter: 300 mm, elements: 5}
+      - {length: 250 mm, outer_diameter: 260 mm, elements: 2}
+    stations: {wheel: 2, gear_coupling: 10}
+  output_b: *output
+
+disks:
+  motor: {inertia: 420 kg*m^2}                 # no `at`: a rigid body with a node of its own
+  coupling_motor_half: {inertia: 18 kg*m^2}
+  coupling_gear_half: {at: [input.0, input.1], inertia: 22 kg*m^2}
+  aux_coupling: {at: [input.13, input.14], inertia: 4 kg*m^2}
+  wheel_2: {at: intermediate.wheel, inertia: 48 kg*m^2}
+  pinion_3: {at: intermediate.pinion, inertia: 6.5 kg*m^2}
+  wheel_3a: {at: output_a.wheel, inertia: 38 kg*m^2}
+  wheel_3b: {at: output_b.wheel, inertia: 38 kg*m^2}
+  pinion_a: {inertia: 28 kg*m^2}
+  pinion_b: {inertia: 28 kg*m^2}
+
+springs:
+  motor_shaft: {between: [motor, coupling_motor_half], stiffness: 28 MN*m/rad}
+  pencoflex: {between: [coupling_motor_half, input.coupling], stiffness: 2.5 MN*m/rad}
+  # each output pinion sits on its shaft on a gear coupling (an inner gear mesh whose teeth
+  # all engage at once: a stiff torsional spring, no mesh-frequency excitation)
+  gear_coupling_a: {between: [output_a.gear_coupling, pinion_a], stiffness: 900 MN*m/rad}
+  gear_coupling_b: {between: [output_b.gear_coupling, pinion_b], stiffness: 900 MN*m/rad}
+
+gear_meshes:
+  stage_1:
+    pinion: {at: input.pinion, teeth: 27}
+    wheel: {at: intermediate.wheel, teeth: 83}
+    normal_module: 10 mm
+    pressure_angle: 20 deg
+    helix_angle: 10 deg
+    face_width: 190 mm
+    stiffness_per_width: 20 N/(mm*um)
+  stage_2a: &stage_2
+    pinion: {at: intermediate.pinion, teeth: 23}
+    wheel: {at: output_a.wheel, teeth: 41}
+    normal_module: 16 mm
+    pressure_angle: 20 deg
+    helix_angle: 8 deg
+    face_width: 300 mm
+    stiffness_per_width: 20 N/(mm*um)
+  stage_2b:
+    <<: *stage_2
+    wheel: {at: output_b.wheel, teeth: 41}
+  girth_a: &girth
+    pinion: {at: pinion_a, teeth: 19}
+    wheel: {ground: true, teeth: 228}
+    normal_module: 22 mm
+    pressure_angle: 20 deg
+    helix_angle: 0 deg
+    face_width: 450 mm
+    stiffness_per_width: 20 N/(mm*um)
+  girth_b:
+    <<: *girth
+    pinion: {at: pinion_b, teeth: 19}
+
+operation:
+  driver: motor
+  speed: 990 rpm
+
+resonance:
+  mesh_harmonics: 3
+  separation_margin: 10 %

@@ -1,0 +1,41 @@
+"""torvib: torsional vibration of geared drivetrains.
+
+The pipeline, one function a stage::
+
+    model = torvib.load("examples/mill-side-drive.yaml")   # file -> Model
+    system = torvib.assemble(model)                           # Model -> M, K, elements
+    modes = torvib.modal(system)                              # -> eigenfrequencies, shapes
+    speeds = torvib.kinematics(system)                        # -> speeds, mesh frequencies
+"""
+
+from .assembly import Element, System, assemble
+from .errors import ModelError
+from .kinematics import Kinematics, kinematics
+from .load import load, loads
+from .modal import Modes, modal
+from .model import (
+    Disk,
+    Excitation,
+    Gear,
+    GearMesh,
+    Material,
+    Model,
+    Operation,
+    Order,
+    ResonanceSpec,
+    Section,
+    Shaft,
+    SpeedRange,
+    Spring,
+)
+from .parse import model_from_dict
+from .validate import validate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Disk", "Element", "Excitation", "Gear", "GearMesh", "Kinematics", "Material", "Model",
+    "ModelError", "Modes", "Operation", "Order", "ResonanceSpec", "Section", "Shaft",
+    "SpeedRange", "Spring", "System", "assemble", "kinematics", "load", "loads", "modal",
+    "model_from_dict", "validate",
+]

@@ -1,0 +1,70 @@
+"""Element coefficients (theory.md sections 2-4).
+
+Each function maps the element's input values to the scalars that fill its matrices. They
+use NumPy operations only, so that they also accept complex arguments (complex-step
+derivatives of element matrices are exact to round-off).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import GearMesh, Material, Section
+
+
+def polar_moment(outer_diameter, inner_diameter):
+    """Jp = pi (D^4 - d^4) / 32 [m^4] (theory.md section 2)."""
+    return np.pi * (outer_diameter**4 - inner_diameter**4) / 32.0
+
+
+def shaft_element(material: Material, section: Section):
+    """Coefficients (k_e, m_e) of one finite element of a section.
+
+    K_e = k_e [[1, -1], [-1, 1]] with k_e = G Jp / l_e [N m/rad];
+    M_e = m_e [[2, 1], [1, 2]] with m_e = rho Jp l_e / 6 [kg m^2] (consistent mass),
+    l_e = L / n.
+    """
+    jp = polar_moment(section.outer_diameter, section.inner_diameter)
+    element_length = section.length / section.elements
+    return (material.shear_modulus * jp / element_length,
+            material.density * jp * element_length / 6.0)
+
+
+def gear_radii(mesh: GearMesh):
+    """Pitch radii (r_p, r_w) [m]: the given radius, else m_n z / (2 cos beta)."""
+    def radius(gear):
+        if gear.radius is not None:
+            return gear.radius
+        return mesh.normal_module * gear.teeth / (2.0 * np.cos(mesh.helix_angle))
+
+    return radius(mesh.pinion), radius(mesh.wheel)
+
+
+def mesh_stiffness(mesh: GearMesh):
+    """Mesh stiffness k_G [N/m] along the line of action: given, or c_gamma * b."""
+    if mesh.mesh_stiffness is not None:
+        return mesh.mesh_stiffness
+    return mesh.stiffness_per_width * mesh.face_width
+
+
+def mesh_sign(mesh: GearMesh) -> int:
+    """s = +1 for an external mesh, -1 for an internal one (theory.md section 4)."""
+    return 1 if mesh.kind == "external" else -1
+
+
+def mesh_block(mesh: GearMesh):
+    """The 2x2 mesh stiffness block K_G over (pinion, wheel) [N m/rad].
+
+    K_G = k_G cos^2(alpha) cos^2(beta) [[r_p^2, s r_p r_w], [s r_p r_w, r_w^2]].
+    For a wheel on the ground, only the [0, 0] entry enters the model.
+    """
+    r_p, r_w = gear_radii(mesh)
+    c = mesh_stiffness(mesh) * np.cos(mesh.pressure_angle) ** 2 * np.cos(mesh.helix_angle) ** 2
+    s = mesh_sign(mesh)
+    return np.array([[c * r_p * r_p, s * c * r_p * r_w], [s * c * r_p * r_w, c * r_w * r_w]])
+
+
+def mesh_ratio(mesh: GearMesh):
+    """phi_w / phi_p in a rigid-body motion: -s r_p / r_w (zero tooth deflection)."""
+    r_p, r_w = gear_radii(mesh)
+    return -mesh_sign(mesh) * r_p / r_w

@@ -1,0 +1,51 @@
+"""The one exception type for problems in a model (file or Python-built)."""
+
+from __future__ import annotations
+
+
+class ModelError(ValueError):
+    """A model that cannot be built or analysed as given.
+
+    Parameters
+    ----------
+    message
+        What is wrong, in words a drivetrain engineer reads.
+    path
+        Key path of the offending value, dotted (``shafts.input.sections.1.length``).
+    source
+        File the model came from, if any.
+    line
+        1-based line of the value in ``source``, where the parser knows it.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str | None = None,
+        source: str | None = None,
+        line: int | None = None,
+    ) -> None:
+        self.message = message
+        self.path = path
+        self.source = source
+        self.line = line
+        super().__init__(str(self))
+
+    def located(self, *, source: str | None, line: int | None) -> ModelError:
+        """The same error with the file and line filled in (where not already known)."""
+        return ModelError(
+            self.message,
+            path=self.path,
+            source=self.source or source,
+            line=self.line or line,
+        )
+
+    def __str__(self) -> str:
+        where = []
+        if self.source:
+            where.append(self.source + (f":{self.line}" if self.line else ""))
+        if self.path:
+            where.append(f"key '{self.path}'")
+        prefix = ", ".join(where)
+        return f"{prefix}: {self.message}" if prefix else self.message

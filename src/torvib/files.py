@@ -1,0 +1,152 @@
+"""Reading model files (YAML, TOML, JSON) into plain data, with the line of every key.
+
+Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :class:`Model`.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+
+import yaml
+
+from .errors import ModelError
+
+
+class Mapping(dict):
+    """A dict that remembers the 1-based line of each key (YAML only)."""
+
+    lines: dict
+
+
+class Sequence(list):
+    """A list that remembers the 1-based line of each item (YAML only)."""
+
+    lines: list
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that records lines and refuses duplicate keys (anchors and ``<<`` work)."""
+
+
+def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
+    seen: dict = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue
+        key = loader.construct_object(key_node)
+        if key in seen:
+            raise ModelError(
+                f"duplicate key '{key}' (first on line {seen[key]})",
+                line=key_node.start_mark.line + 1,
+            )
+        seen[key] = key_node.start_mark.line + 1
+    loader.flatten_mapping(node)
+    data = Mapping()
+    data.lines = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node)
+        data[key] = loader.construct_object(value_node, deep=True)
+        data.lines[key] = key_node.start_mark.line + 1
+    return data
+
+
+def _construct_sequence(loader: _Loader, node: yaml.SequenceNode) -> Sequence:
+    data = Sequence(loader.construct_object(item, deep=True) for item in node.value)
+    data.lines = [item.start_mark.line + 1 for item in node.value]
+    return data
+
+
+_Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
+_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
+
+
+def _no_duplicates(pairs: list) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            raise ModelError(f"duplicate key '{key}'")
+        out[key] = value
+    return out
+
+
+def read(path: str | Path) -> dict:
+    """Read a model file into nested dicts and lists.
+
+    Raises
+    ------
+    ModelError
+        Missing or unreadable file, unknown suffix, malformed syntax, duplicate keys, an
+        empty file or a file whose top level is not a mapping.
+    """
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ModelError(f"cannot read the file: {exc.strerror}", source=source) from None
+    except UnicodeDecodeError:
+        raise ModelError("the file is not UTF-8 text", source=source) from None
+    return parse_text(text, path.suffix.lower(), source=source)
+
+
+def parse_text(text: str, suffix: str, *, source: str) -> dict:
+    """As :func:`read`, from text whose format the file suffix names (``.yaml``...)."""
+    try:
+        if suffix in (".yaml", ".yml"):
+            data = _read_yaml(text)
+        elif suffix == ".toml":
+            data = tomllib.loads(text)
+        elif suffix == ".json":
+            data = json.loads(text, object_pairs_hook=_no_duplicates) if text.strip() else None
+        else:
+            raise ModelError(
+                f"unknown model file type '{suffix}': use .yaml, .yml, .toml or .json"
+            )
+    except ModelError as exc:
+        raise exc.located(source=source, line=None) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"malformed TOML: {exc}", source=source) from None
+    except json.JSONDecodeError as exc:
+        raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
+    if data is None or data == {}:
+        raise ModelError("the file is empty: a model needs at least a name and shafts or disks",
+                         source=source)
+    if not isinstance(data, dict):
+        raise ModelError(
+            f"the top level must be a mapping of keys (name, shafts, ...), not a "
+            f"{type(data).__name__}",
+            source=source,
+        )
+    return data
+
+
+def _read_yaml(text: str):
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        problem = exc.problem or "syntax error"
+        raise ModelError(
+            f"malformed YAML: {problem}" + (f" ({exc.context})" if exc.context else ""),
+            line=mark.line + 1 if mark else None,
+        ) from None
+    except yaml.YAMLError as exc:
+        raise ModelError(f"malformed YAML: {exc}") from None
+
+
+def line_of(data: object, path: tuple) -> int | None:
+    """The line of the deepest key of ``path`` that the data remembers, if any."""
+    line = None
+    node = data
+    for key in path:
+        if isinstance(node, Mapping) and key in node:
+            line = node.lines.get(key, line)
+            node = node[key]
+        elif isinstance(node, Sequence) and isinstance(key, int) and 0 <= key < len(node):
+            line = node.lines[key]
+            node = node[key]
+        else:
+            break
+    return line

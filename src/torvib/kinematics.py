@@ -1,0 +1,106 @@
+"""Operating speeds of every node and the frequency of every gear mesh (theory.md 4).
+
+Speeds follow from the driver's speed through the teeth ratios: n_w = -s n_p z_p / z_w,
+signed in the common absolute sense of rotation (s = +1 external, -1 internal). Mesh
+frequency f_z = z_p |n_p| / 60 [Hz, n in rpm].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import System
+from .elements import mesh_sign
+from .errors import ModelError
+from .graph import propagate
+from .model import SpeedRange
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Speeds as ratios to the driver's speed, and the driver's speed.
+
+    Attributes
+    ----------
+    driver : str
+        Reference of the driving node.
+    driver_rpm : float
+        Driver speed [rpm] (the top of the range for a variable-speed drive).
+    speed_range_rpm : tuple of float or None
+        (min, max) [rpm] for a variable-speed drive.
+    ratio : numpy.ndarray
+        Speed of every DOF divided by the driver's speed (NaN for a node that the driver
+        does not turn).
+    gear_ratio : dict
+        ``"mesh.pinion"`` / ``"mesh.wheel"`` -> speed ratio of that gear (a gear on the
+        ground, such as a mill's girth gear, turns with the mill).
+    mesh_teeth : dict
+        Mesh name -> teeth of its pinion (the mesh frequency is z_p |n_p| / 60).
+    """
+
+    driver: str
+    driver_rpm: float
+    speed_range_rpm: tuple[float, float] | None
+    ratio: np.ndarray
+    gear_ratio: dict[str, float]
+    mesh_teeth: dict[str, int]
+
+    def speed_rpm(self, driver_rpm: float | None = None) -> np.ndarray:
+        """Signed speed [rpm] of every DOF at a driver speed (default: the operating one)."""
+        return self.ratio * (self.driver_rpm if driver_rpm is None else driver_rpm)
+
+    def gear_speed_rpm(self, gear: str, driver_rpm: float | None = None) -> float:
+        """Signed speed [rpm] of ``"mesh.pinion"`` or ``"mesh.wheel"``."""
+        return self.gear_ratio[gear] * (self.driver_rpm if driver_rpm is None else driver_rpm)
+
+    def mesh_frequency_hz(self, driver_rpm: float | None = None) -> dict[str, float]:
+        """Tooth-mesh frequency f_z = z_p |n_p| / 60 [Hz] of every mesh."""
+        return {name: teeth * abs(self.gear_speed_rpm(f"{name}.pinion", driver_rpm)) / 60.0
+                for name, teeth in self.mesh_teeth.items()}
+
+
+def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics:
+    """Speeds of all nodes and gears from the model's ``operation`` section.
+
+    Parameters
+    ----------
+    system
+        The assembled model.
+    driver_rpm
+        Driver speed [rpm]; default the model's operating speed (top of its range).
+
+    Raises
+    ------
+    ModelError
+        The model has no ``operation`` section, or its meshes lock the train.
+    """
+    model = system.model
+    op = model.operation
+    if op is None:
+        raise ModelError("the model has no 'operation' section (driver and speed)",
+                         path="operation")
+    driver = system.nodes.resolve(op.driver, path="operation.driver")
+    n_bodies = int(system.body.max()) + 1
+    by_body = propagate(n_bodies, list(system.mesh_links), int(system.body[driver]),
+                        what="teeth ratios")
+    ratio = by_body[system.body]
+    gear_ratio, mesh_teeth = {}, {}
+    for name, mesh in model.gear_meshes.items():
+        p = None if mesh.pinion.ground else system.nodes.resolve(mesh.pinion.at, path=name)
+        w = None if mesh.wheel.ground else system.nodes.resolve(mesh.wheel.at, path=name)
+        across = -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
+        r_p = ratio[p] if p is not None else ratio[w] / across
+        r_w = ratio[w] if w is not None else ratio[p] * across
+        gear_ratio[f"{name}.pinion"] = float(r_p)
+        gear_ratio[f"{name}.wheel"] = float(r_w)
+        mesh_teeth[name] = mesh.pinion.teeth
+    speed = op.speed_rpm
+    if isinstance(speed, SpeedRange):
+        speed_range = (speed.min, speed.max)
+    else:
+        speed_range = None
+    return Kinematics(driver=op.driver, driver_rpm=op.nominal_rpm if driver_rpm is None
+                      else float(driver_rpm), speed_range_rpm=speed_range, ratio=ratio,
+                      gear_ratio=gear_ratio, mesh_teeth=mesh_teeth)

@@ -1,0 +1,163 @@
+"""Undamped modal analysis (theory.md section 5): (K - lambda M) v = 0.
+
+Small models are solved densely (``scipy.linalg.eigh``, all modes); large ones by sparse
+shift-invert Lanczos (``scipy.sparse.linalg.eigsh``) for the lowest modes. Rigid-body modes
+(one per part not tied to the frame, lambda = 0) come from the model's topology, not from
+the round-off of a zero eigenvalue, so their count is exact and K may be singular.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from scipy.sparse.linalg import eigsh
+
+from .assembly import System
+
+DENSE_LIMIT = 1500
+"""Largest model [DOF] solved densely when the solver is chosen automatically."""
+
+SPARSE_DEFAULT_MODES = 20
+"""Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Eigen-solution of a model. Modes are numbered from 1, rigid-body modes included.
+
+    Attributes
+    ----------
+    system : System
+        The assembled model the modes belong to.
+    eigenvalues : numpy.ndarray
+        lambda = Omega^2 [rad^2/s^2], ascending; exactly 0 for rigid-body modes.
+    shapes : numpy.ndarray
+        ``n_dof x n_modes``, mass-normalised: V^T M V = I.
+    rigid : numpy.ndarray of bool
+        True for rigid-body modes.
+    strain_energy, kinetic_energy : numpy.ndarray
+        ``n_modes x n_elements``: share of each element in the mode's strain energy
+        v^T K_e v / lambda and kinetic energy v^T M_e v (each row sums to 1; the strain row
+        of a rigid-body mode is 0).
+    solver : str
+        ``"dense"`` or ``"sparse"``.
+    """
+
+    system: System
+    eigenvalues: np.ndarray
+    shapes: np.ndarray
+    rigid: np.ndarray
+    strain_energy: np.ndarray
+    kinetic_energy: np.ndarray
+    solver: str
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular eigenfrequencies Omega [rad/s]."""
+        return np.sqrt(np.maximum(self.eigenvalues, 0.0))
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Eigenfrequencies f = Omega / (2 pi) [Hz]."""
+        return self.omega / (2.0 * np.pi)
+
+    @property
+    def numbers(self) -> np.ndarray:
+        """Mode numbers 1..n."""
+        return np.arange(1, len(self.eigenvalues) + 1)
+
+    @property
+    def element_names(self) -> tuple[str, ...]:
+        return self.system.element_names
+
+    def dominant(self, mode: int, *, energy: str = "strain", count: int = 3) -> list:
+        """The ``count`` elements with the largest share of a mode's energy.
+
+        ``mode`` is the 1-based mode number; ``energy`` is ``"strain"`` or ``"kinetic"``.
+        Returns ``[(element name, share), ...]``, largest first, zero shares left out.
+        """
+        shares = (self.strain_energy if energy == "strain" else self.kinetic_energy)[mode - 1]
+        order = np.argsort(shares)[::-1][:count]
+        return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
+
+
+def _rigid_basis(system: System) -> np.ndarray:
+    """M-orthonormal rigid-body shapes (disjoint parts are M-orthogonal already)."""
+    shapes = system.rigid_shapes
+    if shapes.shape[1] == 0:
+        return shapes
+    norms = np.sqrt(np.einsum("ij,ij->j", shapes, system.mass @ shapes))
+    return shapes / norms
+
+
+def _dense(system: System, n_modes: int):
+    k = system.stiffness.toarray()
+    m = system.mass.toarray()
+    if n_modes == system.n_dof:
+        return scipy.linalg.eigh(k, m, driver="gvd", check_finite=False)
+    return scipy.linalg.eigh(k, m, subset_by_index=(0, n_modes - 1), driver="gvx",
+                             check_finite=False)
+
+
+def _sparse(system: System, n_modes: int):
+    # Shift slightly below zero: K - sigma M is then positive definite even where K is
+    # singular (free parts); the shift is tiny against the lowest flexible eigenvalue of any
+    # practical model, so shift-invert still converges fast.
+    diag_ratio = system.stiffness.diagonal() / system.mass.diagonal()
+    sigma = -1e-12 * float(np.max(diag_ratio))
+    values, vectors = eigsh(system.stiffness.tocsc(), k=n_modes, M=system.mass.tocsc(),
+                            sigma=sigma, which="LM")
+    order = np.argsort(values)
+    return values[order], vectors[:, order]
+
+
+def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -> Modes:
+    """Eigenfrequencies, mass-normalised mode shapes and modal energies of a model.
+
+    Parameters
+    ----------
+    system
+        The assembled model (:func:`torvib.assemble`).
+    n_modes
+        Number of lowest modes, rigid-body modes included; default all modes for a model
+        solved densely, :data:`SPARSE_DEFAULT_MODES` otherwise.
+    solver
+        ``"auto"`` (dense up to :data:`DENSE_LIMIT` DOF or when most modes are asked for),
+        ``"dense"`` or ``"sparse"``.
+
+    Returns
+    -------
+    Modes
+    """
+    n = system.n_dof
+    if solver not in ("auto", "dense", "sparse"):
+        raise ValueError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
+    if n_modes is not None and not 1 <= n_modes:
+        raise ValueError(f"n_modes must be 1 or more, not {n_modes}")
+    if solver == "auto":
+        small = n <= DENSE_LIMIT or (n_modes is not None and n_modes > n // 4)
+        solver = "dense" if small else "sparse"
+    if n_modes is None:
+        n_modes = n if solver == "dense" else SPARSE_DEFAULT_MODES
+    n_modes = min(n_modes, n)
+    if solver == "sparse" and n_modes >= n - 1:
+        solver = "dense"
+    values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
+    n_rigid = min(system.n_rigid, n_modes)
+    values = np.array(values, dtype=float)
+    vectors = np.array(vectors, dtype=float)
+    values[:n_rigid] = 0.0
+    vectors[:, :n_rigid] = _rigid_basis(system)[:, :n_rigid]
+    rigid = np.zeros(n_modes, dtype=bool)
+    rigid[:n_rigid] = True
+    # A sign convention makes shapes comparable across runs: largest entry positive.
+    peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
+    vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
+    strain = system.element_energies(vectors, "strain")
+    kinetic = system.element_energies(vectors, "kinetic")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        strain = np.where(rigid[:, None], 0.0, strain / values[:, None])
+    return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
+                 strain_energy=strain, kinetic_energy=kinetic, solver=solver)

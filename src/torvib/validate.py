@@ -1,0 +1,241 @@
+"""Checks of a model's values and references, for file and Python-built models alike."""
+
+from __future__ import annotations
+
+import math
+
+from .errors import ModelError
+from .model import GROUND, Model, SpeedRange
+from .nodes import Nodes, number_nodes
+
+_RATIO_TOLERANCE = 0.01
+
+
+def _positive(value, path: str, what: str, *, allow_zero: bool = False) -> None:
+    if value is None:
+        return
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ModelError(f"{what} must be a finite number, got {value!r}", path=path)
+    if value < 0 or (value == 0 and not allow_zero):
+        bound = "zero or more" if allow_zero else "positive"
+        raise ModelError(f"{what} must be {bound}, got {value:g}", path=path)
+
+
+def _names(model: Model) -> None:
+    seen: dict[str, str] = {}
+    for group in ("shafts", "disks", "springs", "gear_meshes"):
+        for name in getattr(model, group):
+            path = f"{group}.{name}"
+            if not name or "." in name or name == GROUND or name.isdigit():
+                raise ModelError(
+                    f"'{name}' cannot be a name: names are not empty, hold no '.', are not "
+                    f"'ground' and not a number", path=path)
+            if name in seen:
+                raise ModelError(f"duplicate name '{name}': already used in {seen[name]}; "
+                                 f"element names are unique across shafts, disks, springs "
+                                 f"and gear meshes", path=path)
+            seen[name] = path
+
+
+def _shafts(model: Model) -> None:
+    for m_name, material in model.materials.items():
+        _positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
+        _positive(material.density, f"materials.{m_name}.density", "density")
+    for name, shaft in model.shafts.items():
+        path = f"shafts.{name}"
+        if shaft.material not in model.materials:
+            known = ", ".join(model.materials) or "none defined"
+            raise ModelError(f"unknown material '{shaft.material}' (materials: {known})",
+                             path=f"{path}.material")
+        if not shaft.sections:
+            raise ModelError("a shaft needs at least one section", path=f"{path}.sections")
+        for i, s in enumerate(shaft.sections):
+            sp = f"{path}.sections.{i}"
+            _positive(s.length, f"{sp}.length", "length")
+            _positive(s.outer_diameter, f"{sp}.outer_diameter", "outer diameter")
+            _positive(s.inner_diameter, f"{sp}.inner_diameter", "inner diameter",
+                      allow_zero=True)
+            if s.inner_diameter >= s.outer_diameter:
+                raise ModelError(
+                    f"inner diameter {s.inner_diameter * 1e3:g} mm must be smaller than the "
+                    f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
+            if isinstance(s.elements, bool) or not isinstance(s.elements, int) or s.elements < 1:
+                raise ModelError(f"elements must be a whole number of 1 or more, got "
+                                 f"{s.elements!r}", path=f"{sp}.elements")
+        for station, k in shaft.stations.items():
+            sp = f"{path}.stations.{station}"
+            if station.isdigit() or "." in station or not station:
+                raise ModelError(f"'{station}' cannot be a station name (not a number, no '.')",
+                                 path=sp)
+            if not 0 <= k <= shaft.n_elements:
+                raise ModelError(f"station node {k} does not exist: shaft '{name}' has nodes "
+                                 f"0..{shaft.n_elements}", path=sp)
+
+
+def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | None]:
+    out = []
+    for i, ref in enumerate(refs):
+        p = f"{path}.{i}" if len(refs) > 1 else path
+        if ground and ref == GROUND:
+            out.append(None)
+        else:
+            out.append(nodes.resolve(ref, path=p))
+    return out
+
+
+def _discrete(model: Model, nodes: Nodes) -> None:
+    for name, disk in model.disks.items():
+        path = f"disks.{name}"
+        _positive(disk.inertia, f"{path}.inertia", "inertia (a node with no inertia makes "
+                  "the mass matrix singular)")
+        if disk.at is not None:
+            dofs = _refs(nodes, disk.at, f"{path}.at")
+            if len(set(dofs)) != len(dofs):
+                raise ModelError("the same node is listed twice", path=f"{path}.at")
+    for name, spring in model.springs.items():
+        path = f"springs.{name}"
+        _positive(spring.stiffness, f"{path}.stiffness", "stiffness")
+        a, b = _refs(nodes, spring.between, f"{path}.between", ground=True)
+        if a is None and b is None:
+            raise ModelError("a spring cannot join the ground to itself",
+                             path=f"{path}.between")
+        if a == b:
+            raise ModelError("a spring joins two different nodes; both ends are "
+                             f"'{spring.between[0]}' and '{spring.between[1]}'",
+                             path=f"{path}.between")
+
+
+def _meshes(model: Model, nodes: Nodes) -> None:
+    for name, mesh in model.gear_meshes.items():
+        path = f"gear_meshes.{name}"
+        dofs = []
+        for role in ("pinion", "wheel"):
+            gear = getattr(mesh, role)
+            gp = f"{path}.{role}"
+            if isinstance(gear.teeth, bool) or not isinstance(gear.teeth, int) or gear.teeth < 1:
+                raise ModelError(f"teeth must be a whole number of 1 or more, got "
+                                 f"{gear.teeth!r}", path=f"{gp}.teeth")
+            _positive(gear.radius, f"{gp}.radius", "radius")
+            if gear.radius is None and mesh.normal_module is None:
+                raise ModelError("missing pitch radius: give 'radius' here or the mesh's "
+                                 "'normal_module'", path=f"{gp}.radius")
+            dofs.append(None if gear.ground else nodes.resolve(gear.at, path=f"{gp}.at"))
+        if dofs[0] is None and dofs[1] is None:
+            raise ModelError("pinion and wheel cannot both be on the ground", path=path)
+        if dofs[0] == dofs[1]:
+            raise ModelError(f"pinion and wheel are at the same node "
+                             f"'{nodes.labels[dofs[0]]}'", path=f"{path}.wheel.at")
+        _positive(mesh.normal_module, f"{path}.normal_module", "normal module")
+        if not 0 < mesh.pressure_angle < math.pi / 2:
+            raise ModelError(f"pressure angle must lie between 0 and 90 deg, got "
+                             f"{math.degrees(mesh.pressure_angle):g} deg (a plain number is in "
+                             f"rad; write e.g. '20 deg')", path=f"{path}.pressure_angle")
+        if not -math.pi / 2 < mesh.helix_angle < math.pi / 2:
+            raise ModelError(f"helix angle must lie between -90 and 90 deg, got "
+                             f"{math.degrees(mesh.helix_angle):g} deg (a plain number is in "
+                             f"rad; write e.g. '10 deg')", path=f"{path}.helix_angle")
+        _mesh_stiffness(mesh, path)
+        if mesh.kind == "internal" and mesh.wheel.teeth <= mesh.pinion.teeth:
+            raise ModelError(f"an internal mesh needs a ring wheel with more teeth than the "
+                             f"pinion ({mesh.wheel.teeth} <= {mesh.pinion.teeth})",
+                             path=f"{path}.wheel.teeth")
+        _radius_ratio(mesh, path)
+
+
+def _mesh_stiffness(mesh, path: str) -> None:
+    per_width = mesh.stiffness_per_width is not None or mesh.face_width is not None
+    if mesh.mesh_stiffness is not None and per_width:
+        raise ModelError("give either 'mesh_stiffness' or 'stiffness_per_width' with "
+                         "'face_width', not both", path=f"{path}.mesh_stiffness")
+    if mesh.mesh_stiffness is None:
+        for key in ("stiffness_per_width", "face_width"):
+            if getattr(mesh, key) is None:
+                raise ModelError(f"missing key '{key}' (or give 'mesh_stiffness' in N/m)",
+                                 path=f"{path}.{key}")
+    _positive(mesh.mesh_stiffness, f"{path}.mesh_stiffness", "mesh stiffness")
+    _positive(mesh.stiffness_per_width, f"{path}.stiffness_per_width", "stiffness per width")
+    _positive(mesh.face_width, f"{path}.face_width", "face width")
+
+
+def _radius_ratio(mesh, path: str) -> None:
+    from .elements import gear_radii
+
+    r_p, r_w = gear_radii(mesh)
+    teeth_ratio = mesh.pinion.teeth / mesh.wheel.teeth
+    if abs(r_p / r_w / teeth_ratio - 1.0) > _RATIO_TOLERANCE:
+        raise ModelError(f"pitch radii {r_p * 1e3:g} mm / {r_w * 1e3:g} mm do not match the "
+                         f"teeth {mesh.pinion.teeth}/{mesh.wheel.teeth} (ratio "
+                         f"{r_p / r_w:.4f} against {teeth_ratio:.4f})", path=f"{path}.wheel.radius")
+
+
+def _operation(model: Model, nodes: Nodes) -> None:
+    op = model.operation
+    if op is None:
+        return
+    nodes.resolve(op.driver, path="operation.driver")
+    if isinstance(op.speed_rpm, SpeedRange):
+        _positive(op.speed_rpm.min, "operation.speed.min", "speed", allow_zero=True)
+        _positive(op.speed_rpm.max, "operation.speed.max", "speed")
+        if op.speed_rpm.min >= op.speed_rpm.max:
+            raise ModelError(f"min {op.speed_rpm.min:g} rpm must be below max "
+                             f"{op.speed_rpm.max:g} rpm", path="operation.speed.min")
+    else:
+        _positive(op.speed_rpm, "operation.speed", "speed")
+
+
+def _resonance(model: Model, nodes: Nodes) -> None:
+    spec = model.resonance
+    if isinstance(spec.mesh_harmonics, bool) or spec.mesh_harmonics < 1:
+        raise ModelError(f"mesh_harmonics must be 1 or more, got {spec.mesh_harmonics!r}",
+                         path="resonance.mesh_harmonics")
+    if not 0 <= spec.separation_margin < 1:
+        raise ModelError(f"separation margin must lie in [0 %, 100 %), got "
+                         f"{spec.separation_margin:g} (a plain number is a fraction: write "
+                         f"0.1 or '10 %')", path="resonance.separation_margin")
+    for i, order in enumerate(spec.running_orders):
+        _positive(order, f"resonance.running_orders.{i}", "running order")
+    for name, exc in spec.frequencies.items():
+        path = f"resonance.frequencies.{name}"
+        _positive(exc.frequency_hz, path, "frequency")
+        if exc.harmonics < 1:
+            raise ModelError("harmonics must be 1 or more", path=f"{path}.harmonics")
+    for name, order in spec.orders.items():
+        path = f"resonance.orders.{name}"
+        _speed_reference(model, nodes, order.of, f"{path}.of")
+        _positive(order.order, f"{path}.order", "order")
+    _positive(spec.max_frequency_hz, "resonance.max_frequency", "maximum frequency")
+    for name, (low, high) in spec.ranges.items():
+        path = f"resonance.ranges.{name}"
+        _positive(low, path, "range low bound")
+        _positive(high, path, "range high bound")
+        if low > high:
+            raise ModelError(f"low bound {low:g} is above the high bound {high:g}", path=path)
+
+
+def _speed_reference(model: Model, nodes: Nodes, ref: str, path: str) -> None:
+    """A speed reference is a node or a gear of a mesh (``girth_a.wheel``)."""
+    mesh, _, role = ref.rpartition(".")
+    if mesh in model.gear_meshes and role in ("pinion", "wheel"):
+        return
+    nodes.resolve(ref, path=path)
+
+
+def validate(model: Model) -> Nodes:
+    """Check every value and reference of a model; return its node numbering.
+
+    Raises
+    ------
+    ModelError
+        The first problem found, with its key path.
+    """
+    _names(model)
+    _shafts(model)
+    nodes = number_nodes(model)
+    if nodes.n_dof == 0:
+        raise ModelError("the model has no degrees of freedom: add shafts or disks",
+                         path="shafts")
+    _discrete(model, nodes)
+    _meshes(model, nodes)
+    _operation(model, nodes)
+    _resonance(model, nodes)
+    return nodes
