@@ -1,0 +1,50 @@
+"""Helpers shared by the sub-commands: output files, JSON, number formats."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from ..errors import ModelError
+
+
+def percent(share: float) -> str:
+    return f"{100 * share:.0f}%"
+
+
+def write_json(data: dict, target: str) -> None:
+    """Write ``data`` as JSON to a file, or to stdout for ``-``."""
+    text = json.dumps(data, indent=2, allow_nan=False)
+    if target == "-":
+        sys.stdout.write(text + "\n")
+        return
+    try:
+        Path(target).write_text(text + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+
+
+def save_figure(figure, target: str) -> None:
+    try:
+        figure.savefig(target, dpi=120, bbox_inches="tight")
+    except (OSError, ValueError) as exc:
+        raise ModelError(f"cannot write the plot '{target}': {exc}") from None
+
+
+def out(text: str, args) -> None:
+    """Print the human-readable table, to stderr when stdout carries JSON."""
+    stream = sys.stderr if getattr(args, "json", None) == "-" else sys.stdout
+    print(text, file=stream)
+
+
+def positive_int(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected 1 or more, got {value}")
+    return value

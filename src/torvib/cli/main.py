@@ -1,0 +1,47 @@
+"""Argument parsing, dispatch, and the exit status of the ``torvib`` command.
+
+Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (model file or
+arguments), with one message on stderr and no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..errors import ModelError
+from . import modal as modal_command
+
+COMMANDS = [modal_command]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .. import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="torvib",
+        description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
+        "sensitivity and tuning.",
+    )
+    parser.add_argument("--version", action="version", version=f"torvib {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for command in COMMANDS:
+        command.add_parsers(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit status (also used by the console script)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except ModelError as exc:
+        print(f"torvib: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,50 @@
+"""Pairing modes of two variants of a model by shape (modal assurance criterion).
+
+As a parameter changes, two close modes can swap order ("veering"); comparing modes by
+number then compares different physical modes. MAC_ij = (a_i^T W b_j)^2 /
+((a_i^T W a_i)(b_j^T W b_j)) with W the mass matrix of the reference model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+
+def mac(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
+    """Modal assurance criterion between the columns of ``a`` and of ``b``.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        ``n_dof x n_a`` and ``n_dof x n_b`` mode shapes.
+    weight : matrix, optional
+        Symmetric weighting (the mass matrix); identity if omitted.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n_a x n_b`` values in [0, 1].
+    """
+    wb = b if weight is None else weight @ b
+    wa = a if weight is None else weight @ a
+    cross = a.T @ wb
+    norm_a = np.einsum("ij,ij->j", a, wa)
+    norm_b = np.einsum("ij,ij->j", b, wb)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = cross**2 / np.outer(norm_a, norm_b)
+    return np.nan_to_num(out)
+
+
+def pair_modes(reference, other) -> np.ndarray:
+    """For each mode of ``reference``, the index of its counterpart in ``other``.
+
+    Both are :class:`torvib.Modes` of models with the same DOFs. The assignment maximises
+    the total MAC (Hungarian method); a reference mode left without a counterpart (the other
+    result has fewer modes) gets -1.
+    """
+    values = mac(reference.shapes, other.shapes, reference.system.mass)
+    rows, cols = linear_sum_assignment(-values)
+    out = np.full(reference.shapes.shape[1], -1, dtype=np.intp)
+    out[rows] = cols
+    return out
