@@ -1,15 +1,10 @@
-"""Figures from results. matplotlib is imported inside each function; nothing is computed
-here beyond layout, and no function calls ``show()``: each returns its figure."""
+"""Mode shapes along the shafts."""
 
 from __future__ import annotations
 
 import numpy as np
 
-
-def _pyplot():
-    import matplotlib.pyplot as plt
-
-    return plt
+from ._common import pyplot
 
 
 def _layout(system):
@@ -46,7 +41,7 @@ def mode_shapes(modes, *, numbers=None, max_panels: int = 12):
         Each shaft is drawn over its axial length, each rigid body as a marker beside;
         shapes are scaled to a peak of 1.
     """
-    plt = _pyplot()
+    plt = pyplot()
     if numbers is None:
         flexible = [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
         numbers = (flexible or list(modes.numbers))[:max_panels]

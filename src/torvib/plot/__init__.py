@@ -1,0 +1,9 @@
+"""Figures from results, one module per analysis.
+
+matplotlib is imported inside each function (importing torvib never imports it); nothing is
+computed here beyond layout, and no function calls ``show()``: each returns its figure.
+"""
+
+from .modes import mode_shapes
+
+__all__ = ["mode_shapes"]
