@@ -149,7 +149,14 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     values = np.array(values, dtype=float)
     vectors = np.array(vectors, dtype=float)
     values[:n_rigid] = 0.0
-    vectors[:, :n_rigid] = _rigid_basis(system)[:, :n_rigid]
+    if n_rigid:
+        rigid_basis = _rigid_basis(system)
+        vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
+        # The solver's flexible modes carry round-off along the (exactly known) null space
+        # of K; removing it keeps V^T M V = I to machine precision.
+        flexible = vectors[:, n_rigid:]
+        flexible -= rigid_basis @ (rigid_basis.T @ (system.mass @ flexible))
+        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, system.mass @ flexible))
     rigid = np.zeros(n_modes, dtype=bool)
     rigid[:n_rigid] = True
     # A sign convention makes shapes comparable across runs: largest entry positive.

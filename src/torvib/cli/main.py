@@ -41,7 +41,3 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except BrokenPipeError:  # output piped into `head` and the like
         return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

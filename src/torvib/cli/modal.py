@@ -31,18 +31,19 @@ def _shares(row, names, count=3) -> str:
 
 def modal_table(modes) -> str:
     system = modes.system
+    names = system.element_names
+    rows = []
+    for i, f in enumerate(modes.frequencies_hz):
+        strain = ("rigid-body mode" if modes.rigid[i]
+                  else _shares(modes.strain_energy[i], names))
+        rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
+    title = "strain energy (largest shares)"
+    width = max([len(title)] + [len(r[2]) for r in rows])
     lines = [f"{system.model.name}: {system.n_dof} DOF, {len(system.elements)} elements, "
              f"{modes.solver} solver",
-             f"{'mode':>4}  {'f [Hz]':>10}  {'strain energy (largest shares)':<52}  "
-             f"kinetic energy (largest shares)"]
-    names = system.element_names
-    for i, f in enumerate(modes.frequencies_hz):
-        if modes.rigid[i]:
-            strain = "rigid-body mode"
-        else:
-            strain = _shares(modes.strain_energy[i], names)
-        kinetic = _shares(modes.kinetic_energy[i], names)
-        lines.append(f"{i + 1:>4}  {f:>10.3f}  {strain:<52}  {kinetic}")
+             f"{'mode':>4}  {'f [Hz]':>10}  {title:<{width}}  kinetic energy (largest shares)"]
+    lines += [f"{n:>4}  {f:>10.3f}  {strain:<{width}}  {kinetic}"
+              for n, f, strain, kinetic in rows]
     return "\n".join(lines)
 
 
@@ -96,7 +97,8 @@ def check_summary(system, speeds) -> str:
     lines = [f"{model.name}: the model is valid",
              f"  degrees of freedom: {system.n_dof}   rigid-body modes: {system.n_rigid}",
              f"  shaft finite elements: {n_shaft_elements}   elements: "
-             + ", ".join(f"{n} {k}{'s' if n > 1 else ''}" for k, n in kinds.items()),
+             + ", ".join(f"{n} {k}" + ("" if n == 1 else "es" if k.endswith("h") else "s")
+                         for k, n in kinds.items()),
              f"  total inertia: {float(system.mass.sum()):.4g} kg*m^2 (not reflected through "
              f"the gears)"]
     for name, shaft in model.shafts.items():
