@@ -17,16 +17,15 @@ from .conftest import EXAMPLES
 
 
 def reference_matrices(model):
-    index = {}
+    index, n = {}, 0
     for name, shaft in model.shafts.items():
         for k in range(shaft.n_elements + 1):
-            index[f"{name}.{k}"] = len(index)
+            index[f"{name}.{k}"], n = n, n + 1
         for station, k in shaft.stations.items():
             index[f"{name}.{station}"] = index[f"{name}.{k}"]
     for name, disk in model.disks.items():
         if disk.at is None:
-            index[name] = len(set(index.values()))
-    n = len(set(index.values()))
+            index[name], n = n, n + 1
     k_mat, m_mat = np.zeros((n, n)), np.zeros((n, n))
     for name, shaft in model.shafts.items():
         g = model.materials[shaft.material].shear_modulus
