@@ -1,29 +1,32 @@
 """Model -> sparse M and K with DOF labels and the blocks of every element (theory.md 5).
 
 Every element contributes coordinate triplets (row, column, value) to K and M; the global
-matrices are their sums. The triplets are kept per element: a mode's energy in an element is
-v^T K_e v, and the sensitivities need the blocks that a parameter touches.
+matrices are their sums. A triplet's value is one of its element's coefficients times a
+fixed pattern factor (k_e times +1 or -1 for a shaft element, m_e times 2 or 1, ...), so the
+topology (rows, columns, patterns: the :class:`Structure`) is computed once per drivetrain
+layout and a change of parameter values only recomputes the few coefficients. The triplets
+are kept per element: a mode's energy in an element is v^T K_e v, and the sensitivities need
+the blocks that a parameter touches.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from . import elements
+from . import elements as el
 from .errors import ModelError
-from .graph import Link, bodies, propagate
+from .graph import Link, propagate
 from .model import GROUND, Model
-from .nodes import Nodes
+from .nodes import Nodes, number_nodes
+from .structure import Structure, structure
 from .validate import validate
 
-_EMPTY_I = np.zeros(0, dtype=np.intp)
-_EMPTY_F = np.zeros(0)
 
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Triplets:
     """A symmetric matrix contribution in coordinate form (all entries, both triangles)."""
 
@@ -32,7 +35,7 @@ class Triplets:
     values: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Element:
     """One named model element and its contributions to K and M.
 
@@ -47,54 +50,131 @@ class Element:
     mass: Triplets
 
 
-@dataclass(frozen=True)
+def coefficients(model: Model, layout: Structure):
+    """Element coefficients of K and M, in the order the layout's triplets refer to them.
+
+    Shaft section: k_e, m_e (theory.md 2); disk: J / (nodes it is spread over); spring: k;
+    gear mesh: c r_p^2, s c r_p r_w, c r_w^2 with c = k_G cos^2(alpha) cos^2(beta) (theory.md
+    4). Complex inputs give complex coefficients (complex-step derivatives).
+    """
+    k_coef: list = []
+    m_coef: list = []
+    for shaft in model.shafts.values():
+        material = model.materials[shaft.material]
+        for section in shaft.sections:
+            k_e, m_e = el.shaft_element(material, section)
+            k_coef.append(k_e)
+            m_coef.append(m_e)
+    for disk in model.disks.values():
+        m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
+    for spring in model.springs.values():
+        k_coef.append(spring.stiffness)
+    for mesh in model.gear_meshes.values():
+        block = el.mesh_block(mesh)
+        k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
+    return np.array(k_coef), np.array(m_coef)
+
+
+@dataclass(frozen=True, eq=False)
 class System:
     """The assembled torsional model.
 
     Attributes
     ----------
     model : Model
-    nodes : Nodes
-        DOF numbering and node references.
-    mass, stiffness : scipy.sparse.csr_matrix
-        M [kg m^2] and K [N m/rad], symmetric, ``n_dof x n_dof``.
-    elements : tuple of Element
-    positions : dict
-        Axial coordinate [m] of each node of each shaft, for plots.
-    body : numpy.ndarray
-        For each DOF, the index of the rigidly joined body it belongs to.
-    mesh_links : tuple of Link
-        Teeth-ratio links between bodies, one per mesh between two nodes.
+    layout : Structure
+        Topology: DOF numbering, triplet positions, bodies (shared by all models with the
+        same layout).
+    k_values, m_values : numpy.ndarray
+        Values of the K and M triplets of the layout.
     rigid_shapes : numpy.ndarray
         ``n_dof x n_rigid``: one rigid-body motion per free part (K v = 0), not normalised.
     """
 
     model: Model
-    nodes: Nodes
-    mass: csr_matrix
-    stiffness: csr_matrix
-    elements: tuple[Element, ...]
-    positions: dict[str, np.ndarray]
-    body: np.ndarray
-    mesh_links: tuple[Link, ...]
+    layout: Structure
+    k_values: np.ndarray
+    m_values: np.ndarray
     rigid_shapes: np.ndarray
-    _energy: dict = field(repr=False, compare=False)
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def nodes(self) -> Nodes:
+        return self.layout.nodes
 
     @property
     def dof_labels(self) -> tuple[str, ...]:
-        return self.nodes.labels
+        return self.layout.nodes.labels
 
     @property
     def n_dof(self) -> int:
-        return self.nodes.n_dof
-
-    @property
-    def element_names(self) -> tuple[str, ...]:
-        return tuple(e.name for e in self.elements)
+        return self.layout.nodes.n_dof
 
     @property
     def n_rigid(self) -> int:
         return self.rigid_shapes.shape[1]
+
+    @property
+    def element_names(self) -> tuple[str, ...]:
+        return self.layout.names
+
+    @property
+    def positions(self) -> dict[str, np.ndarray]:
+        """Axial coordinate [m] of each node of each shaft, for plots."""
+        return self.layout.positions
+
+    @property
+    def body(self) -> np.ndarray:
+        """For each DOF, the index of the rigidly joined body it belongs to."""
+        return self.layout.body
+
+    @cached_property
+    def mesh_links(self) -> tuple[Link, ...]:
+        """Teeth-ratio links between bodies, one per mesh between two nodes."""
+        links = []
+        for name, mesh in self.model.gear_meshes.items():
+            p, w = self.layout.mesh_dofs[name]
+            if p is not None and w is not None:
+                ratio = -el.mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
+                links.append(Link(int(self.body[p]), int(self.body[w]), ratio, name))
+        return tuple(links)
+
+    @cached_property
+    def stiffness(self) -> csr_matrix:
+        """K [N m/rad], sparse, symmetric."""
+        t = self.layout.k
+        return csr_matrix((self.k_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
+
+    @cached_property
+    def mass(self) -> csr_matrix:
+        """M [kg m^2], sparse, symmetric."""
+        t = self.layout.m
+        return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
+
+    def dense(self) -> tuple[np.ndarray, np.ndarray]:
+        """(K, M) as dense arrays (for small models)."""
+        if "dense" not in self._cache:
+            n = self.n_dof
+            self._cache["dense"] = tuple(
+                np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
+                if np.isrealobj(v) else
+                (np.bincount(t.flat, weights=v.real, minlength=n * n)
+                 + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
+                for t, v in ((self.layout.k, self.k_values), (self.layout.m, self.m_values)))
+        return self._cache["dense"]
+
+    @cached_property
+    def elements(self) -> tuple[Element, ...]:
+        """Every element with its own K and M triplets."""
+        out = []
+        k, m = self.layout.k, self.layout.m
+        for e, (name, kind) in enumerate(zip(self.layout.names, self.layout.kinds,
+                                             strict=True)):
+            ks, ms = slice(*k.span[e]), slice(*m.span[e])
+            out.append(Element(name, kind,
+                               Triplets(k.rows[ks], k.cols[ks], self.k_values[ks]),
+                               Triplets(m.rows[ms], m.cols[ms], self.m_values[ms])))
+        return tuple(out)
 
     def element_energies(self, shapes: np.ndarray, which: str) -> np.ndarray:
         """v^T A_e v for every element e and every column v of ``shapes``.
@@ -102,131 +182,32 @@ class System:
         ``which`` is ``"strain"`` (A = K) or ``"kinetic"`` (A = M). Returns
         ``(n_modes, n_elements)``.
         """
-        rows, cols, values, selector = self._energy[which]
-        products = shapes[rows] * shapes[cols] * values[:, None]
-        return np.asarray((selector @ products).T)
+        t, values = (self.layout.k, self.k_values) if which == "strain" else (
+            self.layout.m, self.m_values)
+        products = shapes[t.rows] * shapes[t.cols] * values[:, None]
+        out = np.zeros((len(self.layout.names), shapes.shape[1]), dtype=products.dtype)
+        if len(t.nonempty):
+            out[t.nonempty] = np.add.reduceat(products, t.starts, axis=0)
+        return out.T
 
 
-def _pair(i, j, a, b) -> Triplets:
-    """Entries of [[a, b], [b, a]] placed at (i, j) for arrays of node pairs."""
-    rows = np.concatenate([i, j, i, j])
-    cols = np.concatenate([i, j, j, i])
-    values = np.concatenate([np.broadcast_to(a, i.shape), np.broadcast_to(a, i.shape),
-                             np.broadcast_to(b, i.shape), np.broadcast_to(b, i.shape)])
-    return Triplets(rows, cols, values)
+def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
+    """One rigid-body shape per part not tied to the frame: the null space of K.
 
-
-def _diagonal(dofs, values) -> Triplets:
-    dofs = np.asarray(dofs, dtype=np.intp)
-    return Triplets(dofs, dofs, np.broadcast_to(np.asarray(values, dtype=float), dofs.shape)
-                    .astype(float))
-
-
-_NONE = Triplets(_EMPTY_I, _EMPTY_I, _EMPTY_F)
-
-
-def _shaft_elements(model: Model, nodes: Nodes):
-    for name, shaft in model.shafts.items():
-        first = nodes.shaft_offsets[name]
-        material = model.materials[shaft.material]
-        for index, section in enumerate(shaft.sections):
-            i = np.arange(first, first + section.elements, dtype=np.intp)
-            k_e, m_e = elements.shaft_element(material, section)
-            yield Element(f"{name}.sections.{index}", "shaft section",
-                          _pair(i, i + 1, k_e, -k_e), _pair(i, i + 1, 2 * m_e, m_e))
-            first += section.elements
-
-
-def _discrete_elements(model: Model, nodes: Nodes):
-    for name, disk in model.disks.items():
-        if disk.at is None:
-            dofs = [nodes.index[name]]
-        else:
-            dofs = [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at]
-        yield Element(name, "disk", _NONE, _diagonal(dofs, disk.inertia / len(dofs)))
-    for name, spring in model.springs.items():
-        ends = [None if ref == GROUND else nodes.resolve(ref, path=f"springs.{name}.between")
-                for ref in spring.between]
-        k = spring.stiffness
-        if None in ends:
-            dof = ends[0] if ends[1] is None else ends[1]
-            block = _diagonal([dof], k)
-        else:
-            block = _pair(np.array([ends[0]]), np.array([ends[1]]), k, -k)
-        yield Element(name, "spring", block, _NONE)
-
-
-def _mesh_dofs(mesh, nodes: Nodes, name: str):
-    return [None if gear.ground else nodes.resolve(gear.at, path=f"gear_meshes.{name}.{role}")
-            for role, gear in (("pinion", mesh.pinion), ("wheel", mesh.wheel))]
-
-
-def _mesh_elements(model: Model, nodes: Nodes):
+    Across a mesh, phi_w = -s (r_p / r_w) phi_p (zero tooth deflection).
+    """
+    if not layout.free_starts:
+        return np.zeros((layout.nodes.n_dof, 0))
+    links = []
     for name, mesh in model.gear_meshes.items():
-        dofs = _mesh_dofs(mesh, nodes, name)
-        block = elements.mesh_block(mesh)
-        kept = [i for i, dof in enumerate(dofs) if dof is not None]
-        local = np.array(kept)
-        rows = np.repeat([dofs[i] for i in kept], len(kept)).astype(np.intp)
-        cols = np.tile([dofs[i] for i in kept], len(kept)).astype(np.intp)
-        values = block[np.ix_(local, local)].ravel()
-        yield Element(name, "gear mesh", Triplets(rows, cols, values), _NONE)
-
-
-def _stack(parts: list[Triplets]):
-    rows = np.concatenate([p.rows for p in parts])
-    cols = np.concatenate([p.cols for p in parts])
-    values = np.concatenate([p.values for p in parts])
-    owner = np.concatenate([np.full(len(p.rows), e, dtype=np.intp) for e, p in enumerate(parts)])
-    return rows, cols, values, owner
-
-
-def _selector(owner: np.ndarray, n_elements: int) -> csr_matrix:
-    n = len(owner)
-    return csr_matrix((np.ones(n), (owner, np.arange(n))), shape=(n_elements, n))
-
-
-def _positions(model: Model) -> dict[str, np.ndarray]:
-    out = {}
-    for name, shaft in model.shafts.items():
-        steps = [np.full(s.elements, s.length / s.elements) for s in shaft.sections]
-        out[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
-    return out
-
-
-def _topology(model: Model, nodes: Nodes, elems: tuple[Element, ...]):
-    """Bodies, mesh links, and one rigid-body shape per part not tied to the frame."""
-    joined = [e.stiffness for e in elems if e.kind in ("shaft section", "spring")]
-    r = np.concatenate([t.rows for t in joined] or [_EMPTY_I])
-    c = np.concatenate([t.cols for t in joined] or [_EMPTY_I])
-    n_bodies, body = bodies(nodes.n_dof, r, c)
-    grounded = np.zeros(n_bodies, dtype=bool)
-    for name, spring in model.springs.items():
-        if GROUND in spring.between:
-            ref = spring.between[0] if spring.between[1] == GROUND else spring.between[1]
-            grounded[body[nodes.resolve(ref, path=f"springs.{name}")]] = True
-    teeth_links, radius_links = [], []
-    for name, mesh in model.gear_meshes.items():
-        p, w = _mesh_dofs(mesh, nodes, name)
-        if p is None or w is None:
-            grounded[body[w if p is None else p]] = True
-            continue
-        sign = -elements.mesh_sign(mesh)
-        teeth_links.append(Link(body[p], body[w], sign * mesh.pinion.teeth / mesh.wheel.teeth,
-                                name))
-        radius_links.append(Link(body[p], body[w], float(elements.mesh_ratio(mesh)), name))
-    parts_seen = np.zeros(n_bodies, dtype=bool)
-    shapes = []
-    for start in range(n_bodies):
-        if parts_seen[start]:
-            continue
-        values = propagate(n_bodies, radius_links, start, what="pitch-radius ratios")
-        part = ~np.isnan(values)
-        parts_seen |= part
-        if not grounded[part].any():
-            shapes.append(np.nan_to_num(values[body], nan=0.0))
-    rigid = np.column_stack(shapes) if shapes else np.zeros((nodes.n_dof, 0))
-    return body, tuple(teeth_links), rigid
+        p, w = layout.mesh_dofs[name]
+        if p is not None and w is not None:
+            links.append(Link(int(layout.body[p]), int(layout.body[w]),
+                              float(el.mesh_ratio(mesh)), name))
+    shapes = [np.nan_to_num(propagate(layout.n_bodies, links, start,
+                                      what="pitch-radius ratios")[layout.body], nan=0.0)
+              for start in layout.free_starts]
+    return np.column_stack(shapes)
 
 
 def assemble(model: Model, *, check: bool = True) -> System:
@@ -238,34 +219,28 @@ def assemble(model: Model, *, check: bool = True) -> System:
         The drivetrain.
     check
         Validate the model first (:func:`torvib.validate.validate`). Turn off only for a
-        model already validated, e.g. in a parameter sweep.
+        model already validated, e.g. in a parameter sweep, or for complex-step values.
 
     Returns
     -------
     System
         M = sum of shaft mass blocks + disks, K = shaft blocks + springs + gear meshes
-        (theory.md eq. in section 5), in CSR form.
+        (theory.md section 5).
     """
+    nodes = validate(model) if check else number_nodes(model)
+    layout = structure(model, nodes)
+    k_coef, m_coef = coefficients(model, layout)
+    k_values = k_coef[layout.k.coefficient] * layout.k.pattern
+    m_values = m_coef[layout.m.coefficient] * layout.m.pattern
     if check:
-        nodes = validate(model)
-    else:
-        from .nodes import number_nodes
+        on_diagonal = layout.m.diagonal
+        diagonal = np.bincount(layout.m.rows[on_diagonal], weights=m_values[on_diagonal],
+                               minlength=nodes.n_dof)
+        if np.any(diagonal <= 0):
+            label = nodes.labels[int(np.argmin(diagonal))]
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
+    return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
+                  rigid_shapes=_rigid_shapes(model, layout))
 
-        nodes = number_nodes(model)
-    elems = (*_shaft_elements(model, nodes), *_discrete_elements(model, nodes),
-             *_mesh_elements(model, nodes))
-    n = nodes.n_dof
-    energy = {}
-    matrices = {}
-    for which, attr in (("strain", "stiffness"), ("kinetic", "mass")):
-        rows, cols, values, owner = _stack([getattr(e, attr) for e in elems])
-        matrices[attr] = csr_matrix((values, (rows, cols)), shape=(n, n))
-        energy[which] = (rows, cols, values, _selector(owner, len(elems)))
-    diagonal = matrices["mass"].diagonal()
-    if np.any(diagonal <= 0):
-        label = nodes.labels[int(np.argmin(diagonal))]
-        raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
-    body, links, rigid = _topology(model, nodes, elems)
-    return System(model=model, nodes=nodes, mass=matrices["mass"],
-                  stiffness=matrices["stiffness"], elements=elems, positions=_positions(model),
-                  body=body, mesh_links=links, rigid_shapes=rigid, _energy=energy)
+
+__all__ = ["GROUND", "Element", "System", "Triplets", "assemble", "coefficients"]

@@ -9,6 +9,7 @@ the round-off of a zero eigenvalue, so their count is exact and K may be singula
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
@@ -23,7 +24,7 @@ SPARSE_DEFAULT_MODES = 20
 """Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Modes:
     """Eigen-solution of a model. Modes are numbered from 1, rigid-body modes included.
 
@@ -37,21 +38,29 @@ class Modes:
         ``n_dof x n_modes``, mass-normalised: V^T M V = I.
     rigid : numpy.ndarray of bool
         True for rigid-body modes.
+    solver : str
+        ``"dense"`` or ``"sparse"``.
     strain_energy, kinetic_energy : numpy.ndarray
         ``n_modes x n_elements``: share of each element in the mode's strain energy
         v^T K_e v / lambda and kinetic energy v^T M_e v (each row sums to 1; the strain row
-        of a rigid-body mode is 0).
-    solver : str
-        ``"dense"`` or ``"sparse"``.
+        of a rigid-body mode is 0). Computed on first use.
     """
 
     system: System
     eigenvalues: np.ndarray
     shapes: np.ndarray
     rigid: np.ndarray
-    strain_energy: np.ndarray
-    kinetic_energy: np.ndarray
     solver: str
+
+    @cached_property
+    def strain_energy(self) -> np.ndarray:
+        energy = self.system.element_energies(self.shapes, "strain")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.rigid[:, None], 0.0, energy / self.eigenvalues[:, None])
+
+    @cached_property
+    def kinetic_energy(self) -> np.ndarray:
+        return self.system.element_energies(self.shapes, "kinetic")
 
     @property
     def omega(self) -> np.ndarray:
@@ -93,8 +102,7 @@ def _rigid_basis(system: System) -> np.ndarray:
 
 
 def _dense(system: System, n_modes: int):
-    k = system.stiffness.toarray()
-    m = system.mass.toarray()
+    k, m = system.dense()
     if n_modes == system.n_dof:
         return scipy.linalg.eigh(k, m, driver="gvd", check_finite=False)
     return scipy.linalg.eigh(k, m, subset_by_index=(0, n_modes - 1), driver="gvx",
@@ -162,9 +170,5 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     # A sign convention makes shapes comparable across runs: largest entry positive.
     peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
     vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
-    strain = system.element_energies(vectors, "strain")
-    kinetic = system.element_energies(vectors, "kinetic")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        strain = np.where(rigid[:, None], 0.0, strain / values[:, None])
     return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
-                 strain_energy=strain, kinetic_energy=kinetic, solver=solver)
+                 solver=solver)

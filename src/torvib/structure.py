@@ -1,0 +1,195 @@
+"""The layout of a drivetrain: where every element's triplets sit, independent of values.
+
+Two models that differ only in parameter values (diameters, stiffnesses, inertias...) share
+one :class:`Structure`; it is cached, so re-analysis in sweeps and tuning pays only for the
+values.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from .graph import bodies
+from .model import GROUND, Model
+from .nodes import Nodes
+
+_CACHE: OrderedDict = OrderedDict()
+_CACHE_SIZE = 16
+
+
+@dataclass(frozen=True, eq=False)
+class Pattern:
+    """Triplets of one global matrix: value = coefficient[coefficient] * pattern.
+
+    ``span[e]`` is the (start, stop) slice of element e's triplets; ``nonempty`` the
+    elements with triplets and ``starts`` their first triplets (for ``np.add.reduceat``);
+    ``flat`` = rows * n + cols (for dense accumulation); ``diagonal`` the triplets on the
+    diagonal.
+    """
+
+    rows: np.ndarray
+    cols: np.ndarray
+    coefficient: np.ndarray
+    pattern: np.ndarray
+    span: tuple[tuple[int, int], ...]
+    nonempty: np.ndarray
+    starts: np.ndarray
+    flat: np.ndarray
+    diagonal: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Structure:
+    """Topology of a model: DOFs, element names and kinds, triplet layout, bodies."""
+
+    nodes: Nodes
+    names: tuple[str, ...]
+    kinds: tuple[str, ...]
+    k: Pattern
+    m: Pattern
+    positions: dict[str, np.ndarray]
+    body: np.ndarray
+    n_bodies: int
+    mesh_dofs: dict[str, tuple[int | None, int | None]]
+    free_starts: tuple[int, ...]
+
+
+def _key(model: Model) -> tuple:
+    """Everything the layout depends on (and nothing that is a parameter value)."""
+    return (
+        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
+              for n, s in model.shafts.items()),
+        tuple((n, d.at) for n, d in model.disks.items()),
+        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
+              for n, g in model.gear_meshes.items()),
+    )
+
+
+class _Builder:
+    """Collects (row, col, coefficient index, pattern) per element for one matrix."""
+
+    def __init__(self) -> None:
+        self.parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.n_coef = 0
+
+    def add(self, rows, cols, coef_offsets, pattern, n_coef: int) -> None:
+        rows = np.asarray(rows, dtype=np.intp)
+        self.parts.append((rows, np.asarray(cols, dtype=np.intp),
+                           self.n_coef + np.asarray(coef_offsets, dtype=np.intp),
+                           np.asarray(pattern, dtype=float)))
+        self.n_coef += n_coef
+
+    def empty(self) -> None:
+        self.parts.append((np.zeros(0, np.intp),) * 3 + (np.zeros(0),))
+
+    def build(self, n_dof: int) -> Pattern:
+        lengths = [len(p[0]) for p in self.parts]
+        stops = np.cumsum(lengths)
+        starts = stops - lengths
+        rows, cols, coef, pattern = (np.concatenate([p[i] for p in self.parts])
+                                     for i in range(4))
+        nonempty = np.flatnonzero(np.array(lengths) > 0)
+        return Pattern(rows, cols, coef, pattern,
+                       tuple(zip(starts.tolist(), stops.tolist(), strict=True)), nonempty,
+                       starts[nonempty], rows * n_dof + cols, np.flatnonzero(rows == cols))
+
+
+def _pair(i: np.ndarray, j: np.ndarray):
+    """Rows and columns of [[a, b], [b, a]] blocks at node pairs (i, j)."""
+    return np.concatenate([i, j, i, j]), np.concatenate([i, j, j, i])
+
+
+def _build(model: Model, nodes: Nodes) -> Structure:
+    k, m = _Builder(), _Builder()
+    names, kinds = [], []
+    positions = {}
+    for name, shaft in model.shafts.items():
+        first = nodes.shaft_offsets[name]
+        steps = []
+        for index, section in enumerate(shaft.sections):
+            n = section.elements
+            i = np.arange(first, first + n, dtype=np.intp)
+            rows, cols = _pair(i, i + 1)
+            k.add(rows, cols, np.zeros(4 * n), np.repeat([1.0, 1.0, -1.0, -1.0], n), 1)
+            m.add(rows, cols, np.zeros(4 * n), np.repeat([2.0, 2.0, 1.0, 1.0], n), 1)
+            names.append(f"{name}.sections.{index}")
+            kinds.append("shaft section")
+            steps.append(np.full(n, section.length / n))
+            first += n
+        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
+    for name, disk in model.disks.items():
+        dofs = ([nodes.index[name]] if disk.at is None else
+                [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
+        k.empty()
+        m.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
+        names.append(name)
+        kinds.append("disk")
+    # Shaft elements and springs between nodes join nodes into rigidly turning bodies.
+    joined_rows = [part[0] for part in k.parts]
+    joined_cols = [part[1] for part in k.parts]
+    grounded_dofs = []
+    for name, spring in model.springs.items():
+        ends = [None if ref == GROUND else nodes.resolve(ref, path=f"springs.{name}.between")
+                for ref in spring.between]
+        if None in ends:
+            dof = ends[0] if ends[1] is None else ends[1]
+            k.add([dof], [dof], [0], [1.0], 1)
+            grounded_dofs.append(dof)
+        else:
+            rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
+            k.add(rows, cols, np.zeros(4), [1.0, 1.0, -1.0, -1.0], 1)
+            joined_rows.append(rows)
+            joined_cols.append(cols)
+        m.empty()
+        names.append(name)
+        kinds.append("spring")
+    mesh_dofs = {}
+    for name, mesh in model.gear_meshes.items():
+        p, w = (None if gear.ground else nodes.resolve(gear.at, path=f"gear_meshes.{name}.{r}")
+                for r, gear in (("pinion", mesh.pinion), ("wheel", mesh.wheel)))
+        mesh_dofs[name] = (p, w)
+        # coefficients of a mesh: 0 -> c r_p^2, 1 -> s c r_p r_w, 2 -> c r_w^2
+        if w is None:
+            k.add([p], [p], [0], [1.0], 3)
+            grounded_dofs.append(p)
+        elif p is None:
+            k.add([w], [w], [2], [1.0], 3)
+            grounded_dofs.append(w)
+        else:
+            k.add([p, w, p, w], [p, w, w, p], [0, 2, 1, 1], np.ones(4), 3)
+        m.empty()
+        names.append(name)
+        kinds.append("gear mesh")
+    n_bodies, body = bodies(nodes.n_dof, np.concatenate(joined_rows),
+                            np.concatenate(joined_cols))
+    # Parts = bodies joined through meshes; a part with a grounded body has no rigid mode.
+    mesh_rows = [body[p] for p, w in mesh_dofs.values() if p is not None and w is not None]
+    mesh_cols = [body[w] for p, w in mesh_dofs.values() if p is not None and w is not None]
+    n_parts, part = bodies(n_bodies, np.array(mesh_rows, dtype=np.intp),
+                           np.array(mesh_cols, dtype=np.intp))
+    grounded = np.zeros(n_parts, dtype=bool)
+    grounded[part[body[grounded_dofs]]] = True
+    free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
+                        if not grounded[q])
+    return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
+                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
+                     body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
+                     free_starts=free_starts)
+
+
+def structure(model: Model, nodes: Nodes) -> Structure:
+    """The (cached) layout of a model; ``nodes`` is its DOF numbering."""
+    key = _key(model)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    layout = _build(model, nodes)
+    _CACHE[key] = layout
+    if len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return layout
