@@ -8,7 +8,6 @@ number then compares different physical modes. MAC_ij = (a_i^T W b_j)^2 /
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 
 def mac(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
@@ -43,6 +42,8 @@ def pair_modes(reference, other) -> np.ndarray:
     the total MAC (Hungarian method); a reference mode left without a counterpart (the other
     result has fewer modes) gets -1.
     """
+    from scipy.optimize import linear_sum_assignment  # scipy.optimize is slow to import
+
     values = mac(reference.shapes, other.shapes, reference.system.mass)
     rows, cols = linear_sum_assignment(-values)
     out = np.full(reference.shapes.shape[1], -1, dtype=np.intp)

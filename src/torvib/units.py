@@ -53,7 +53,12 @@ def registry():
     """The shared pint registry (created on first use: pint is slow to start)."""
     import pint
 
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    try:
+        # pint's on-disk cache of its parsed definitions (the user's cache folder, as
+        # matplotlib keeps its font cache) saves most of the registry's start-up time.
+        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except (OSError, RuntimeError, ValueError):
+        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("rev = revolution")
     ureg.define("rps = revolution / second")
     return ureg

@@ -54,7 +54,7 @@ def mode_shapes(modes, *, numbers=None, max_panels: int = 12):
     for ax, number in zip(axes.flat, numbers, strict=False):
         shape = modes.shapes[:, number - 1]
         scale = np.max(np.abs(shape)) or 1.0
-        for k, (name, x, dofs, is_shaft) in enumerate(placed):
+        for k, (_, x, dofs, is_shaft) in enumerate(placed):
             y = shape[dofs] / scale
             color = colors[k % len(colors)]
             if is_shaft:
