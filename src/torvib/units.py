@@ -118,7 +118,6 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
             f"(e.g. '{kind.example}')",
             path=path,
         )
-    magnitude = float(quantity.to_base_units().magnitude)
     if kind is SPEED:
         if not _has_angle(quantity):
             raise ModelError(
@@ -126,9 +125,10 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
                 f"rev/s or rad/s (e.g. '{kind.example}')",
                 path=path,
             )
-        return magnitude * 60.0 / (2.0 * math.pi)
-    if kind is FREQUENCY:
-        return magnitude / (2.0 * math.pi) if _has_angle(quantity) else magnitude
+        return float(quantity.to("revolutions_per_minute").magnitude)
+    if kind is FREQUENCY and _has_angle(quantity):
+        return float(quantity.to("revolution / second").magnitude)
+    magnitude = float(quantity.to_base_units().magnitude)
     if not math.isfinite(magnitude):
         raise ModelError(f"expected a finite {kind.name}, got {value!r}", path=path)
     return magnitude
