@@ -6,10 +6,12 @@ The pipeline, one function a stage::
     system = torvib.assemble(model)                           # Model -> M, K, elements
     modes = torvib.modal(system)                              # -> eigenfrequencies, shapes
     speeds = torvib.kinematics(system)                        # -> speeds, mesh frequencies
+    check = torvib.resonance(model)                           # -> separation margins
 """
 
 from .assembly import Element, System, assemble
 from .errors import ModelError
+from .excitations import ExcitationLine, Excitations, excitations
 from .kinematics import Kinematics, kinematics
 from .load import load, loads
 from .modal import Modes, modal
@@ -29,6 +31,7 @@ from .model import (
     Spring,
 )
 from .parse import model_from_dict
+from .resonance import Resonance, resonance
 from .validate import validate
 
 __version__ = "0.1.0"
@@ -38,4 +41,5 @@ __all__ = [
     "ModelError", "Modes", "Operation", "Order", "ResonanceSpec", "Section", "Shaft",
     "SpeedRange", "Spring", "System", "assemble", "kinematics", "load", "loads", "modal",
     "model_from_dict", "validate",
+    "ExcitationLine", "Excitations", "Resonance", "excitations", "resonance",
 ]

@@ -199,8 +199,14 @@ def _resonance(model: Model, nodes: Nodes) -> None:
         _positive(exc.frequency_hz, path, "frequency")
         if exc.harmonics < 1:
             raise ModelError("harmonics must be 1 or more", path=f"{path}.harmonics")
+    if len(set(spec.running_orders)) != len(spec.running_orders):
+        raise ModelError(f"a running order is listed twice: {list(spec.running_orders)}",
+                         path="resonance.running_orders")
     for name, order in spec.orders.items():
         path = f"resonance.orders.{name}"
+        if name in spec.frequencies:
+            raise ModelError(f"'{name}' names both a frequency and an order; each excitation "
+                             f"needs a name of its own", path=path)
         _speed_reference(model, nodes, order.of, f"{path}.of")
         _positive(order.order, f"{path}.order", "order")
     _positive(spec.max_frequency_hz, "resonance.max_frequency", "maximum frequency")

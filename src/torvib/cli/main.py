@@ -11,8 +11,9 @@ import sys
 
 from ..errors import ModelError
 from . import modal as modal_command
+from . import resonance as resonance_command
 
-COMMANDS = [modal_command]
+COMMANDS = [modal_command, resonance_command]
 
 
 def build_parser() -> argparse.ArgumentParser:

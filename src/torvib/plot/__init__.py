@@ -5,5 +5,6 @@ computed here beyond layout, and no function calls ``show()``: each returns its 
 """
 
 from .modes import mode_shapes
+from .resonance import campbell_diagram, frequency_chart
 
-__all__ = ["mode_shapes"]
+__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes"]

@@ -1,0 +1,154 @@
+"""Eigenfrequency bands over parameter ranges, exact at the corners of the range box.
+
+A parameter known only within bounds (a rubber coupling's dynamic stiffness, a mesh stiffness)
+turns each eigenfrequency into a band. The model is re-analysed exactly at every corner of the
+box of ranges (2^k analyses for k ranged parameters, no first-order extrapolation), and each
+corner's modes are paired with the nominal ones by shape (MAC, :func:`torvib.pairing.pair_modes`):
+close modes may swap order across the box, and a band follows a physical mode, not a number.
+
+Corners give the exact extremes wherever a frequency is monotone in each parameter over its
+range. For a pure stiffness or a pure inertia the k-th eigenvalue is (raising a stiffness adds
+a positive semi-definite term to K and can only raise every eigenvalue, raising an inertia only
+lower it: Courant-Fischer), so the corners bound every ordered eigenvalue exactly; a mode
+followed by shape through a veering, or a parameter that moves both K and M (a shaft
+diameter), can, rarely, have an extreme inside the box.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembly import assemble
+from .errors import ModelError
+from .modal import Modes, modal
+from .pairing import mac, pair_modes
+from .parameters import resolve, with_values
+
+MAX_RANGES = 8
+"""Most ranged parameters analysed at all corners (2^8 = 256 exact analyses)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyBands:
+    """Each mode's eigenfrequency band over the parameter ranges.
+
+    Attributes
+    ----------
+    nominal_hz : numpy.ndarray
+        Eigenfrequencies [Hz] of the model as given (for reference: with ranges, the band
+        comes from the corners only).
+    low_hz, high_hz : numpy.ndarray
+        Band edges [Hz] of every mode (the nominal frequency where there are no ranges).
+    ranges : dict
+        Full parameter path -> (low, high) [SI].
+    corners : tuple of dict
+        Parameter values [SI] at each corner, in the order of ``corner_hz``.
+    corner_hz : numpy.ndarray
+        ``n_corners x n_modes``: the frequency of each nominal mode at each corner (NaN where a
+        corner has no counterpart).
+    min_mac : numpy.ndarray
+        Per mode, the lowest MAC of its pairing over the corners (1 where there are no
+        ranges); well below 1 says the mode changes shape across the box.
+    """
+
+    nominal_hz: np.ndarray
+    low_hz: np.ndarray
+    high_hz: np.ndarray
+    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    corners: tuple[dict[str, float], ...] = ()
+    corner_hz: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    min_mac: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def n_analyses(self) -> int:
+        """Exact re-analyses made (one per corner)."""
+        return len(self.corners)
+
+
+def fixed_bands(modes: Modes) -> FrequencyBands:
+    """Bands of zero width: the eigenfrequencies themselves."""
+    f = modes.frequencies_hz
+    return FrequencyBands(nominal_hz=f, low_hz=f.copy(), high_hz=f.copy(),
+                          corner_hz=np.zeros((0, len(f))), min_mac=np.ones(len(f)))
+
+
+def _full_paths(model, ranges: dict) -> dict[str, tuple[float, float]]:
+    out = {}
+    for name, (low, high) in ranges.items():
+        where = f"resonance.ranges.{name}"
+        path = resolve(model, name, path=where).path
+        if not low <= high:
+            raise ModelError(f"low bound {low:g} is above the high bound {high:g}", path=where)
+        out[path] = (float(low), float(high))
+    return out
+
+
+def corner_values(ranges: dict[str, tuple[float, float]]) -> list[dict[str, float]]:
+    """Every corner of the box of ranges: 2^k parameter sets (fewer where low == high)."""
+    axes = [sorted({low, high}) for low, high in ranges.values()]
+    return [dict(zip(ranges, values, strict=True)) for values in itertools.product(*axes)]
+
+
+def _paired(reference: Modes, other: Modes) -> tuple[np.ndarray, np.ndarray]:
+    """Frequency and MAC of the counterpart of each reference mode in ``other``."""
+    index = pair_modes(reference, other)
+    values = mac(reference.shapes, other.shapes, reference.system.mass)
+    f = np.full(len(index), np.nan)
+    quality = np.zeros(len(index))
+    found = index >= 0
+    f[found] = other.frequencies_hz[index[found]]
+    quality[found] = values[np.flatnonzero(found), index[found]]
+    return f, quality
+
+
+def frequency_bands(modes: Modes, ranges: dict[str, tuple[float, float]], *,
+                    max_ranges: int = MAX_RANGES) -> FrequencyBands:
+    """Eigenfrequency bands from exact analyses at every corner of the parameter ranges.
+
+    Parameters
+    ----------
+    modes
+        The nominal modes (their model gives every parameter not in ``ranges``).
+    ranges
+        Parameter path (full, or short where unique) -> (low, high) [SI].
+    max_ranges
+        Most ranged parameters accepted: the corners grow as 2^k. Beyond it the analysis
+        refuses rather than sample the box and miss an extreme.
+
+    Returns
+    -------
+    FrequencyBands
+        Band of each nominal mode = [min, max] of its paired frequency over the corners.
+
+    Raises
+    ------
+    ModelError
+        More than ``max_ranges`` ranges, an unknown parameter, or a corner that is not a valid
+        model (e.g. an inner diameter above the outer one).
+    """
+    if not ranges:
+        return fixed_bands(modes)
+    model = modes.system.model
+    ranges = _full_paths(model, ranges)
+    if len(ranges) > max_ranges:
+        raise ModelError(
+            f"{len(ranges)} parameter ranges would need 2^{len(ranges)} = "
+            f"{2 ** len(ranges)} exact analyses; at most {max_ranges} ranges are analysed at "
+            f"their corners. Keep the ranges of the parameters that move the modes of "
+            f"interest (see their sensitivities) and give the others fixed values",
+            path="resonance.ranges")
+    corners = corner_values(ranges)
+    n_modes = len(modes.eigenvalues)
+    corner_hz = np.empty((len(corners), n_modes))
+    quality = np.empty((len(corners), n_modes))
+    for i, values in enumerate(corners):
+        system = assemble(with_values(model, values))
+        other = modal(system, n_modes=n_modes, solver=modes.solver)
+        corner_hz[i], quality[i] = _paired(modes, other)
+    return FrequencyBands(nominal_hz=modes.frequencies_hz, low_hz=np.nanmin(corner_hz, axis=0),
+                          high_hz=np.nanmax(corner_hz, axis=0), ranges=ranges,
+                          corners=tuple(corners), corner_hz=corner_hz,
+                          min_mac=quality.min(axis=0))

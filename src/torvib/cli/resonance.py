@@ -1,0 +1,251 @@
+"""``torvib resonance``: separation margins of the modes from the excitations."""
+
+from __future__ import annotations
+
+from .common import out, save_figure, write_json
+
+
+def add_parsers(subparsers) -> None:
+    p = subparsers.add_parser(
+        "resonance", help="separation margins of the eigenfrequencies from the excitations",
+        description="Check every mode against the gear-mesh, running-speed and user "
+        "excitations (API 613/617/684 style separation margin). Exit status 1 with --strict "
+        "when a mode violates the margin.")
+    p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
+    p.add_argument("--margin", metavar="PCT",
+                   help="separation margin, e.g. '10%%' or 0.1 (default: the model's "
+                   "resonance.separation_margin, else 10%%)")
+    speed = p.add_mutually_exclusive_group()
+    speed.add_argument("--speed", metavar="SPEED",
+                       help="fixed driver speed instead of the model's, e.g. '990rpm'")
+    speed.add_argument("--speed-range", metavar="MIN:MAX",
+                       help="driver speed range instead of the model's, e.g. '600rpm:1000rpm'")
+    p.add_argument("--max-frequency", metavar="FREQ",
+                   help="cut-off above which modes are left out, e.g. '2kHz' (default: the "
+                   "model's resonance.max_frequency, else (1 + m) x the highest excitation)")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="frequency chart (fixed speed) or interference diagram (speed range)")
+    p.add_argument("--strict", action="store_true",
+                   help="exit status 1 when any mode violates the separation margin")
+    p.set_defaults(run=run_resonance)
+
+
+def _option(text: str, kind, flag: str) -> float:
+    from .. import units
+    from ..errors import ModelError
+
+    try:
+        return units.parse(text, kind, path=flag)
+    except ModelError as exc:
+        raise ModelError(f"{flag} {text}: {exc.message}") from None
+
+
+def _speed_range(text: str) -> tuple[float, float]:
+    from .. import units
+    from ..errors import ModelError
+
+    low, sep, high = text.partition(":")
+    if not sep or not low.strip() or not high.strip():
+        raise ModelError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
+    return (_option(low, units.SPEED, "--speed-range"),
+            _option(high, units.SPEED, "--speed-range"))
+
+
+def options(args) -> dict:
+    """Keyword arguments of :func:`torvib.resonance` from the command line."""
+    from .. import units
+
+    kwargs = {}
+    if args.margin is not None:
+        kwargs["margin"] = _option(args.margin, units.FRACTION, "--margin")
+    if args.speed is not None:
+        kwargs["speed_rpm"] = _option(args.speed, units.SPEED, "--speed")
+    if args.speed_range is not None:
+        kwargs["speed_range_rpm"] = _speed_range(args.speed_range)
+    if args.max_frequency is not None:
+        kwargs["max_frequency_hz"] = _option(args.max_frequency, units.FREQUENCY,
+                                             "--max-frequency")
+    return kwargs
+
+
+def _pct(fraction: float) -> str:
+    return f"{100 * fraction:g} %"
+
+
+def _numbers(numbers: list[int]) -> str:
+    """1, 2, 3, 5 -> '1-3, 5'."""
+    runs: list[list[int]] = []
+    for n in numbers:
+        if runs and n == runs[-1][-1] + 1:
+            runs[-1].append(n)
+        else:
+            runs.append([n])
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
+
+
+def _band(low: float, high: float) -> str:
+    return f"{low:.3f}" if low == high else f"{low:.3f}..{high:.3f}"
+
+
+def _speed_text(exc) -> str:
+    low, high = exc.speed_range_rpm
+    speed = f"{low:g} rpm" if exc.fixed_speed else f"{low:g}..{high:g} rpm"
+    return f"driver {exc.driver} at {speed}"
+
+
+def _header(result, model_name: str) -> list[str]:
+    from ..parameters import resolve
+
+    exc = result.excitations
+    m = result.separation_margin
+    lines = [f"{model_name}: resonance check, {_speed_text(exc)}",
+             f"separation margin {_pct(m)}: every mode must lie outside "
+             f"[f_lo (1 - m), f_hi (1 + m)] of every excitation band",
+             f"  margin = (f_n - f_e) / f_e, signed (negative: mode below the excitation), "
+             f"0 inside a band; exactly {_pct(m)} fails"]
+    bands = result.bands
+    if bands.ranges:
+        lines.append(f"parameter ranges, modes analysed exactly at {bands.n_analyses} corners:")
+        model = result.modes.system.model
+        for path, (low, high) in bands.ranges.items():
+            unit = resolve(model, path).unit
+            lines.append(f"  {path}: {low:g} .. {high:g} {unit}")
+    return lines
+
+
+def _excitation_table(exc) -> list[str]:
+    width = max([len(line.name) for line in exc] + [10])
+    head = "f [Hz]" if exc.fixed_speed else "band f_lo..f_hi [Hz]"
+    lines = [f"excitations ({len(exc)}):", f"  {'name':<{width}}  {'kind':<9}  {head}"]
+    for line in exc:
+        lines.append(f"  {line.name:<{width}}  {line.kind:<9}  "
+                     f"{_band(line.low_hz, line.high_hz)}")
+    return lines
+
+
+def _crossing_rpm(result, check) -> str:
+    """Driver speed [rpm] at which the nearest excitation meets f_e (speed ranges only)."""
+    line = result.excitations.lines[check.excitation_index]
+    if not line.moves_with_speed:
+        return "fixed"
+    return f"{(check.excitation_hz - line.fixed_hz) / line.hz_per_rpm:.0f}"
+
+
+def _margin(margin: float) -> str:
+    return "inside" if margin == 0 else f"{100 * margin:+.1f}%"
+
+
+def _check_table(result) -> list[str]:
+    checks = sorted(result.checks, key=lambda c: (c.ok, c.mode))
+    if not checks:
+        return ["no mode to check"]
+    exc_width = max(len(c.nearest_excitation) for c in checks)
+    f_width = max(len(_band(c.low_hz, c.high_hz)) for c in checks)
+    fixed = result.excitations.fixed_speed
+    at = "" if fixed else f"  {'at rpm':>6}"
+    lines = [f"{len(result.violations)} of {len(result.checks)} checked modes violate the "
+             f"{_pct(result.separation_margin)} margin:",
+             f"{'mode':>4}  {'f_n [Hz]':>{f_width}}  {'nearest excitation':<{exc_width}}  "
+             f"{'f_e [Hz]':>9}{at}  {'margin':>8}  result  strain energy"]
+    for c in checks:
+        dominant = ", ".join(f"{name} {100 * share:.0f}%" for name, share in c.dominant
+                             if share >= 0.005)
+        speed = "" if fixed else f"  {_crossing_rpm(result, c):>6}"
+        lines.append(f"{c.mode:>4}  {_band(c.low_hz, c.high_hz):>{f_width}}  "
+                     f"{c.nearest_excitation:<{exc_width}}  {c.excitation_hz:>9.3f}{speed}  "
+                     f"{_margin(c.margin):>8}  {'ok' if c.ok else 'FAIL':<6}  {dominant}")
+    return lines
+
+
+def _left_out(result) -> list[str]:
+    lines = []
+    for reason in ("rigid-body mode", "above the cut-off", "no excitations"):
+        numbers = [x.mode for x in result.left_out if x.reason == reason]
+        if not numbers:
+            continue
+        what = f"modes {_numbers(numbers)}" if len(numbers) > 1 else f"mode {numbers[0]}"
+        if reason == "above the cut-off":
+            source = ("(1 + m) x the highest excitation" if result.max_frequency_default
+                      else "as given")
+            lines.append(f"left out: {what} above the cut-off {result.max_frequency_hz:.1f} Hz "
+                         f"({source})")
+        elif reason == "rigid-body mode":
+            lines.append(f"left out: {what} (rigid-body, never checked)")
+        else:
+            lines.append(f"left out: {what} (the model has no excitations)")
+    if not result.complete:
+        lines.append(f"WARNING: modes computed only up to "
+                     f"{result.modes.frequencies_hz[-1]:.1f} Hz, below the cut-off; the "
+                     f"check is incomplete")
+    weak = [c.mode for c in result.checks if result.bands.min_mac[c.mode - 1] < 0.8]
+    if weak:
+        lines.append(f"note: modes {_numbers(weak)} change shape across the parameter ranges "
+                     f"(MAC < 0.8 at some corner): their bands follow the closest shape")
+    return lines
+
+
+def resonance_text(result) -> str:
+    """The human-readable report: header, excitations, checks (violations first)."""
+    parts = [_header(result, result.modes.system.model.name), _excitation_table(result.excitations),
+             _check_table(result), _left_out(result)]
+    return "\n\n".join("\n".join(p) for p in parts if p)
+
+
+def _line_json(line) -> dict:
+    return {"name": line.name, "kind": line.kind, "sources": list(line.sources),
+            "harmonic": line.harmonic, "frequency_hz": line.high_hz, "low_hz": line.low_hz,
+            "high_hz": line.high_hz, "hz_per_rpm": line.hz_per_rpm, "fixed_hz": line.fixed_hz}
+
+
+def _check_json(result, k: int, c) -> dict:
+    return {"mode": c.mode, "frequency_hz": c.frequency_hz, "low_hz": c.low_hz,
+            "high_hz": c.high_hz, "nearest_excitation": c.nearest_excitation,
+            "excitation_hz": c.excitation_hz, "excitation_low_hz": c.excitation_low_hz,
+            "excitation_high_hz": c.excitation_high_hz, "margin": c.margin, "ok": c.ok,
+            "min_mac": float(result.bands.min_mac[c.mode - 1]),
+            "dominant_strain_energy": {name: share for name, share in c.dominant},
+            "margins": [float(x) for x in result.margins[k]]}
+
+
+def resonance_json(result) -> dict:
+    """The results as plain data (``--json``); margins are signed fractions."""
+    exc = result.excitations
+    low, high = exc.speed_range_rpm
+    return {
+        "model": result.modes.system.model.name,
+        "driver": exc.driver,
+        "speed_rpm": low if exc.fixed_speed else None,
+        "speed_range_rpm": None if exc.fixed_speed else [low, high],
+        "separation_margin": result.separation_margin,
+        "margin_definition": result.definition,
+        "max_frequency_hz": result.max_frequency_hz,
+        "max_frequency_default": result.max_frequency_default,
+        "parameter_ranges": {p: [lo, hi] for p, (lo, hi) in result.bands.ranges.items()},
+        "corner_analyses": result.bands.n_analyses,
+        "complete": result.complete,
+        "ok": result.ok,
+        "violations": [c.mode for c in result.violations],
+        "excitations": [_line_json(line) for line in exc],
+        "checks": [_check_json(result, k, c) for k, c in enumerate(result.checks)],
+        "left_out": [{"mode": x.mode, "frequency_hz": x.frequency_hz, "reason": x.reason}
+                     for x in result.left_out],
+    }
+
+
+def run_resonance(args) -> int:
+    from .. import load
+    from ..resonance import resonance
+
+    kwargs = options(args)
+    result = resonance(load(args.model), **kwargs)
+    if args.json:
+        write_json(resonance_json(result), args.json)
+    if args.json != "-":
+        out(resonance_text(result), args)
+    if args.plot:
+        from ..plot import campbell_diagram, frequency_chart
+
+        chart = frequency_chart if result.excitations.fixed_speed else campbell_diagram
+        save_figure(chart(result), args.plot)
+    return 1 if args.strict and not result.ok else 0

@@ -1,0 +1,139 @@
+"""Excitation lines: mesh frequencies, running orders, user orders and frequencies."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from numpy.testing import assert_allclose
+
+import torvib
+from torvib.load import from_data
+
+from .conftest import MILL
+
+
+def two_stage(speed="1500 rpm", **resonance):
+    """Motor -> input shaft -> 20/60 -> intermediate -> 15/45 -> output (hand-checkable)."""
+    shaft = {"material": "steel", "sections": [{"length": 0.3, "outer_diameter": 0.08}]}
+    return from_data({
+        "name": "two-stage train",
+        "materials": {"steel": {"shear_modulus": 80e9, "density": 7850}},
+        "shafts": {"input": shaft, "intermediate": shaft, "output": shaft},
+        "disks": {"motor": {"inertia": 2.0}, "load": {"at": "output.1", "inertia": 50.0}},
+        "springs": {"coupling": {"between": ["motor", "input.0"], "stiffness": 1e5}},
+        "gear_meshes": {
+            "s1": {"pinion": {"at": "input.1", "teeth": 20, "radius": 0.05},
+                   "wheel": {"at": "intermediate.0", "teeth": 60, "radius": 0.15},
+                   "mesh_stiffness": 1e9},
+            "s2": {"pinion": {"at": "intermediate.1", "teeth": 15, "radius": 0.06},
+                   "wheel": {"at": "output.0", "teeth": 45, "radius": 0.18},
+                   "mesh_stiffness": 1e9},
+        },
+        "operation": {"driver": "motor", "speed": speed},
+        "resonance": resonance,
+    })
+
+
+def lines_of(model, **kwargs) -> dict[str, torvib.ExcitationLine]:
+    return {line.name: line for line in torvib.excitations(torvib.assemble(model), **kwargs)}
+
+
+def test_mesh_frequencies_through_a_two_stage_train():
+    lines = lines_of(two_stage())
+    # Hand computation: f_z1 = 20 teeth x 1500 rpm / 60 = 500 Hz; the intermediate shaft
+    # turns at 1500 x 20/60 = 500 rpm, so f_z2 = 15 x 500 / 60 = 125 Hz; harmonics h f_z.
+    expected = {"s1 mesh x1": 500.0, "s1 mesh x2": 1000.0, "s1 mesh x3": 1500.0,
+                "s2 mesh x1": 125.0, "s2 mesh x2": 250.0, "s2 mesh x3": 375.0}
+    for name, f in expected.items():
+        assert_allclose(lines[name].high_hz, f, rtol=1e-12)
+        assert lines[name].low_hz == lines[name].high_hz
+        assert lines[name].kind == "mesh"
+
+
+def test_running_orders_of_every_body():
+    lines = lines_of(two_stage())
+    # Hand computation: motor and input shaft (joined by the coupling spring) at 1500 rpm =
+    # 25 Hz; intermediate 500 rpm = 8.333 Hz; output 500 x 15/45 = 166.67 rpm = 2.778 Hz.
+    expected = {"motor/input 1x": 25.0, "motor/input 2x": 50.0,
+                "intermediate 1x": 500 / 60, "intermediate 2x": 1000 / 60,
+                "output 1x": 500 / 3 / 60, "output 2x": 1000 / 3 / 60}
+    for name, f in expected.items():
+        assert_allclose(lines[name].high_hz, f, rtol=1e-12)
+        assert lines[name].kind == "running"
+    assert len(lines) == 12
+
+
+def test_speed_range_turns_lines_into_bands():
+    lines = lines_of(two_stage(speed={"min": "1000 rpm", "max": "1500 rpm"}))
+    # Hand computation: 20 x 1000 / 60 = 333.33 Hz at the bottom of the range.
+    assert_allclose([lines["s1 mesh x1"].low_hz, lines["s1 mesh x1"].high_hz],
+                    [1000 / 3, 500.0], rtol=1e-12)
+    # The line itself: f = 20 n / 60 [Hz], slope 1/3 Hz per rpm.
+    assert_allclose(lines["s1 mesh x1"].hz_per_rpm, 1 / 3, rtol=1e-12)
+
+
+def test_speed_arguments_override_the_model():
+    fixed = lines_of(two_stage(speed={"min": "1000 rpm", "max": "1500 rpm"}), speed_rpm=1200.0)
+    assert fixed["s1 mesh x1"].low_hz == fixed["s1 mesh x1"].high_hz
+    assert_allclose(fixed["s1 mesh x1"].high_hz, 400.0, rtol=1e-12)  # 20 x 1200 / 60
+    ranged = lines_of(two_stage(), speed_range_rpm=(600.0, 1200.0))
+    assert_allclose([ranged["s2 mesh x1"].low_hz, ranged["s2 mesh x1"].high_hz],
+                    [50.0, 100.0], rtol=1e-12)  # 15 x (600..1200) x 20/60 / 60
+
+
+def test_user_frequencies_and_orders():
+    model = two_stage(frequencies={"line": {"frequency": "50 Hz", "harmonics": 2},
+                                   "hum": "60 Hz"},
+                      orders={"blades": {"of": "output.1", "order": 7},
+                              "teeth": {"of": "s2.wheel", "order": 45}})
+    lines = lines_of(model)
+    assert lines["line x1"].high_hz == 50.0
+    assert lines["line x2"].high_hz == 100.0
+    assert lines["hum"].high_hz == 60.0
+    assert lines["line x2"].hz_per_rpm == 0.0
+    # Hand computation: output at 166.67 rpm; 7 x 166.67 / 60 = 19.44 Hz.
+    assert_allclose(lines["blades"].high_hz, 7 * 500 / 3 / 60, rtol=1e-12)
+    # The 45 teeth of the s2 wheel passing once a turn = the s2 mesh frequency, 125 Hz.
+    assert_allclose(lines["teeth"].high_hz, 125.0, rtol=1e-12)
+
+
+def test_identical_meshes_and_bodies_give_one_line():
+    lines = lines_of(torvib.load(MILL))
+    # The power split: stage_2a and stage_2b have the same teeth on the same shaft, the two
+    # output shafts turn at one speed, so each frequency is one line named for both.
+    # Hand computation: 990 rpm x 27/83 = 322.05 rpm; 23 teeth x 322.05 / 60 = 123.45 Hz.
+    assert_allclose(lines["stage_2a/stage_2b mesh x1"].high_hz, 990 * 27 / 83 * 23 / 60,
+                    rtol=1e-9)
+    assert lines["stage_2a/stage_2b mesh x1"].sources == ("stage_2a", "stage_2b")
+    assert_allclose(lines["output_a/output_b 1x"].high_hz, 990 * 27 / 83 * 23 / 41 / 60,
+                    rtol=1e-9)
+    assert_allclose(lines["girth_a/girth_b mesh x1"].high_hz,
+                    19 * 990 * 27 / 83 * 23 / 41 / 60, rtol=1e-9)
+    assert not any(name.startswith("stage_2a mesh") for name in lines)
+    # 3 mesh groups x 3 harmonics + 3 speed groups x 2 running orders.
+    assert len(lines) == 15
+
+
+def test_order_of_a_ground_gear():
+    model = torvib.load(MILL)
+    spec = model.resonance
+    lifters = torvib.Order(of="girth_a.wheel", order=12.0)
+    model = dataclasses.replace(model, resonance=dataclasses.replace(
+        spec, orders={"lifters": lifters}))
+    lines = lines_of(model)
+    # Hand computation: the mill (girth wheel, 228 teeth) turns at
+    # 990 x 27/83 x 23/41 x 19/228 rpm; 12 lifters pass per turn.
+    assert_allclose(lines["lifters"].high_hz, 12 * 990 * 27 / 83 * 23 / 41 * 19 / 228 / 60,
+                    rtol=1e-9)
+
+
+def test_bad_resonance_sections_name_the_key():
+    with pytest.raises(torvib.ModelError, match="both a frequency and an order"):
+        two_stage(frequencies={"x": "50 Hz"}, orders={"x": {"of": "motor", "order": 2}})
+    with pytest.raises(torvib.ModelError, match="listed twice"):
+        two_stage(running_orders=[1, 1])
+    with pytest.raises(torvib.ModelError, match="resonance.orders.o.of"):
+        two_stage(orders={"o": {"of": "nowhere", "order": 2}})
+    with pytest.raises(torvib.ModelError, match="frequency"):
+        two_stage(frequencies={"line": "50 kg"})
