@@ -7,7 +7,7 @@ from pathlib import Path
 from . import files
 from .errors import ModelError
 from .model import Model
-from .parameters import convert_ranges
+from .parameters import convert_ranges, convert_tuning
 from .parse import model_from_dict
 from .validate import validate
 
@@ -26,7 +26,7 @@ def _line(data: dict, dotted_path: str | None) -> int | None:
 def from_data(data: dict, *, source: str | None = None) -> Model:
     """A validated model from plain data (as read from a model file)."""
     try:
-        model = convert_ranges(model_from_dict(data))
+        model = convert_tuning(convert_ranges(model_from_dict(data)))
         validate(model)
     except ModelError as exc:
         raise exc.located(source=source, line=_line(data, exc.path)) from None

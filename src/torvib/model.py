@@ -153,6 +153,34 @@ class ResonanceSpec:
 
 
 @dataclass(frozen=True)
+class Variable:
+    """A design parameter that tuning may change: bounds [SI], optional step, weight.
+
+    ``step`` makes the parameter discrete (values on multiples of ``step``); ``weight``
+    scales its relative change in the tuning objective.
+    """
+
+    low: float
+    high: float
+    step: float | None = None
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class TuningSpec:
+    """Settings of ``torvib tune`` (the file's ``tuning`` section).
+
+    ``vary`` maps a full parameter path to its :class:`Variable`; ``modes`` are the 1-based
+    modes that must clear the margin (None: every violating checked mode); ``margin`` is a
+    fraction (None: the resonance section's).
+    """
+
+    vary: dict[str, Variable] = field(default_factory=dict)
+    modes: tuple[int, ...] | None = None
+    margin: float | None = None
+
+
+@dataclass(frozen=True)
 class Model:
     """A whole drivetrain. Element names are unique across all element kinds."""
 
@@ -164,3 +192,4 @@ class Model:
     gear_meshes: dict[str, GearMesh] = field(default_factory=dict)
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
+    tuning: TuningSpec = field(default_factory=TuningSpec)

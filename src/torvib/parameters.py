@@ -131,3 +131,22 @@ def convert_ranges(model: Model) -> Model:
             units.parse(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
     return dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
                                                                     ranges=ranges))
+
+
+def convert_tuning(model: Model) -> Model:
+    """Resolve ``tuning.vary``: full parameter paths, bounds and steps converted to SI."""
+    vary = {}
+    for name, v in model.tuning.vary.items():
+        where = f"tuning.vary.{name}"
+        parameter = resolve(model, name, path=where)
+        if parameter.path in vary:
+            raise ModelError(f"'{parameter.path}' is listed twice", path=where)
+
+        def si(value, key):
+            return None if value is None else units.parse(value, parameter.kind,
+                                                          path=f"{where}.{key}")
+
+        vary[parameter.path] = dataclasses.replace(v, low=si(v.low, "low"),
+                                                   high=si(v.high, "high"),
+                                                   step=si(v.step, "step"))
+    return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))

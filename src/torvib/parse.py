@@ -25,6 +25,8 @@ from .model import (
     Shaft,
     SpeedRange,
     Spring,
+    TuningSpec,
+    Variable,
 )
 
 Path = tuple
@@ -282,8 +284,40 @@ def _resonance(data, path: Path) -> ResonanceSpec:
     )
 
 
+def _variable(data, path: Path) -> Variable:
+    """``[low, high]`` or ``{low, high, step, weight}``; bounds converted later (their unit
+    follows from the parameter)."""
+    if isinstance(data, list):
+        if len(data) != 2:
+            raise ModelError(f"expected [low, high], got {_describe(data)}", path=dotted(path))
+        return Variable(low=data[0], high=data[1])
+    data = _mapping(data, path, what="[low, high] or {low, high, step, weight}")
+    _keys(data, path, required=("low", "high"), optional=("step", "weight"))
+    weight = data.get("weight", 1.0)
+    if isinstance(weight, bool) or not isinstance(weight, int | float):
+        raise ModelError(f"expected a number, got {_describe(weight)}",
+                         path=dotted((*path, "weight")))
+    return Variable(low=data["low"], high=data["high"], step=data.get("step"),
+                    weight=float(weight))
+
+
+def _tuning(data, path: Path) -> TuningSpec:
+    data = _mapping(data, path)
+    _keys(data, path, optional=("vary", "modes", "margin"))
+    modes = data.get("modes")
+    if modes is not None:
+        if not isinstance(modes, list) or any(
+            isinstance(m, bool) or not isinstance(m, int) for m in modes
+        ):
+            raise ModelError(f"expected a list of mode numbers, got {_describe(modes)}",
+                             path=dotted((*path, "modes")))
+        modes = tuple(modes)
+    return TuningSpec(vary=_named(data, "vary", path, _variable), modes=modes,
+                      margin=_value(data, "margin", units.FRACTION, path))
+
+
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance")
+             "resonance", "tuning")
 
 
 def model_from_dict(data: dict) -> Model:
@@ -308,5 +342,7 @@ def model_from_dict(data: dict) -> Model:
         operation=_operation(data["operation"], ("operation",)) if "operation" in data else None,
         resonance=_resonance(data["resonance"], ("resonance",))
         if data.get("resonance") is not None else ResonanceSpec(),
+        tuning=_tuning(data["tuning"], ("tuning",))
+        if data.get("tuning") is not None else TuningSpec(),
     )
     return model

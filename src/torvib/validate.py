@@ -226,6 +226,39 @@ def _speed_reference(model: Model, nodes: Nodes, ref: str, path: str) -> None:
     nodes.resolve(ref, path=path)
 
 
+def _tuning(model: Model) -> None:
+    spec = model.tuning
+    known = {p.path for p in _parameters(model)} if spec.vary else set()
+    for path, v in spec.vary.items():
+        where = f"tuning.vary.{path}"
+        if path not in known:
+            raise ModelError(f"'{path}' is not a design parameter of this model", path=where)
+        _positive(v.low, f"{where}.low", "low bound")
+        _positive(v.high, f"{where}.high", "high bound")
+        if v.low >= v.high:
+            raise ModelError(f"low bound {v.low:g} must be below the high bound {v.high:g}",
+                             path=f"{where}.low")
+        _positive(v.step, f"{where}.step", "step")
+        if v.step is not None and math.floor(v.high / v.step) * v.step < v.low - 1e-12 * v.high:
+            raise ModelError(f"no multiple of the step {v.step:g} lies within "
+                             f"[{v.low:g}, {v.high:g}]", path=f"{where}.step")
+        _positive(v.weight, f"{where}.weight", "weight")
+    if spec.modes is not None:
+        for i, number in enumerate(spec.modes):
+            if number < 1:
+                raise ModelError(f"mode numbers start at 1, got {number}",
+                                 path=f"tuning.modes.{i}")
+    if spec.margin is not None and not 0 <= spec.margin < 1:
+        raise ModelError(f"separation margin must lie in [0 %, 100 %), got {spec.margin:g}",
+                         path="tuning.margin")
+
+
+def _parameters(model: Model):
+    from .parameters import parameters
+
+    return parameters(model)
+
+
 def validate(model: Model) -> Nodes:
     """Check every value and reference of a model; return its node numbering.
 
@@ -244,4 +277,5 @@ def validate(model: Model) -> Nodes:
     _meshes(model, nodes)
     _operation(model, nodes)
     _resonance(model, nodes)
+    _tuning(model)
     return nodes
