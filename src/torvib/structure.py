@@ -57,7 +57,7 @@ class Structure:
     free_starts: tuple[int, ...]
 
 
-def _key(model: Model) -> tuple:
+def layout_key(model: Model) -> tuple:
     """Everything the layout depends on (and nothing that is a parameter value)."""
     return (
         tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
@@ -183,7 +183,7 @@ def _build(model: Model, nodes: Nodes) -> Structure:
 
 def structure(model: Model, nodes: Nodes) -> Structure:
     """The (cached) layout of a model; ``nodes`` is its DOF numbering."""
-    key = _key(model)
+    key = layout_key(model)
     hit = _CACHE.get(key)
     if hit is not None:
         _CACHE.move_to_end(key)

@@ -27,20 +27,21 @@ class Kind:
     dimensionality: str
     si_unit: str
     example: str
+    display: str = ""
 
 
-LENGTH = Kind("length", "[length]", "m", "190 mm")
-MODULUS = Kind("shear modulus", "[mass] / [length] / [time] ** 2", "Pa", "80.8 GPa")
-DENSITY = Kind("density", "[mass] / [length] ** 3", "kg/m^3", "7850 kg/m^3")
-INERTIA = Kind("moment of inertia", "[mass] * [length] ** 2", "kg*m^2", "420 kg*m^2")
+LENGTH = Kind("length", "[length]", "m", "190 mm", display="mm")
+MODULUS = Kind("shear modulus", "[mass] / [length] / [time] ** 2", "Pa", "80.8 GPa", display="GPa")
+DENSITY = Kind("density", "[mass] / [length] ** 3", "kg/m^3", "7850 kg/m^3", display="kg/m^3")
+INERTIA = Kind("moment of inertia", "[mass] * [length] ** 2", "kg*m^2", "420 kg*m^2", display="kg*m^2")
 TORSIONAL_STIFFNESS = Kind(
     "torsional stiffness", "[mass] * [length] ** 2 / [time] ** 2", "N*m/rad", "2.5 MN*m/rad"
-)
-LINEAR_STIFFNESS = Kind("mesh stiffness", "[mass] / [time] ** 2", "N/m", "3.8 GN/m")
+, display="MN*m/rad")
+LINEAR_STIFFNESS = Kind("mesh stiffness", "[mass] / [time] ** 2", "N/m", "3.8 GN/m", display="GN/m")
 STIFFNESS_PER_WIDTH = Kind(
     "stiffness per face width", "[mass] / [length] / [time] ** 2", "N/m^2", "20 N/(mm*um)"
-)
-ANGLE = Kind("angle", "", "rad", "20 deg")
+, display="N/(mm*um)")
+ANGLE = Kind("angle", "", "rad", "20 deg", display="deg")
 FRACTION = Kind("fraction", "", "1", "10 %")
 FREQUENCY = Kind("frequency", "1 / [time]", "Hz", "50 Hz")
 SPEED = Kind("speed", "1 / [time]", "rpm", "990 rpm")
@@ -132,3 +133,28 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
     if not math.isfinite(magnitude):
         raise ModelError(f"expected a finite {kind.name}, got {value!r}", path=path)
     return magnitude
+
+
+def in_display_unit(value: float, kind: Kind) -> tuple[float, str]:
+    """An SI value in the unit engineers read for its kind (mm, GPa, MN*m/rad, deg...)."""
+    if not kind.display or kind.display == kind.si_unit:
+        return value, kind.si_unit
+    quantity = registry().Quantity(value, kind.si_unit).to(kind.display)
+    return float(quantity.magnitude), kind.display
+
+
+def in_unit_of(value: float, kind: Kind, written: str) -> str | None:
+    """An SI value written in the unit of ``written`` (a value as the user gave it, e.g.
+    ``"190 mm"``), with 12 significant digits; None where ``written`` holds no unit."""
+    import re
+
+    match = re.match(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(.*\S)\s*$", written)
+    if not match:
+        return None
+    unit = match.group(3)
+    ureg = registry()
+    try:
+        factor = ureg.Quantity(1.0, unit).to(kind.si_unit).magnitude
+    except Exception:  # an unparseable unit: the caller writes SI instead
+        return None
+    return f"{value / factor:.12g} {unit}"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 
 from .errors import ModelError
 from .model import GROUND, Model, SpeedRange
@@ -37,10 +38,7 @@ def _names(model: Model) -> None:
             seen[name] = path
 
 
-def _shafts(model: Model) -> None:
-    for m_name, material in model.materials.items():
-        _positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
-        _positive(material.density, f"materials.{m_name}.density", "density")
+def _shaft_layout(model: Model) -> None:
     for name, shaft in model.shafts.items():
         path = f"shafts.{name}"
         if shaft.material not in model.materials:
@@ -50,18 +48,9 @@ def _shafts(model: Model) -> None:
         if not shaft.sections:
             raise ModelError("a shaft needs at least one section", path=f"{path}.sections")
         for i, s in enumerate(shaft.sections):
-            sp = f"{path}.sections.{i}"
-            _positive(s.length, f"{sp}.length", "length")
-            _positive(s.outer_diameter, f"{sp}.outer_diameter", "outer diameter")
-            _positive(s.inner_diameter, f"{sp}.inner_diameter", "inner diameter",
-                      allow_zero=True)
-            if s.inner_diameter >= s.outer_diameter:
-                raise ModelError(
-                    f"inner diameter {s.inner_diameter * 1e3:g} mm must be smaller than the "
-                    f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
             if isinstance(s.elements, bool) or not isinstance(s.elements, int) or s.elements < 1:
                 raise ModelError(f"elements must be a whole number of 1 or more, got "
-                                 f"{s.elements!r}", path=f"{sp}.elements")
+                                 f"{s.elements!r}", path=f"{path}.sections.{i}.elements")
         for station, k in shaft.stations.items():
             sp = f"{path}.stations.{station}"
             if station.isdigit() or "." in station or not station:
@@ -70,6 +59,23 @@ def _shafts(model: Model) -> None:
             if not 0 <= k <= shaft.n_elements:
                 raise ModelError(f"station node {k} does not exist: shaft '{name}' has nodes "
                                  f"0..{shaft.n_elements}", path=sp)
+
+
+def _shaft_values(model: Model) -> None:
+    for m_name, material in model.materials.items():
+        _positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
+        _positive(material.density, f"materials.{m_name}.density", "density")
+    for name, shaft in model.shafts.items():
+        for i, s in enumerate(shaft.sections):
+            sp = f"shafts.{name}.sections.{i}"
+            _positive(s.length, f"{sp}.length", "length")
+            _positive(s.outer_diameter, f"{sp}.outer_diameter", "outer diameter")
+            _positive(s.inner_diameter, f"{sp}.inner_diameter", "inner diameter",
+                      allow_zero=True)
+            if s.inner_diameter >= s.outer_diameter:
+                raise ModelError(
+                    f"inner diameter {s.inner_diameter * 1e3:g} mm must be smaller than the "
+                    f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
 
 
 def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | None]:
@@ -83,32 +89,45 @@ def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | 
     return out
 
 
-def _discrete(model: Model, nodes: Nodes) -> None:
+def _discrete_layout(model: Model, nodes: Nodes) -> None:
     for name, disk in model.disks.items():
-        path = f"disks.{name}"
-        _positive(disk.inertia, f"{path}.inertia", "inertia (a node with no inertia makes "
-                  "the mass matrix singular)")
         if disk.at is not None:
-            dofs = _refs(nodes, disk.at, f"{path}.at")
+            dofs = _refs(nodes, disk.at, f"disks.{name}.at")
             if len(set(dofs)) != len(dofs):
-                raise ModelError("the same node is listed twice", path=f"{path}.at")
+                raise ModelError("the same node is listed twice", path=f"disks.{name}.at")
     for name, spring in model.springs.items():
-        path = f"springs.{name}"
-        _positive(spring.stiffness, f"{path}.stiffness", "stiffness")
-        a, b = _refs(nodes, spring.between, f"{path}.between", ground=True)
+        path = f"springs.{name}.between"
+        a, b = _refs(nodes, spring.between, path, ground=True)
         if a is None and b is None:
-            raise ModelError("a spring cannot join the ground to itself",
-                             path=f"{path}.between")
+            raise ModelError("a spring cannot join the ground to itself", path=path)
         if a == b:
             raise ModelError("a spring joins two different nodes; both ends are "
-                             f"'{spring.between[0]}' and '{spring.between[1]}'",
-                             path=f"{path}.between")
+                             f"'{spring.between[0]}' and '{spring.between[1]}'", path=path)
 
 
-def _meshes(model: Model, nodes: Nodes) -> None:
+def _discrete_values(model: Model) -> None:
+    for name, disk in model.disks.items():
+        _positive(disk.inertia, f"disks.{name}.inertia", "inertia (a node with no inertia "
+                  "makes the mass matrix singular)")
+    for name, spring in model.springs.items():
+        _positive(spring.stiffness, f"springs.{name}.stiffness", "stiffness")
+
+
+def _mesh_layout(model: Model, nodes: Nodes) -> None:
     for name, mesh in model.gear_meshes.items():
         path = f"gear_meshes.{name}"
-        dofs = []
+        dofs = [None if gear.ground else nodes.resolve(gear.at, path=f"{path}.{role}.at")
+                for role, gear in (("pinion", mesh.pinion), ("wheel", mesh.wheel))]
+        if dofs[0] is None and dofs[1] is None:
+            raise ModelError("pinion and wheel cannot both be on the ground", path=path)
+        if dofs[0] == dofs[1]:
+            raise ModelError(f"pinion and wheel are at the same node "
+                             f"'{nodes.labels[dofs[0]]}'", path=f"{path}.wheel.at")
+
+
+def _mesh_values(model: Model) -> None:
+    for name, mesh in model.gear_meshes.items():
+        path = f"gear_meshes.{name}"
         for role in ("pinion", "wheel"):
             gear = getattr(mesh, role)
             gp = f"{path}.{role}"
@@ -119,12 +138,6 @@ def _meshes(model: Model, nodes: Nodes) -> None:
             if gear.radius is None and mesh.normal_module is None:
                 raise ModelError("missing pitch radius: give 'radius' here or the mesh's "
                                  "'normal_module'", path=f"{gp}.radius")
-            dofs.append(None if gear.ground else nodes.resolve(gear.at, path=f"{gp}.at"))
-        if dofs[0] is None and dofs[1] is None:
-            raise ModelError("pinion and wheel cannot both be on the ground", path=path)
-        if dofs[0] == dofs[1]:
-            raise ModelError(f"pinion and wheel are at the same node "
-                             f"'{nodes.labels[dofs[0]]}'", path=f"{path}.wheel.at")
         _positive(mesh.normal_module, f"{path}.normal_module", "normal module")
         if not 0 < mesh.pressure_angle < math.pi / 2:
             raise ModelError(f"pressure angle must lie between 0 and 90 deg, got "
@@ -168,11 +181,10 @@ def _radius_ratio(mesh, path: str) -> None:
                          f"{r_p / r_w:.4f} against {teeth_ratio:.4f})", path=f"{path}.wheel.radius")
 
 
-def _operation(model: Model, nodes: Nodes) -> None:
+def _operation_values(model: Model) -> None:
     op = model.operation
     if op is None:
         return
-    nodes.resolve(op.driver, path="operation.driver")
     if isinstance(op.speed_rpm, SpeedRange):
         _positive(op.speed_rpm.min, "operation.speed.min", "speed", allow_zero=True)
         _positive(op.speed_rpm.max, "operation.speed.max", "speed")
@@ -183,7 +195,15 @@ def _operation(model: Model, nodes: Nodes) -> None:
         _positive(op.speed_rpm, "operation.speed", "speed")
 
 
-def _resonance(model: Model, nodes: Nodes) -> None:
+def _references(model: Model, nodes: Nodes) -> None:
+    """Node references outside the elements: the driver, the orders' speed sources."""
+    if model.operation is not None:
+        nodes.resolve(model.operation.driver, path="operation.driver")
+    for name, order in model.resonance.orders.items():
+        _speed_reference(model, nodes, order.of, f"resonance.orders.{name}.of")
+
+
+def _resonance(model: Model) -> None:
     spec = model.resonance
     if isinstance(spec.mesh_harmonics, bool) or spec.mesh_harmonics < 1:
         raise ModelError(f"mesh_harmonics must be 1 or more, got {spec.mesh_harmonics!r}",
@@ -207,7 +227,6 @@ def _resonance(model: Model, nodes: Nodes) -> None:
         if name in spec.frequencies:
             raise ModelError(f"'{name}' names both a frequency and an order; each excitation "
                              f"needs a name of its own", path=path)
-        _speed_reference(model, nodes, order.of, f"{path}.of")
         _positive(order.order, f"{path}.order", "order")
     _positive(spec.max_frequency_hz, "resonance.max_frequency", "maximum frequency")
     for name, (low, high) in spec.ranges.items():
@@ -259,23 +278,54 @@ def _parameters(model: Model):
     return parameters(model)
 
 
+def _layout_key(model: Model) -> tuple:
+    from .structure import layout_key
+
+    return (layout_key(model), tuple(model.materials),
+            model.operation.driver if model.operation else None,
+            tuple((n, o.of) for n, o in model.resonance.orders.items()))
+
+
+_LAYOUTS: OrderedDict = OrderedDict()
+_LAYOUTS_SIZE = 16
+
+
+def _layout(model: Model) -> Nodes:
+    """Names, materials, stations and node references: what depends on the layout only."""
+    _names(model)
+    _shaft_layout(model)
+    nodes = number_nodes(model)
+    if nodes.n_dof == 0:
+        raise ModelError("the model has no degrees of freedom: add shafts or disks",
+                         path="shafts")
+    _discrete_layout(model, nodes)
+    _mesh_layout(model, nodes)
+    _references(model, nodes)
+    return nodes
+
+
 def validate(model: Model) -> Nodes:
     """Check every value and reference of a model; return its node numbering.
+
+    The checks of the layout (names, references) are remembered for the last few layouts,
+    so that re-analysis of a model with new parameter values checks only the values.
 
     Raises
     ------
     ModelError
         The first problem found, with its key path.
     """
-    _names(model)
-    _shafts(model)
-    nodes = number_nodes(model)
-    if nodes.n_dof == 0:
-        raise ModelError("the model has no degrees of freedom: add shafts or disks",
-                         path="shafts")
-    _discrete(model, nodes)
-    _meshes(model, nodes)
-    _operation(model, nodes)
-    _resonance(model, nodes)
+    key = _layout_key(model)
+    nodes = _LAYOUTS.get(key)
+    if nodes is None:
+        nodes = _layout(model)
+        _LAYOUTS[key] = nodes
+        if len(_LAYOUTS) > _LAYOUTS_SIZE:
+            _LAYOUTS.popitem(last=False)
+    _shaft_values(model)
+    _discrete_values(model)
+    _mesh_values(model)
+    _operation_values(model)
+    _resonance(model)
     _tuning(model)
     return nodes
