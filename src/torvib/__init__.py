@@ -32,6 +32,7 @@ from .model import (
 )
 from .parse import model_from_dict
 from .resonance import Resonance, resonance
+from .sensitivity import Sensitivity, sensitivity
 from .validate import validate
 
 __version__ = "0.1.0"
@@ -42,4 +43,5 @@ __all__ = [
     "SpeedRange", "Spring", "System", "assemble", "kinematics", "load", "loads", "modal",
     "model_from_dict", "validate",
     "ExcitationLine", "Excitations", "Resonance", "excitations", "resonance",
+    "Sensitivity", "sensitivity",
 ]

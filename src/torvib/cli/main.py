@@ -12,8 +12,9 @@ import sys
 from ..errors import ModelError
 from . import modal as modal_command
 from . import resonance as resonance_command
+from . import sensitivity as sensitivity_command
 
-COMMANDS = [modal_command, resonance_command]
+COMMANDS = [modal_command, resonance_command, sensitivity_command]
 
 
 def build_parser() -> argparse.ArgumentParser:

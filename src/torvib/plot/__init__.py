@@ -6,5 +6,6 @@ computed here beyond layout, and no function calls ``show()``: each returns its 
 
 from .modes import mode_shapes
 from .resonance import campbell_diagram, frequency_chart
+from .sensitivity import sensitivity_bars
 
-__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes"]
+__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes", "sensitivity_bars"]

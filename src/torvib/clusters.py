@@ -1,0 +1,123 @@
+"""Clusters of repeated and close eigenvalues, and the derivatives over their eigenspace.
+
+Modes whose frequencies lie within a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1},
+chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivity`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .modal import Modes
+
+CLUSTER_TOL = 1e-3
+"""Default relative frequency gap below which neighbouring modes form a cluster."""
+
+
+@dataclass(frozen=True, eq=False)
+class Cluster:
+    """Modes with repeated or close eigenvalues, treated together.
+
+    Attributes
+    ----------
+    numbers : tuple of int
+        1-based mode numbers, ascending.
+    rotations : numpy.ndarray or None
+        ``P x m x m`` (analytic method only): for parameter j, the columns of
+        ``rotations[j]`` combine the cluster's mode shapes into the shapes that the modes
+        continue into as p_j increases, in the order of the derivatives.
+    """
+
+    numbers: tuple[int, ...]
+    rotations: np.ndarray | None = None
+
+
+def find_clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[np.ndarray, ...]:
+    """Groups of 0-based mode indices with close frequencies (two or more modes each).
+
+    Neighbouring flexible modes i < i+1 belong together where f_{i+1} - f_i <= tol f_{i+1};
+    groups chain. Rigid-body modes are left out (their derivative is 0 in any case).
+    """
+    if tol < 0:
+        raise ValueError(f"the cluster tolerance must be 0 or more, not {tol}")
+    flexible = np.flatnonzero(~modes.rigid)
+    f = modes.frequencies_hz[flexible]
+    edges = np.concatenate([[0], np.flatnonzero(np.diff(f) > tol * f[1:]) + 1, [len(f)]])
+    return tuple(flexible[start:stop] for start, stop in zip(edges[:-1], edges[1:], strict=True)
+                 if stop - start > 1)
+
+
+def clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[tuple[int, ...], ...]:
+    """Clusters of repeated or close eigenvalues, as tuples of 1-based mode numbers."""
+    return tuple(tuple(int(i) + 1 for i in g) for g in find_clusters(modes, tol=tol))
+
+
+def _eigh(d: np.ndarray):
+    """Ascending eigenvalues and eigenvectors of stacked symmetric matrices ``... x m x m``.
+
+    Pairs (the common cluster: two identical branches) in closed form: LAPACK's call per
+    2 x 2 matrix would cost more than all the other sensitivity work together.
+    """
+    if d.shape[-1] != 2:
+        return np.linalg.eigh(d)
+    a, b, c = d[..., 0, 0], d[..., 1, 1], d[..., 0, 1]
+    mean, radius = 0.5 * (a + b), np.hypot(0.5 * (a - b), c)
+    theta = 0.5 * np.arctan2(2.0 * c, a - b)  # direction of the larger eigenvalue
+    cos, sin = np.cos(theta), np.sin(theta)
+    vectors = np.stack([np.stack([-sin, cos], axis=-1), np.stack([cos, sin], axis=-1)],
+                       axis=-1)
+    return np.stack([mean - radius, mean + radius], axis=-1), vectors
+
+
+def _upper(size: int) -> tuple[np.ndarray, np.ndarray]:
+    """np.triu_indices(size), by hand: NumPy's costs more than a pair's whole D."""
+    a = np.repeat(np.arange(size), np.arange(size, 0, -1))
+    return a, np.concatenate([np.arange(i, size) for i in range(size)])
+
+
+def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
+    """0-based mode indices (a, b), a <= b, of every entry of every cluster's D, in order."""
+    upper = {size: _upper(size) for size in {len(g) for g in groups}}
+    empty = np.zeros(0, dtype=np.intp)
+    return (np.concatenate([empty, *(g[upper[len(g)][0]] for g in groups)]),
+            np.concatenate([empty, *(g[upper[len(g)][1]] for g in groups)]))
+
+
+def eigenspace_derivatives(groups, dk: np.ndarray, dm: np.ndarray, lam: np.ndarray) -> list:
+    """Derivatives of repeated eigenvalues over their eigenspaces (theory.md 6).
+
+    Parameters
+    ----------
+    groups
+        Clusters as arrays of 0-based mode indices.
+    dk, dm
+        ``P x n_pairs``: v_a^T (dK/dp) v_b and v_a^T (dM/dp) v_b for the pairs of
+        :func:`cluster_pairs`.
+    lam
+        Eigenvalues of all modes.
+
+    Returns
+    -------
+    list of (numpy.ndarray, numpy.ndarray)
+        Per cluster of m modes ``(mu, rotations)``: ``mu`` is ``P x m``, the eigenvalues of
+        (D_j)_ab = v_a^T (dK/dp_j - (lambda_a + lambda_b)/2 dM/dp_j) v_b ascending
+        [rad^2/s^2 per SI unit]; ``rotations`` is ``P x m x m``, their eigenvectors
+        (V @ rotations[j] are the rotated shapes).
+    """
+    first, second = cluster_pairs(groups)
+    entries = dk - 0.5 * (lam[first] + lam[second]) * dm
+    offsets = np.cumsum([0] + [len(g) * (len(g) + 1) // 2 for g in groups])
+    out: list = [None] * len(groups)
+    for size in sorted({len(g) for g in groups}):
+        which = [i for i, g in enumerate(groups) if len(g) == size]
+        a, b = _upper(size)
+        columns = (offsets[which][:, None] + np.arange(len(a))).ravel()
+        d = np.zeros((len(which), dk.shape[0], size, size))
+        d[:, :, a, b] = entries[:, columns].reshape(-1, len(which), len(a)).transpose(1, 0, 2)
+        d[:, :, b, a] = d[:, :, a, b]
+        mu, q = _eigh(d)  # one batched solution per cluster size
+        for k, i in enumerate(which):
+            out[i] = (mu[k], q[k])
+    return out

@@ -1,0 +1,139 @@
+"""Mode-shape sensitivities dv/dp by Nelson's method (simple eigenvalues).
+
+Differentiating (K - lambda M) v = 0 and v^T M v = 1 gives, for every parameter p,
+
+    (K - lambda M) dv = -F,   F = (dK/dp - lambda dM/dp) v - (d lambda/dp) M v,
+    v^T M dv = -v^T (dM/dp) v / 2.
+
+K - lambda M is singular (rank n - 1 for a simple eigenvalue). Nelson's method solves for a
+particular solution w with w_r = 0 at the entry r of largest |v_r| (delete row and column r:
+the rest is regular), then adds the multiple of v that the normalisation asks for:
+dv = w + c v, c = -v^T M w - v^T (dM/dp) v / 2. One factorisation serves all parameters.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from scipy.sparse.linalg import splu
+
+from .clusters import CLUSTER_TOL, find_clusters
+from .derivatives import parameter_derivatives
+from .modal import DENSE_LIMIT, Modes
+from .parameters import Parameter
+from .sensitivity import choose_modes, choose_parameters
+
+
+@dataclass(frozen=True, eq=False)
+class ShapeSensitivity:
+    """Derivatives of one mass-normalised mode shape by the chosen parameters.
+
+    Attributes
+    ----------
+    modes : Modes
+    number : int
+        1-based mode number.
+    parameters : tuple of Parameter
+    eigenvalue_derivatives : numpy.ndarray
+        d lambda / d p per parameter [rad^2/s^2 per SI unit] (eq. 23).
+    derivatives : numpy.ndarray
+        ``n_dof x P``: dv/dp [(kg m^2)^-1/2 per SI unit of p], with v^T M v = 1 kept.
+    """
+
+    modes: Modes
+    number: int
+    parameters: tuple[Parameter, ...]
+    eigenvalue_derivatives: np.ndarray
+    derivatives: np.ndarray
+
+    @property
+    def shape(self) -> np.ndarray:
+        return self.modes.shapes[:, self.number - 1]
+
+    @property
+    def frequency_hz(self) -> float:
+        return float(self.modes.frequencies_hz[self.number - 1])
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.path for p in self.parameters)
+
+    @property
+    def values(self) -> np.ndarray:
+        return np.array([p.value for p in self.parameters])
+
+    @property
+    def scaled(self) -> np.ndarray:
+        """p dv/dp: change of the shape per relative change of each parameter."""
+        return self.derivatives * self.values
+
+    @property
+    def change(self) -> np.ndarray:
+        """Mass norm of p dv/dp per parameter: the relative shape change (v has norm 1)."""
+        mass = self.modes.system.mass
+        scaled = self.scaled
+        return np.sqrt(np.maximum(np.einsum("ij,ij->j", scaled, mass @ scaled), 0.0))
+
+
+def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve (K - lambda M)[keep, keep] x = rhs (dense LU for small models, sparse LU else)."""
+    if system.n_dof <= DENSE_LIMIT:
+        k, m = system.dense()
+        a = (k - lam * m)[np.ix_(keep, keep)]
+        return scipy.linalg.solve(a, rhs, assume_a="sym", check_finite=False)
+    a = (system.stiffness - lam * system.mass).tocsr()[keep][:, keep].tocsc()
+    return splu(a).solve(rhs)
+
+
+def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
+                      cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
+    """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.
+
+    Parameters
+    ----------
+    modes
+        Modal solution of the reference model.
+    number
+        1-based mode number of a flexible mode with a simple eigenvalue.
+    parameters
+        Full or short parameter paths; default all. Memory is n_dof x P.
+    cluster_tol
+        A mode in a cluster (:func:`torvib.sensitivity.find_clusters`) is refused: its
+        shape is not defined on its own. ``cluster_tol=0`` forces the simple formula for a
+        close but distinct pair (dv grows like 1 / gap).
+
+    Raises
+    ------
+    ModelError
+        Unknown parameter or mode number.
+    ValueError
+        A rigid-body mode or a mode in a cluster.
+    """
+    index = int(choose_modes(modes, [number])[0])
+    if modes.rigid[index]:
+        raise ValueError(f"mode {number} is a rigid-body mode: its shape follows the gear "
+                         f"ratios, not Nelson's method")
+    for group in find_clusters(modes, tol=cluster_tol):
+        if index in group:
+            raise ValueError(
+                f"mode {number} is in a cluster with modes "
+                f"{', '.join(str(i + 1) for i in group if i != index)} (relative gap within "
+                f"{cluster_tol:g}): its shape is not defined on its own")
+    chosen = choose_parameters(modes.system.model, parameters)
+    system = modes.system
+    derivs = parameter_derivatives(system, chosen)
+    v, lam = modes.shapes[:, index], float(modes.eigenvalues[index])
+    dk_v, dm_v = derivs.times(v)  # P x n
+    mv = system.mass @ v
+    dlam = dk_v @ v - lam * (dm_v @ v)
+    forcing = dk_v - lam * dm_v - np.outer(dlam, mv)
+    r = int(np.argmax(np.abs(v)))
+    keep = np.flatnonzero(np.arange(system.n_dof) != r)
+    w = np.zeros((system.n_dof, len(chosen)))
+    w[keep] = _solve_reduced(system, lam, keep, -forcing[:, keep].T)
+    c = -(mv @ w) - 0.5 * (dm_v @ v)
+    return ShapeSensitivity(modes=modes, number=index + 1, parameters=chosen,
+                            eigenvalue_derivatives=dlam, derivatives=w + np.outer(v, c))

@@ -1,0 +1,180 @@
+"""Numerical eigenfrequency sensitivities: finite differences and the complex step.
+
+Finite differences (paper eq. 18-19) re-assemble and re-solve the model at p +- Delta p
+(Delta p = step |p|, or step where p = 0) and pair the perturbed modes with the reference
+modes by shape (MAC, :mod:`torvib.pairing`), so that modes that veer or swap order under the
+step are still compared with themselves. Within a cluster of close modes the shapes are not
+defined one by one: there the perturbed frequencies of the cluster are sorted, ascending at
+p + Delta p and descending at p - Delta p (the branch with the k-th smallest slope is the
+k-th lowest above p and the k-th highest below), which matches the eigenspace derivatives
+of :mod:`torvib.sensitivity` for steps large against the cluster's gap.
+
+The complex step evaluates the element coefficients at p + i h, so K and M are complex, and
+solves the complex eigenproblem (K - lambda M) v = 0, v^T M v = 1 (no conjugates: the
+problem stays analytic in p) by Newton's method from the real eigenpair, which matches it to
+the real mode. Im(lambda) / h is d lambda / d p with an error of order h^2 and no
+subtraction, so h can be tiny (default 1e-20 relative) and the result is accurate to
+round-off for simple eigenvalues. For a cluster, the same complex matrices are projected on
+the cluster's modes: the eigenvalues of Im(D) / h, D_ab = v_a^T (K - (lambda_a + lambda_b)/2
+M) v_b (as :func:`torvib.clusters.eigenspace_derivatives`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import bmat, csc_matrix
+from scipy.sparse.linalg import splu
+
+from .assembly import System, assemble, coefficients
+from .modal import DENSE_LIMIT, Modes, modal
+from .pairing import pair_modes
+from .parameters import Parameter, with_values
+
+NEWTON_STEPS = 2
+"""Newton steps of the complex eigen-solution: the first gives the O(h) part exactly (the
+real start is already a solution), the second confirms it."""
+
+
+def absolute_step(parameter: Parameter, step: float) -> float:
+    """Delta p = step |p|, or ``step`` itself for a parameter at 0 (a helix angle)."""
+    return step * (abs(parameter.value) or 1.0)
+
+
+def _frequencies(reference: Modes, model, groups, *, descending: bool) -> np.ndarray:
+    """Frequencies of a perturbed model, in the reference's mode order (MAC pairing)."""
+    other = modal(assemble(model, check=False), n_modes=len(reference.eigenvalues),
+                  solver=reference.solver)
+    pair = pair_modes(reference, other)
+    if np.any(pair < 0):
+        raise RuntimeError("a perturbed model has fewer modes than the reference")
+    f = other.frequencies_hz[pair]
+    for members in groups:
+        values = np.sort(f[members])
+        f[members] = values[::-1] if descending else values
+    return f
+
+
+def finite_differences(modes: Modes, chosen, groups, *, step: float,
+                       scheme: str) -> np.ndarray:
+    """d f / d p of every mode by forward (eq. 18) or central differences.
+
+    Parameters
+    ----------
+    modes
+        Reference solution.
+    chosen
+        Parameters (:class:`torvib.parameters.Parameter`).
+    groups
+        Clusters as arrays of 0-based mode indices.
+    step
+        Relative step.
+    scheme
+        ``"forward"`` or ``"central"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n_modes x P`` [Hz per SI unit]; 0 for rigid-body modes.
+    """
+    model = modes.system.model
+    f0 = modes.frequencies_hz
+    out = np.zeros((len(f0), len(chosen)))
+    for j, parameter in enumerate(chosen):
+        delta = absolute_step(parameter, step)
+        plus = _frequencies(modes, with_values(model, {parameter.path: parameter.value + delta}),
+                            groups, descending=False)
+        if scheme == "forward":
+            out[:, j] = (plus - f0) / delta
+        else:
+            minus = _frequencies(
+                modes, with_values(model, {parameter.path: parameter.value - delta}), groups,
+                descending=True)
+            out[:, j] = (plus - minus) / (2.0 * delta)
+    out[modes.rigid] = 0.0
+    return out
+
+
+def complex_system(system: System, parameter: Parameter, h: float) -> System:
+    """The system with parameter p at p + i h: complex K and M values, same layout."""
+    model = with_values(system.model, {parameter.path: parameter.value + 1j * h})
+    k_coef, m_coef = coefficients(model, system.layout)
+    layout = system.layout
+    return System(model=model, layout=layout,
+                  k_values=k_coef[layout.k.coefficient] * layout.k.pattern,
+                  m_values=m_coef[layout.m.coefficient] * layout.m.pattern,
+                  rigid_shapes=system.rigid_shapes)
+
+
+def _newton_dense(k, m, lam, shapes) -> np.ndarray:
+    """Complex eigenvalues near (lam, shapes) of dense complex (k, m), all modes at once.
+
+    Newton on F(v, lambda) = [(K - lambda M) v, (1 - v^T M v) / 2] with the bordered
+    Jacobian [[K - lambda M, -M v], [-(M v)^T, 0]].
+    """
+    n = k.shape[0]
+    out = np.empty(len(lam), dtype=complex)
+    chunk = max(1, int(4e6 // (n + 1) ** 2))  # bound the m x n x n work array
+    for start in range(0, len(lam), chunk):
+        v = shapes[:, start:start + chunk].T.astype(complex)
+        mu = lam[start:start + chunk].astype(complex)
+        for _ in range(NEWTON_STEPS):
+            a = k[None] - mu[:, None, None] * m[None]
+            mv = v @ m  # rows: (M v)^T, M symmetric
+            jac = np.zeros((len(mu), n + 1, n + 1), dtype=complex)
+            jac[:, :n, :n] = a
+            jac[:, :n, n] = -mv
+            jac[:, n, :n] = -mv
+            residual = np.concatenate([np.einsum("kij,kj->ki", a, v),
+                                       0.5 * (1.0 - np.einsum("ki,ki->k", v, mv))[:, None]],
+                                      axis=1)
+            d = np.linalg.solve(jac, -residual[..., None])[..., 0]
+            v = v + d[:, :n]
+            mu = mu + d[:, n]
+        out[start:start + chunk] = mu
+    return out
+
+
+def _newton_sparse(k, m, lam, shapes) -> np.ndarray:
+    """As :func:`_newton_dense`, mode by mode with a sparse LU of the bordered Jacobian."""
+    out = np.empty(len(lam), dtype=complex)
+    for i in range(len(lam)):
+        v = shapes[:, i].astype(complex)
+        mu = complex(lam[i])
+        for _ in range(NEWTON_STEPS):
+            a = (k - mu * m).tocsc()
+            mv = m @ v
+            jac = bmat([[a, csc_matrix(-mv[:, None])], [csc_matrix(-mv[None, :]), None]],
+                       format="csc")
+            residual = np.concatenate([a @ v, [0.5 * (1.0 - v @ mv)]])
+            d = splu(jac).solve(-residual)
+            v = v + d[:-1]
+            mu = mu + d[-1]
+        out[i] = mu
+    return out
+
+
+def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.ndarray:
+    """d f / d p of the ``needed`` modes (0-based) by the complex step.
+
+    Returns ``n_modes x P`` [Hz per SI unit]; rows not needed and rigid-body modes are 0.
+    """
+    system = modes.system
+    lam, shapes, f = modes.eigenvalues, modes.shapes, modes.frequencies_hz
+    in_cluster = np.concatenate([np.zeros(0, np.intp), *groups])
+    simple = np.setdiff1d(needed, in_cluster)
+    simple = simple[~modes.rigid[simple]]
+    dense = system.n_dof <= DENSE_LIMIT
+    dlam = np.zeros((len(lam), len(chosen)))
+    for j, parameter in enumerate(chosen):
+        h = absolute_step(parameter, step)
+        csys = complex_system(system, parameter, h)
+        k, m = csys.dense() if dense else (csys.stiffness, csys.mass)
+        if len(simple):
+            solve = _newton_dense if dense else _newton_sparse
+            dlam[simple, j] = solve(k, m, lam[simple], shapes[:, simple]).imag / h
+        for members in groups:
+            v, pair = shapes[:, members], lam[members]
+            projected = v.T @ (k @ v) - 0.5 * np.add.outer(pair, pair) * (v.T @ (m @ v))
+            dlam[members, j] = np.linalg.eigvalsh(np.asarray(projected).imag / h)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
