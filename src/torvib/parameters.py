@@ -141,12 +141,20 @@ def convert_tuning(model: Model) -> Model:
         parameter = resolve(model, name, path=where)
         if parameter.path in vary:
             raise ModelError(f"'{parameter.path}' is listed twice", path=where)
-
-        def si(value, key):
-            return None if value is None else units.parse(value, parameter.kind,
+        si = {key: None if value is None else units.parse(value, parameter.kind,
                                                           path=f"{where}.{key}")
-
-        vary[parameter.path] = dataclasses.replace(v, low=si(v.low, "low"),
-                                                   high=si(v.high, "high"),
-                                                   step=si(v.step, "step"))
+              for key, value in (("low", v.low), ("high", v.high), ("step", v.step))}
+        vary[parameter.path] = dataclasses.replace(v, **si)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
+
+
+def touched_elements(model: Model, path: str) -> tuple[str, ...]:
+    """Names of the model elements (as in :class:`torvib.System`) a parameter acts on."""
+    parts = path.split(".")
+    group, name = parts[0], parts[1]
+    if group == "materials":
+        return tuple(f"{s}.sections.{i}" for s, shaft in model.shafts.items()
+                     if shaft.material == name for i in range(len(shaft.sections)))
+    if group == "shafts":
+        return (f"{name}.sections.{parts[3]}",)
+    return (name,)

@@ -13,8 +13,9 @@ from ..errors import ModelError
 from . import modal as modal_command
 from . import resonance as resonance_command
 from . import sensitivity as sensitivity_command
+from . import tune as tune_command
 
-COMMANDS = [modal_command, resonance_command, sensitivity_command]
+COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
 
 
 def build_parser() -> argparse.ArgumentParser:

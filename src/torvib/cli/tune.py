@@ -1,0 +1,196 @@
+"""``torvib tune``: move eigenfrequencies out of the resonance bands."""
+
+from __future__ import annotations
+
+import sys
+from datetime import date
+
+from .common import out, save_figure, write_json
+
+
+def add_parsers(subparsers) -> None:
+    p = subparsers.add_parser(
+        "tune", help="change design parameters so that modes clear the separation margin",
+        description="Tune design parameters within bounds so that the chosen modes clear the "
+        "separation margin from every excitation, with the smallest weighted relative change, "
+        "without pushing other modes into a band. The verdict comes from an exact "
+        "re-analysis of the tuned model.")
+    p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
+    p.add_argument("--vary", action="append", metavar="P=LOW:HIGH[:STEP]", default=[],
+                   help="a parameter that may change, its bounds and optionally a step for "
+                   "discrete sizes, e.g. gear_meshes.stage_1.face_width=150mm:320mm:5mm "
+                   "(repeat for more; replaces the model file's tuning.vary)")
+    p.add_argument("--weight", action="append", metavar="P=W", default=[],
+                   help="weight of a parameter's relative change in the objective (default 1)")
+    p.add_argument("--modes", metavar="N,N", help="modes that must clear the margin "
+                   "(default: the model's tuning.modes, else every violating checked mode)")
+    p.add_argument("--margin", metavar="M", help="separation margin, e.g. 10%%")
+    p.add_argument("-o", "--output", metavar="TUNED.yaml", help="write the tuned model")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="frequency chart: original (stars) and tuned (circles) eigenfrequencies")
+    p.add_argument("--strict", action="store_true",
+                   help="exit status 1 when the tuning is not feasible")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.set_defaults(run=run_tune)
+
+
+def _vary(model, items: list[str], weights: list[str]):
+    from ..errors import ModelError
+    from ..model import Variable
+    from ..parameters import resolve
+    from ..units import parse
+
+    weight_of = {}
+    for item in weights:
+        name, sep, text = item.partition("=")
+        try:
+            weight_of[resolve(model, name.strip(), path="--weight").path] = float(text)
+        except ValueError:
+            raise ModelError(f"--weight {item}: expected P=NUMBER") from None
+    vary = {}
+    for item in items:
+        name, sep, bounds = item.partition("=")
+        parts = bounds.split(":")
+        if not sep or len(parts) not in (2, 3) or not all(p.strip() for p in parts):
+            raise ModelError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
+                             f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
+        parameter = resolve(model, name.strip(), path="--vary")
+        low, high, *step = (parse(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
+                            for x in parts)
+        vary[parameter.path] = Variable(low=low, high=high, step=step[0] if step else None,
+                                        weight=weight_of.get(parameter.path, 1.0))
+    if not vary:
+        vary = {path: Variable(v.low, v.high, v.step, weight_of.get(path, v.weight))
+                for path, v in model.tuning.vary.items()}
+    return vary
+
+
+def _modes(text: str | None):
+    from ..errors import ModelError
+
+    if text is None:
+        return None
+    try:
+        return [int(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise ModelError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
+
+
+def _value(value: float, kind) -> str:
+    from ..units import in_display_unit
+
+    number, unit = in_display_unit(value, kind)
+    return f"{number:.5g} {unit}"
+
+
+def _pct(x: float) -> str:
+    return "above the cut-off" if x == float("inf") else f"{100 * x:+.2f}%"
+
+
+def tune_text(result, model_name: str) -> str:
+    from ..parameters import FIELD_KINDS
+
+    lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
+             f"{', '.join(map(str, result.targets)) or 'none'} "
+             f"(margin {100 * result.before.separation_margin:g} %)", "",
+             f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
+    for c in result.changes:
+        kind = FIELD_KINDS[c.field]
+        bound = f"  (at its {c.at_bound} bound)" if c.at_bound else ""
+        step = f", step {_value(c.step, kind)}" if c.step else ""
+        lines.append(f"{c.path:<40} {_value(c.initial, kind):>14} {_value(c.tuned, kind):>14} "
+                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, kind)} .. "
+                     f"{_value(c.high, kind)}{step}{bound}")
+    lines += ["", "modes before and after (paired by shape, MAC):",
+              f"{'mode':>4} {'before [Hz]':>12} {'margin':>8}   {'mode':>4} {'after [Hz]':>11} "
+              f"{'margin':>18} {'MAC':>5}  nearest excitation after   result"]
+    for check in result.before.checks:
+        after_index = int(result.pairing[check.mode - 1])
+        after = result.after.check_of(after_index + 1)
+        f_after = float(result.after.modes.frequencies_hz[after_index])
+        margin = after.margin if after is not None else float("inf")
+        ok = after is None or after.ok
+        status = ("cleared" if ok and not check.ok else "still violates" if not ok and not
+                  check.ok else "ok" if ok else "NEW VIOLATION")
+        target = "*" if check.mode in result.targets else " "
+        lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
+                     f"{_pct(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
+                     f"{_pct(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
+                     f"{(after.nearest_excitation if after else '-'):<25} {status}")
+    lines.append("(* a mode to clear)")
+    lines.append("")
+    if result.feasible:
+        lines.append("FEASIBLE: every chosen mode clears the margin in the exact re-analysis "
+                     "of the tuned model, and no other mode was pushed into a band.")
+    else:
+        lines.append("NOT FEASIBLE: the best compromise is shown (fewest violations, then the "
+                     "largest worst margin).")
+        for u in result.uncleared:
+            lines.append(f"  mode {u.mode} ({u.frequency_hz:.2f} Hz -> "
+                         f"{u.tuned_frequency_hz:.2f} Hz, margin {_pct(u.margin)}): {u.reason}")
+        if result.new_violations:
+            lines.append("  new violations in the tuned model: modes "
+                         + ", ".join(map(str, result.new_violations)))
+    return "\n".join(lines)
+
+
+def tune_json(result, tuned_file: str | None) -> dict:
+    from .resonance import _check_json
+
+    def checks(res):
+        return [_check_json(res, k, c) for k, c in enumerate(res.checks)]
+
+    return {
+        "feasible": result.feasible,
+        "margin": result.before.separation_margin,
+        "targets": list(result.targets),
+        "parameters": {c.path: {"initial": c.initial, "tuned": c.tuned, "low": c.low,
+                                "high": c.high, "unit": c.unit, "step": c.step,
+                                "weight": c.weight, "relative_change": c.relative,
+                                "at_bound": c.at_bound} for c in result.changes},
+        "before": checks(result.before),
+        "after": checks(result.after),
+        "pairs": [{"before": i + 1, "after": int(j) + 1, "mac": float(result.pairing_mac[i])}
+                  for i, j in enumerate(result.pairing)],
+        "uncleared_modes": [{"mode": u.mode, "frequency_hz": u.frequency_hz,
+                             "tuned_frequency_hz": u.tuned_frequency_hz, "margin": u.margin,
+                             "reason": u.reason} for u in result.uncleared],
+        "new_violations": list(result.new_violations),
+        "objective": result.objective,
+        "tuned_model": tuned_file,
+    }
+
+
+def run_tune(args) -> int:
+    from .. import load
+    from ..tuning import tune
+    from ..units import FRACTION
+    from ..writer import write_model
+    from .resonance import _option
+
+    model = load(args.model)
+
+    def progress(line: str) -> None:
+        if not args.quiet:
+            print(f"tune: {line}", file=sys.stderr, flush=True)
+
+    margin = _option(args.margin, FRACTION, "--margin") if args.margin else None
+    result = tune(model, vary=_vary(model, args.vary, args.weight), modes=_modes(args.modes),
+                  margin=margin, progress=progress)
+    if args.output:
+        header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"
+                  f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"
+                  + "\n".join(f"  {c.path}: {c.initial:.6g} -> {c.tuned:.12g} {c.unit}"
+                              for c in result.changes))
+        write_model(args.model, {c.path: c.tuned for c in result.changes}, args.output,
+                    header=header)
+    if args.json:
+        write_json(tune_json(result, args.output), args.json)
+    if args.json != "-":
+        out(tune_text(result, model.name), args)
+    if args.plot:
+        from ..plot import frequency_chart
+
+        save_figure(frequency_chart(result.before, tuned=result.after), args.plot)
+    return 1 if args.strict and not result.feasible else 0

@@ -1,0 +1,380 @@
+"""Tuning eigenfrequencies out of resonance bands (the paper's last step; issue 5).
+
+The problem. Design parameters p_j that may change within bounds [low_j, high_j] (some in
+discrete steps), and modes that must clear the separation margin. Find the smallest weighted
+relative change
+
+    minimise  sum_j w_j x_j^2,   x_j = (p_j - p_j0) / p_j0,
+
+such that every chosen mode lies outside every excitation's exclusion band
+[f_lo (1 - m), f_hi (1 + m)] and no other checked mode is pushed into one.
+
+The exclusion bands split the frequency axis into gaps; a mode that must clear a band can leave
+it downwards or upwards, so the feasible region is not connected. Each choice of side for
+the violating chosen modes is one smooth problem: every constrained mode must lie in one gap,
+L_i < f_i(x) < U_i. Modes are constrained by number (the eigenvalues in ascending order, which
+stay continuous where two modes veer and swap their shapes), so a swap cannot open a false
+way through a band. Each problem is solved by SLSQP (``scipy.optimize.minimize``) with the
+exact analytic gradients df_i/dx_j = p_j0 df_i/dp_j (:mod:`torvib.sensitivity`). Every
+candidate is then re-analysed exactly (:func:`torvib.resonance.resonance`), discrete steps are
+honoured by rounding and a further exact check, and the verdict comes from that exact
+re-analysis only, with the modes of the tuned model paired to the original ones by shape (MAC).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError
+from .model import Model, Variable
+from .pairing import mac, pair_modes
+from .parameters import resolve, with_values
+from .resonance import Resonance, resonance
+from .tuning_problem import Gaps, Problem, exclusion_gaps
+
+TOUCHED_MIN = 0.2
+"""Below this share of a mode's energy in the elements that the allowed parameters touch, the
+mode is reported as one that no allowed parameter can move."""
+
+MAX_STARTS = 16
+"""Most side choices (smooth sub-problems) solved; the cheapest by a first-order estimate go
+first."""
+
+MAX_ROUNDINGS = 64
+"""Most floor/ceil combinations tried when discrete steps are rounded."""
+
+
+@dataclass(frozen=True)
+class Change:
+    """One tuned parameter: initial and tuned value [SI], its bounds, step and weight."""
+
+    path: str
+    unit: str
+    initial: float
+    tuned: float
+    low: float
+    high: float
+    step: float | None
+    weight: float
+
+    @property
+    def field(self) -> str:
+        return self.path.rpartition(".")[2]
+
+    @property
+    def relative(self) -> float:
+        """(tuned - initial) / initial."""
+        return (self.tuned - self.initial) / self.initial
+
+    @property
+    def at_bound(self) -> str | None:
+        """``"low"`` or ``"high"`` where the tuned value sits on a bound."""
+        tol = 1e-6 * (self.high - self.low)
+        if self.tuned <= self.low + tol:
+            return "low"
+        if self.tuned >= self.high - tol:
+            return "high"
+        return None
+
+
+@dataclass(frozen=True)
+class Uncleared:
+    """A chosen mode that the tuning could not clear, and why."""
+
+    mode: int
+    frequency_hz: float
+    tuned_frequency_hz: float
+    margin: float
+    reason: str
+
+
+@dataclass(frozen=True, eq=False)
+class Tuning:
+    """The outcome of :func:`tune`.
+
+    Attributes
+    ----------
+    feasible : bool
+        True when the exact re-analysis of the tuned model shows every chosen mode outside
+        every exclusion band and no new violation.
+    model : Model
+        The tuned model (the best compromise when not feasible).
+    changes : tuple of Change
+    targets : tuple of int
+        The chosen modes (1-based numbers of the original model).
+    before, after : Resonance
+        Exact resonance checks of the original and the tuned model.
+    pairing : numpy.ndarray
+        For each mode of ``before`` (0-based), the index of the same mode (by shape, MAC) in
+        ``after``; ``pairing_mac`` the MAC of each pair.
+    uncleared : tuple of Uncleared
+    new_violations : tuple of int
+        Modes of the tuned model (1-based) that violate the margin while their counterparts
+        in the original model kept it.
+    objective : float
+        sum_j w_j x_j^2 of the tuned values.
+    problems : int
+        Side choices solved; ``evaluations``: exact modal analyses done by the optimiser.
+    """
+
+    feasible: bool
+    model: Model
+    changes: tuple[Change, ...]
+    targets: tuple[int, ...]
+    before: Resonance
+    after: Resonance
+    pairing: np.ndarray
+    pairing_mac: np.ndarray
+    uncleared: tuple[Uncleared, ...]
+    new_violations: tuple[int, ...]
+    objective: float
+    problems: int
+    evaluations: int
+
+    def after_of(self, mode: int):
+        """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""
+        return self.after.check_of(int(self.pairing[mode - 1]) + 1)
+
+
+def _variables(model: Model, vary: dict[str, Variable] | None):
+    spec = model.tuning.vary if vary is None else vary
+    if not spec:
+        raise ModelError("nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' "
+                         "section", path="tuning.vary")
+    out = []
+    for name, v in spec.items():
+        parameter = resolve(model, name, path=f"tuning.vary.{name}")
+        if not 0 < v.low < v.high:
+            raise ModelError(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}",
+                             path=f"tuning.vary.{name}")
+        if parameter.value == 0:
+            raise ModelError("a parameter at 0 has no relative change", path=name)
+        out.append((parameter, v))
+    return out
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    values: np.ndarray
+    objective: float
+    result: Resonance
+    pairing: np.ndarray
+    pairing_mac: np.ndarray
+    target_fails: tuple[int, ...]
+    new_violations: tuple[int, ...]
+    worst_target_margin: float
+    choice: dict | None = None
+
+    @property
+    def rank(self) -> tuple:
+        """Fewest violations (chosen modes left in a band plus new ones), then fewer new
+        ones, then (where some are left) the largest worst margin of the chosen modes, then
+        the smallest change."""
+        violations = len(self.target_fails) + len(self.new_violations)
+        return (violations, len(self.new_violations),
+                -self.worst_target_margin if violations else 0.0, self.objective)
+
+
+def _judge(before: Resonance, result: Resonance, targets, separation: float, values,
+           objective: float) -> _Candidate:
+    pairing = pair_modes(before.modes, result.modes)
+    values_mac = mac(before.modes.shapes, result.modes.shapes, before.modes.system.mass)
+    pairing_mac = values_mac[np.arange(len(pairing)), pairing]
+    fails, margins = [], []
+    for number in targets:
+        check = result.check_of(int(pairing[number - 1]) + 1)
+        margin = check.margin if check is not None else math.inf
+        margins.append(abs(margin) - separation)
+        if check is not None and not check.ok:
+            fails.append(number)
+    inverse = {int(after): i for i, after in enumerate(pairing)}
+    new = []
+    for check in result.violations:
+        original = before.check_of(inverse.get(check.mode - 1, -1) + 1)
+        if original is None or original.ok:
+            if inverse.get(check.mode - 1, -1) + 1 not in targets:
+                new.append(check.mode)
+    return _Candidate(values, objective, result, pairing, pairing_mac, tuple(fails), tuple(new),
+                      min(margins) if margins else math.inf)
+
+
+def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
+    """Floor/ceil combinations of the stepped variables (within bounds)."""
+    options = []
+    for value, (_, v) in zip(values, variables, strict=True):
+        if v.step is None:
+            options.append([value])
+            continue
+        lo = math.ceil(v.low / v.step - 1e-9) * v.step
+        hi = math.floor(v.high / v.step + 1e-9) * v.step
+        down = min(max(math.floor(value / v.step + 1e-9) * v.step, lo), hi)
+        up = min(max(math.ceil(value / v.step - 1e-9) * v.step, lo), hi)
+        options.append(sorted({down, up}, key=lambda c, x=value: abs(c - x)))
+    combos = list(itertools.islice(itertools.product(*options), MAX_ROUNDINGS))
+    return [np.array(c) for c in combos]
+
+
+def _clean(values: np.ndarray) -> np.ndarray:
+    """Values as written to a model file (12 significant digits): the verdict is then about
+    exactly the model that the tuned file holds."""
+    return np.array([float(f"{v:.12g}") for v in values])
+
+
+def _explain(problem: Problem, number: int, variables, separation: float) -> str:
+    """Why a chosen mode was left in a band: its energy lies elsewhere, the bounds are too
+    tight (which ones), or clearing it pushes another mode into a band."""
+    modes = problem.initial_modes
+    share = problem.touched_energy(number)
+    if share < TOUCHED_MIN:
+        holders = ", ".join(f"{name} {100 * x:.0f}%" for name, x in modes.dominant(number))
+        return (f"the allowed parameters can hardly move it: the elements they touch hold "
+                f"only {100 * share:.0f}% of its energy, which sits in {holders}")
+    f0 = float(modes.frequencies_hz[number - 1])
+    lo, hi = problem.gaps.interval_containing(f0) or (f0, f0)
+    need_down, need_up = lo / f0 - 1, hi / f0 - 1
+    least, most = problem.first_order_reach(number)
+    if least > need_down and most < need_up:
+        row = problem.initial_relative[problem.row_of(number)]
+        limiting = []
+        for j in np.argsort(-np.abs(row))[:3]:
+            parameter, v = variables[j]
+            if abs(row[j]) < 1e-3:
+                continue
+            limiting.append(f"{parameter.path} (relative sensitivity {row[j]:+.3f}, "
+                            f"{v.low:g}..{v.high:g} {parameter.unit})")
+        return (f"the bounds are too tight: leaving the band needs {100 * need_down:+.1f}% or "
+                f"{100 * need_up:+.1f}% of its frequency, the allowed parameters within their "
+                f"bounds give {100 * least:+.1f}%..{100 * most:+.1f}% (first order); the "
+                f"bounds that limit it: " + "; ".join(limiting))
+    return ("it can leave its band only by pushing another checked mode into one (or its "
+            "neighbour holds it: modes veer rather than cross)")
+
+
+def _solve_all(problem: Problem, choices, model, before, targets, separation, cutoff,
+               variables, report, tag: str) -> list[_Candidate]:
+    out = []
+    for k, choice in enumerate(choices, start=1):
+        report(f"{tag} {k}/{len(choices)}: "
+               + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
+        values = problem.solve(choice)
+        for rounded in _roundings(values, variables):
+            rounded = _clean(rounded)
+            tuned = with_values(model, dict(zip(problem.paths, rounded, strict=True)))
+            try:
+                result = resonance(tuned, margin=separation, max_frequency_hz=cutoff)
+            except ModelError:
+                continue  # an invalid geometry (e.g. a bore beyond the outer diameter)
+            candidate = _judge(before, result, targets, separation, rounded,
+                               problem.objective(rounded))
+            candidate = dataclasses.replace(candidate, choice=choice)
+            out.append(candidate)
+            left = candidate.rank[0]
+            report(f"  exact check: {'clears all' if not left else f'{left} violation(s) left'}"
+                   f", change {math.sqrt(candidate.objective):.3f}")
+    return out
+
+
+def tune(model: Model, *, vary: dict[str, Variable] | None = None,
+         modes: Sequence[int] | None = None, margin: float | None = None,
+         progress: Callable[[str], None] | None = None) -> Tuning:
+    """Change the allowed parameters so that the chosen modes clear the separation margin.
+
+    Parameters
+    ----------
+    model
+        The drivetrain, with its ``operation`` and ``resonance`` settings.
+    vary
+        Full or short parameter path -> :class:`~torvib.model.Variable` (bounds in SI);
+        default the model's ``tuning.vary``.
+    modes
+        1-based modes that must clear the margin; default the model's ``tuning.modes``, else
+        every checked mode that violates it.
+    margin
+        Separation margin (fraction); default ``tuning.margin``, else the resonance section's.
+    progress
+        Called with a line of text at each step (the library itself never prints).
+
+    Returns
+    -------
+    Tuning
+    """
+    report = progress or (lambda _text: None)
+    variables = _variables(model, vary)
+    margin = margin if margin is not None else model.tuning.margin
+    before = resonance(model, margin=margin)
+    separation = before.separation_margin
+    checked = {c.mode for c in before.checks}
+    targets = tuple(modes if modes is not None else
+                    model.tuning.modes if model.tuning.modes is not None else
+                    [c.mode for c in before.violations])
+    for number in targets:
+        if number not in checked:
+            raise ModelError(f"mode {number} is not checked by the resonance analysis (a "
+                             f"rigid-body mode, above the cut-off {before.max_frequency_hz:.1f}"
+                             f" Hz, or no such mode); checked modes: "
+                             f"{', '.join(map(str, sorted(checked)))}", path="tuning.modes")
+    # Modes pushed just above the default cut-off stay in the tuned model's table (there is
+    # no band above it, so this cannot add violations); a cut-off the user set is kept.
+    cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
+    gaps = exclusion_gaps(before)
+    problem = Problem(model, variables, before, gaps, targets)
+    report(f"{len(variables)} parameter(s), {len(targets)} mode(s) to clear "
+           f"({', '.join(map(str, targets)) or 'none'}), margin {100 * separation:g} %")
+    candidates = [_judge(before, before, targets, separation, problem.initial_values, 0.0)]
+    args = (problem, model, before, targets, separation, cutoff, variables, report)
+    # 1. each violating chosen mode alone, both ways: which can be cleared at all, and how
+    alone = _solve_all(*args[:1], [c for n in sorted(problem.options)
+                                   for c in problem.side_choices({n: problem.reachable(n)})],
+                       *args[1:], tag="mode alone")
+    candidates += alone
+    sides: dict[int, list[str]] = {}
+    for c in alone:
+        (number, side), = c.choice.items()
+        if number not in c.target_fails and not c.new_violations:
+            sides.setdefault(number, []).append(side)
+    # 2. the clearable ones together, over the sides that worked alone
+    if len(sides) > 1:
+        choices = problem.side_choices({n: tuple(v) for n, v in sides.items()})[:MAX_STARTS]
+        together = _solve_all(*args[:1], choices, *args[1:], tag="together")
+        candidates += together
+        # 3. where they conflict: add them one by one, cheapest first, keeping each that
+        # can join the others without a new violation
+        if not any(c.rank[0] == len(problem.options) - len(sides) for c in together):
+            cost = {n: min(c.objective for c in alone if c.choice.get(n) in sides[n])
+                    for n in sides}
+            accepted: dict[int, str] = {}
+            for n in sorted(sides, key=cost.get):
+                trials = problem.side_choices({**{m: (s,) for m, s in accepted.items()},
+                                               n: tuple(sides[n])})
+                tried = _solve_all(*args[:1], trials, *args[1:], tag=f"adding mode {n}")
+                candidates += tried
+                good = [c for c in tried if not c.new_violations
+                        and not set(c.choice) & set(c.target_fails)]
+                if good:
+                    accepted = dict(min(good, key=lambda c: c.objective).choice)
+    best = min(candidates, key=lambda c: c.rank)
+    tuned_model = with_values(model, dict(zip(problem.paths, best.values, strict=True)))
+    changes = tuple(Change(p.path, p.unit, p.value, float(x), v.low, v.high, v.step, v.weight)
+                    for (p, v), x in zip(variables, best.values, strict=True))
+    uncleared = tuple(
+        Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
+                  float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
+                  best.result.check_of(int(best.pairing[number - 1]) + 1).margin,
+                  _explain(problem, number, variables, separation))
+        for number in best.target_fails)
+    feasible = not best.target_fails and not best.new_violations
+    report("feasible" if feasible else "not feasible: best compromise kept")
+    return Tuning(feasible=feasible, model=tuned_model, changes=changes, targets=targets,
+                  before=before, after=best.result, pairing=best.pairing,
+                  pairing_mac=best.pairing_mac, uncleared=uncleared,
+                  new_violations=best.new_violations, objective=best.objective,
+                  problems=len(candidates) - 1, evaluations=problem.evaluations)
+
+
+__all__ = ["Change", "Gaps", "Tuning", "Uncleared", "tune"]

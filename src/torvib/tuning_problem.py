@@ -1,0 +1,307 @@
+"""The smooth sub-problems of tuning: gaps between exclusion bands, constraints, SLSQP.
+
+Used by :mod:`torvib.tuning`; see its docstring for the formulation.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import assemble
+from .errors import ModelError
+from .modal import modal
+from .parameters import with_values
+from .resonance import Resonance
+from .sensitivity import sensitivity
+
+INSIDE = 1e-6
+"""Relative distance kept from a band edge: a mode exactly on an edge fails the check."""
+
+ABOVE_CUTOFF = 3
+"""Modes just above the cut-off that are kept above it (they must not fall into a band)."""
+
+
+@dataclass(frozen=True)
+class Gaps:
+    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz]."""
+
+    intervals: np.ndarray
+
+    def interval_containing(self, f: float) -> tuple[float, float] | None:
+        for lo, hi in self.intervals:
+            if lo <= f <= hi:
+                return float(lo), float(hi)
+        return None
+
+    def gap_of(self, f: float) -> tuple[float, float]:
+        """The open gap (L, U) holding f (f outside every interval)."""
+        below = [hi for lo, hi in self.intervals if hi < f]
+        above = [lo for lo, hi in self.intervals if lo > f]
+        return (max(below) if below else 0.0), (min(above) if above else math.inf)
+
+    def neighbours(self, interval: tuple[float, float]) -> dict[str, tuple[float, float]]:
+        """The gaps just below and just above an interval."""
+        lo, hi = interval
+        below = [h for _, h in self.intervals if h < lo]
+        above = [low for low, _ in self.intervals if low > hi]
+        return {"down": (max(below) if below else 0.0, lo),
+                "up": (hi, min(above) if above else math.inf)}
+
+
+def exclusion_gaps(result: Resonance) -> Gaps:
+    """Merged exclusion intervals of a resonance result's excitations and margin."""
+    m = result.separation_margin
+    exc = result.excitations
+    raw = sorted(zip(exc.low_hz * (1 - m), exc.high_hz * (1 + m), strict=True))
+    merged: list[list[float]] = []
+    for lo, hi in raw:
+        if merged and lo <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], hi)
+        else:
+            merged.append([lo, hi])
+    return Gaps(np.array(merged).reshape(-1, 2))
+
+
+class Problem:
+    """Evaluations (cached) and the SLSQP solve of one tuning problem.
+
+    A small stateful helper: it counts and caches exact analyses, which the optimiser asks
+    for repeatedly at the same points.
+    """
+
+    def __init__(self, model, variables, before: Resonance, gaps: Gaps, targets) -> None:
+        self.model = model
+        self.variables = variables
+        self.paths = [p.path for p, _ in variables]
+        self.initial_values = np.array([p.value for p, _ in variables])
+        self.weights = np.array([v.weight for _, v in variables])
+        self.lower = np.array([v.low for _, v in variables]) / self.initial_values - 1
+        self.upper = np.array([v.high for _, v in variables]) / self.initial_values - 1
+        self.before = before
+        self.gaps = gaps
+        self.targets = tuple(targets)
+        self.evaluations = 0
+        self._cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+        self.initial_modes = before.modes
+        self.numbers, self.fixed, self.options = self._classify()
+        sens = sensitivity(before.modes, parameters=self.paths, numbers=list(self.numbers))
+        f = before.modes.frequencies_hz[self.numbers - 1]
+        self.initial_relative = sens.derivatives * self.initial_values / f[:, None]
+
+    def _classify(self):
+        """Constrained modes, the gap of each that must stay put, the options of the rest."""
+        modes = self.before.modes
+        checked = [c.mode for c in self.before.checks]
+        flexible = [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
+        above = [n for n in flexible if n not in checked
+                 and modes.frequencies_hz[n - 1] > self.before.max_frequency_hz]
+        numbers = np.array(sorted(checked + above[:ABOVE_CUTOFF]), dtype=int)
+        fixed: dict[int, tuple[float, float]] = {}
+        options: dict[int, dict[str, tuple[float, float]]] = {}
+        for n in numbers:
+            f = float(modes.frequencies_hz[n - 1])
+            check = self.before.check_of(int(n))
+            interval = self.gaps.interval_containing(f)
+            if interval is None:
+                # outside every band at its nominal value (a band over parameter ranges may
+                # still make it fail): it stays in its gap
+                fixed[int(n)] = self.gaps.gap_of(f)
+            elif check is not None and not check.ok and int(n) in self.targets:
+                options[int(n)] = self.gaps.neighbours(interval)
+            # a violating mode that is not a target is left free: it cannot newly violate
+        return numbers, fixed, options
+
+    def row_of(self, number: int) -> int:
+        return int(np.flatnonzero(self.numbers == number)[0])
+
+    def objective(self, values: np.ndarray) -> float:
+        x = values / self.initial_values - 1
+        return float(np.sum(self.weights * x * x))
+
+    def side_choices(self, sides: dict[int, tuple[str, ...]] | None = None
+                     ) -> list[dict[int, str]]:
+        """Choices of side for violating chosen modes, cheapest (first order) first.
+
+        ``sides`` maps each mode to the sides to try (default both, for every violating
+        chosen mode). Choices that the order of the modes rules out are dropped.
+        """
+        sides = sides if sides is not None else {n: ("down", "up") for n in self.options}
+        modes = sorted(sides)
+        choices = []
+        for picked in itertools.product(*(sides[n] for n in modes)):
+            choice = dict(zip(modes, picked, strict=True))
+            bounds = self._bounds(choice)
+            lows = [bounds[n][0] for n in sorted(bounds)]
+            highs = [bounds[n][1] for n in sorted(bounds)]
+            # f_i <= f_j for i < j: a lower bound above a later mode's upper bound is
+            # impossible; so is leaving downwards from a band that starts at 0 Hz
+            if any(lows[i] >= min(highs[i + 1:], default=math.inf) for i in range(len(lows)))\
+                    or any(hi <= 0 for hi in highs):
+                continue
+            choices.append(choice)
+        return sorted(choices, key=self._estimate)
+
+    def first_order_reach(self, number: int) -> tuple[float, float]:
+        """Least and greatest relative change of a mode's frequency that the allowed
+        parameters give within their bounds, to first order."""
+        row = self.initial_relative[self.row_of(number)]
+        ends = np.stack([row * self.lower, row * self.upper])
+        return float(np.sum(ends.min(axis=0))), float(np.sum(ends.max(axis=0)))
+
+    def reachable(self, number: int) -> tuple[str, ...]:
+        """The sides a violating mode may leave its band by: those that the allowed
+        parameters reach within their bounds to first order, with a factor 2 to spare for
+        what the first order misses (veering, large changes)."""
+        f0 = float(self.initial_modes.frequencies_hz[number - 1])
+        least, most = self.first_order_reach(number)
+        out = []
+        for side, (lo, hi) in self.options[number].items():
+            need = hi / f0 - 1 if side == "down" else lo / f0 - 1
+            if (side == "down" and 2 * least <= need) or (side == "up" and 2 * most >= need):
+                out.append(side)
+        return tuple(out)
+
+    def touched_energy(self, number: int) -> float:
+        """Largest of the strain and kinetic energy shares of a mode held by the elements
+        that the allowed parameters touch."""
+        from .parameters import touched_elements
+
+        names = self.initial_modes.element_names
+        touched = [names.index(e) for p in self.paths for e in touched_elements(self.model, p)]
+        idx = sorted(set(touched))
+        strain = float(self.initial_modes.strain_energy[number - 1, idx].sum())
+        kinetic = float(self.initial_modes.kinetic_energy[number - 1, idx].sum())
+        return max(strain, kinetic)
+
+    def _bounds(self, choice: dict[int, str]) -> dict[int, tuple[float, float]]:
+        out = dict(self.fixed)
+        for n, side in choice.items():
+            out[n] = self.options[n][side]
+        return out
+
+    def _estimate(self, choice: dict[int, str]) -> float:
+        """First-order cost: least weighted norm moving each mode to its target edge."""
+        total = 0.0
+        for n, side in choice.items():
+            row = self.initial_relative[self.row_of(n)]
+            f = float(self.initial_modes.frequencies_hz[n - 1])
+            lo, hi = self.options[n][side]
+            edge = hi if side == "down" else lo
+            need = edge / f - 1
+            reach = float(np.sum(row * row / self.weights))
+            total += need * need / reach if reach > 0 else math.inf
+        return total
+
+    def evaluate(self, x: np.ndarray):
+        """Frequencies [Hz] of the constrained modes at x, and df/dx (``modes x params``)."""
+        key = x.tobytes()
+        if key not in self._cache:
+            values = self.initial_values * (1 + x)
+            model = with_values(self.model, dict(zip(self.paths, values, strict=True)))
+            try:
+                modes = modal(assemble(model), n_modes=int(self.numbers.max()) + 1)
+            except ModelError:
+                self._cache[key] = (np.full(len(self.numbers), np.nan), None)
+                return self._cache[key]
+            self.evaluations += 1
+            sens = sensitivity(modes, parameters=self.paths, numbers=list(self.numbers))
+            f = modes.frequencies_hz[self.numbers - 1]
+            self._cache[key] = (f, sens.derivatives * self.initial_values)
+        return self._cache[key]
+
+    def _constraints(self, bounds):
+        rows, scale, sign = [], [], []
+        for n, (lo, hi) in sorted(bounds.items()):
+            r = self.row_of(n)
+            if lo > 0:
+                rows.append(r)
+                scale.append(1 / lo)
+                sign.append(1.0)
+            if math.isfinite(hi):
+                rows.append(r)
+                scale.append(1 / hi)
+                sign.append(-1.0)
+        rows, scale, sign = np.array(rows, dtype=int), np.array(scale), np.array(sign)
+
+        def fun(x):
+            f, _ = self.evaluate(x)
+            if np.isnan(f).any():
+                return np.full(len(rows), -1.0)
+            # lower: f/L - 1 - eps >= 0;  upper: 1 - f/U - eps >= 0
+            return sign * (f[rows] * scale - 1) - INSIDE
+
+        def jac(x):
+            _, dfdx = self.evaluate(x)
+            if dfdx is None:
+                return np.zeros((len(rows), len(self.paths)))
+            return (sign * scale)[:, None] * dfdx[rows]
+
+        return {"type": "ineq", "fun": fun, "jac": jac}
+
+    def _start(self, choice: dict[int, str]) -> np.ndarray:
+        """A first-order guess: least weighted-norm x moving the chosen modes to their edges."""
+        rows, need = [], []
+        for n, side in choice.items():
+            lo, hi = self.options[n][side]
+            f = float(self.initial_modes.frequencies_hz[n - 1])
+            rows.append(self.initial_relative[self.row_of(n)])
+            need.append((hi if side == "down" else lo) / f - 1)
+        if not rows:
+            return np.zeros(len(self.paths))
+        a = np.array(rows) / np.sqrt(self.weights)
+        y = np.linalg.lstsq(a, np.array(need) * (1 + 10 * INSIDE), rcond=None)[0]
+        return np.clip(y / np.sqrt(self.weights), self.lower, self.upper)
+
+    def _restore(self, x: np.ndarray, fun) -> np.ndarray:
+        """Push a slightly infeasible optimum along its own direction until it is feasible.
+
+        Where a mode veers into a neighbour, its frequency rises ever more slowly and SLSQP
+        may stop just short of the band edge; the smallest feasible stretch t x (t >= 1, in
+        the bounds) found by sampling and bisection keeps the direction of the change.
+        """
+        if np.min(fun(x), initial=0.0) >= 0 or not np.any(x):
+            return x
+        with np.errstate(divide="ignore", invalid="ignore"):
+            room = np.where(x > 0, self.upper / x, np.where(x < 0, self.lower / x, np.inf))
+        t_max = float(np.min(room))
+        low, high = 1.0, None
+        for t in (1.002, 1.005, 1.01, 1.02, 1.05, 1.1, 1.2, 1.5, 2.0, 3.0, 5.0, t_max):
+            t = min(t, t_max)
+            if np.min(fun(t * x), initial=0.0) >= 0:
+                high = t
+                break
+            low = t
+            if t >= t_max:
+                break
+        if high is None:
+            return x
+        for _ in range(30):
+            mid = 0.5 * (low + high)
+            low, high = (low, mid) if np.min(fun(mid * x), initial=0.0) >= 0 else (mid, high)
+            if high - low < 1e-9 * high:
+                break
+        return high * x
+
+    def solve(self, choice: dict[int, str]) -> np.ndarray:
+        """Parameter values [SI] of the best point found for one side choice."""
+        from scipy.optimize import minimize
+
+        constraint = self._constraints(self._bounds(choice))
+        box = list(zip(self.lower, self.upper, strict=True))
+        best, best_key = None, None
+        for x0 in (np.clip(np.zeros(len(self.paths)), self.lower, self.upper),
+                   self._start(choice)):
+            result = minimize(lambda x: float(np.sum(self.weights * x * x)), x0,
+                              jac=lambda x: 2 * self.weights * x, bounds=box,
+                              constraints=[constraint], method="SLSQP",
+                              options={"maxiter": 50, "ftol": 1e-10})
+            x = self._restore(np.clip(result.x, self.lower, self.upper), constraint["fun"])
+            g = constraint["fun"](x)
+            key = (max(0.0, -float(np.min(g, initial=0.0))), float(np.sum(self.weights * x * x)))
+            if best_key is None or key < best_key:
+                best, best_key = x, key
+        return self.initial_values * (1 + best)

@@ -1,0 +1,228 @@
+"""Tuning eigenfrequencies out of resonance bands (issue 5)."""
+
+import json
+import math
+
+import pytest
+from numpy.testing import assert_allclose
+
+import torvib
+from torvib import Disk, Excitation, Model, Operation, ResonanceSpec, Spring
+from torvib.model import Variable
+from torvib.tuning import tune
+
+J1, J2, K0 = 2.0, 3.0, 4.0e5
+F_EXC = 100.0  # Hz, a fixed excitation
+MARGIN = 0.10
+
+
+def two_inertias(k: float = K0, margin: float = MARGIN) -> Model:
+    """Two inertias on a spring, free, and one fixed excitation at 100 Hz.
+
+    The driver turns at 60 rpm, so the running orders (1 and 2 Hz) stay far below the mode.
+    """
+    return Model(name="two inertias", disks={"a": Disk(inertia=J1), "b": Disk(inertia=J2)},
+                 springs={"k": Spring(between=("a", "b"), stiffness=k)},
+                 operation=Operation(driver="a", speed_rpm=60.0),
+                 resonance=ResonanceSpec(separation_margin=margin,
+                                         frequencies={"exc": Excitation(F_EXC)}))
+
+
+def frequency(k: float) -> float:
+    """Closed form: f = sqrt(k (J1 + J2) / (J1 J2)) / (2 pi)."""
+    return math.sqrt(k * (J1 + J2) / (J1 * J2)) / (2 * math.pi)
+
+
+def stiffness_for(f: float) -> float:
+    return (2 * math.pi * f) ** 2 * J1 * J2 / (J1 + J2)
+
+
+K_START = stiffness_for(1.05 * F_EXC)  # the mode 5 % above the excitation: inside the band
+
+
+def test_closed_form_two_inertias():
+    # Leaving upwards needs f = f_e (1 + m): k* = k0 ((1 + m) / 1.05)^2, a +9.75 % change;
+    # downwards (1 - m) / 1.05 would need -26.5 %: the optimum goes up.
+    model = two_inertias(K_START)
+    result = tune(model, vary={"springs.k.stiffness": Variable(0.5 * K_START, 2 * K_START)})
+    assert result.feasible
+    expected = stiffness_for((1 + MARGIN) * F_EXC)
+    (change,) = result.changes
+    assert_allclose(change.tuned, expected, rtol=1e-5)
+    assert change.tuned > expected  # a margin of exactly m fails: the tuned one lies beyond
+    assert_allclose(result.objective, (expected / K_START - 1) ** 2, rtol=1e-4)
+    (check,) = result.after.checks
+    assert check.ok and check.margin > MARGIN
+    assert_allclose(check.frequency_hz, frequency(change.tuned), rtol=1e-12)
+
+
+def test_downward_when_the_band_is_left_cheaper_below():
+    # The mode 5 % below the excitation: down to f_e (1 - m) is the smaller change.
+    k_start = stiffness_for(0.95 * F_EXC)
+    result = tune(two_inertias(k_start),
+                  vary={"springs.k.stiffness": Variable(0.5 * k_start, 2 * k_start)})
+    assert result.feasible
+    assert_allclose(result.changes[0].tuned, stiffness_for((1 - MARGIN) * F_EXC), rtol=1e-5)
+
+
+def test_discrete_step_rounds_to_the_next_feasible_size():
+    step = 1e4
+    result = tune(two_inertias(K_START),
+                  vary={"springs.k.stiffness": Variable(0.5 * K_START, 2 * K_START, step=step)})
+    expected = math.ceil(stiffness_for((1 + MARGIN) * F_EXC) / step) * step
+    assert result.feasible
+    assert result.changes[0].tuned == pytest.approx(expected, rel=1e-12)
+
+
+def test_bound_too_tight_is_reported_with_the_bound():
+    high = 1.05 * K_START  # +5 % allowed, +9.75 % needed
+    result = tune(two_inertias(K_START),
+                  vary={"springs.k.stiffness": Variable(0.9 * K_START, high)})
+    assert not result.feasible
+    (u,) = result.uncleared
+    assert u.mode == 2
+    assert "bounds are too tight" in u.reason and "springs.k.stiffness" in u.reason
+    # Best compromise: the largest margin reachable, the stiffness at its high bound.
+    assert result.changes[0].at_bound == "high"
+    assert_allclose(result.changes[0].tuned, high, rtol=1e-9)
+    assert_allclose(u.tuned_frequency_hz, frequency(high), rtol=1e-12)
+
+
+def three_inertias() -> Model:
+    """motor -soft coupling- hub -stiff shaft- load: the first mode lives in the coupling."""
+    return Model(name="three", disks={"motor": Disk(inertia=50.0), "hub": Disk(inertia=1.0),
+                                      "load": Disk(inertia=40.0)},
+                 springs={"coupling": Spring(between=("motor", "hub"), stiffness=1e5),
+                          "shaft": Spring(between=("hub", "load"), stiffness=1e9)},
+                 operation=Operation(driver="motor", speed_rpm=60.0),
+                 resonance=ResonanceSpec(frequencies={"exc": Excitation(10.0)}))
+
+
+def test_a_mode_no_allowed_parameter_touches_is_named_with_its_energy():
+    model = three_inertias()
+    before = torvib.resonance(model)
+    violating = [c.mode for c in before.violations]
+    # Set-up check, closed form with a rigid shaft: f = sqrt(k (Jm + Jh + Jl) / (Jm (Jh + Jl)))
+    # / (2 pi) = 10.60 Hz, 6 % above the 10 Hz excitation.
+    f = math.sqrt(1e5 * 91.0 / (50.0 * 41.0)) / (2 * math.pi)
+    assert_allclose(before.modes.frequencies_hz[1], f, rtol=1e-3)
+    assert violating == [2]
+    result = tune(model, vary={"springs.shaft.stiffness": Variable(5e8, 2e9)}, modes=[2])
+    assert not result.feasible
+    (u,) = result.uncleared
+    assert "hardly move it" in u.reason and "coupling" in u.reason
+
+
+def test_the_verdict_is_the_exact_reanalysis(mill_model):
+    result = tune(mill_model, modes=[13], vary={
+        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+    # Independent exact analysis of the tuned model (no reuse of the tuner's results).
+    again = torvib.resonance(result.model, max_frequency_hz=1.25 * result.before.max_frequency_hz)
+    assert_allclose([c.frequency_hz for c in again.checks],
+                    [c.frequency_hz for c in result.after.checks], rtol=1e-12)
+    pair = int(result.pairing[12])
+    tuned_f = again.modes.frequencies_hz[pair]
+    lo, hi = 3 * 445.5 * (1 - 0.1), 3 * 445.5 * (1 + 0.1)  # stage_1 mesh x3 band, by hand
+    assert result.feasible == (not lo <= tuned_f <= hi)
+    assert result.feasible
+    # The mode followed is the stage_1 mesh mode (by shape), not whatever has number 13.
+    shares = dict(zip(again.modes.element_names, again.modes.strain_energy[pair], strict=True))
+    assert max(shares, key=shares.get) == "stage_1"
+    # No new violations: every mode that kept the margin before keeps it.
+    for check in result.before.checks:
+        after = again.check_of(int(result.pairing[check.mode - 1]) + 1)
+        if check.ok:
+            assert after is None or after.ok
+
+
+def test_cli_writes_a_tuned_model_that_reproduces_the_frequencies(tmp_path, capsys):
+    from torvib.cli import main
+
+    source = tmp_path / "two.yaml"
+    source.write_text(f"""
+name: two inertias
+disks: {{a: {{inertia: {J1} kg*m^2}}, b: {{inertia: {J2} kg*m^2}}}}
+springs: {{k: {{between: [a, b], stiffness: "{K_START / 1e3!r} kN*m/rad"}}}}
+operation: {{driver: a, speed: 60 rpm}}
+resonance: {{separation_margin: 10 %, frequencies: {{exc: 100 Hz}}}}
+tuning:
+  vary: {{springs.k.stiffness: {{low: 200 kN*m/rad, high: 2 MN*m/rad}}}}
+""")
+    tuned = tmp_path / "tuned.yaml"
+    status = main(["tune", str(source), "-o", str(tuned), "--json", "-", "--quiet"])
+    assert status == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["feasible"] is True
+    assert set(data) >= {"feasible", "parameters", "before", "after", "uncleared_modes"}
+    record = data["parameters"]["springs.k.stiffness"]
+    assert set(record) >= {"initial", "tuned", "low", "high"}
+    assert_allclose(record["low"], 2e5)
+    assert "kN*m/rad" in tuned.read_text()  # written in the user's unit
+    reloaded = torvib.modal(torvib.assemble(torvib.load(tuned)))
+    after = {c["mode"]: c["frequency_hz"] for c in data["after"]}
+    assert_allclose(reloaded.frequencies_hz[1], after[2], rtol=1e-11)
+    assert after[2] > 110.0
+
+
+def test_cli_strict_and_bad_input(tmp_path, capsys):
+    from torvib.cli import main
+
+    source = tmp_path / "m.yaml"
+    source.write_text("""
+name: two inertias
+disks: {a: {inertia: 2}, b: {inertia: 3}}
+springs: {k: {between: [a, b], stiffness: 521570}}
+operation: {driver: a, speed: 60 rpm}
+resonance: {frequencies: {exc: 100 Hz}}
+""")
+    args = ["tune", str(source), "--quiet", "--vary", "k.stiffness=450kN*m/rad:540kN*m/rad"]
+    assert main(args) == 0
+    assert main([*args, "--strict"]) == 1
+    assert "NOT FEASIBLE" in capsys.readouterr().out
+    assert main(["tune", str(source), "--vary", "k.stiffness=450kg:540kg"]) == 2
+    assert "is not a torsional stiffness" in capsys.readouterr().err
+    assert main(["tune", str(source), "--vary", "k.stiffness=450"]) == 2
+    assert main(["tune", str(source), "--vary", "nothing=1:2"]) == 2
+    assert main(["tune", str(source)]) == 2  # nothing to vary
+    assert "nothing to vary" in capsys.readouterr().err
+    assert main(["tune", str(source), "--modes", "1", "--vary", "k.stiffness=1e5:1e6"]) == 2
+    assert "not checked" in capsys.readouterr().err  # mode 1 is the rigid-body mode
+
+
+def test_weights_steer_the_change_to_the_cheaper_parameter():
+    # Either inertia can lift the mode; a large weight on J1 makes the tuner change J2.
+    model = two_inertias(K_START)
+    vary = {"disks.a.inertia": Variable(0.5 * J1, 1.5 * J1, weight=100.0),
+            "disks.b.inertia": Variable(0.5 * J2, 1.5 * J2)}
+    result = tune(model, vary=vary)
+    assert result.feasible
+    a, b = result.changes
+    assert abs(a.relative) < 0.1 * abs(b.relative)
+    # independent check of the claimed frequency from the closed form
+    f = math.sqrt(K_START * (a.tuned + b.tuned) / (a.tuned * b.tuned)) / (2 * math.pi)
+    assert f > (1 + MARGIN) * F_EXC
+    assert_allclose(result.after.checks[0].frequency_hz, f, rtol=1e-12)
+
+
+def test_tuning_section_of_the_model_file(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text("""
+name: m
+disks: {a: {inertia: 2}, b: {inertia: 3}}
+springs: {k: {between: [a, b], stiffness: 5e5}}
+operation: {driver: a, speed: 60 rpm}
+tuning:
+  vary:
+    k.stiffness: {low: 0.1 MN*m/rad, high: 1 MN*m/rad, step: 5 kN*m/rad, weight: 2}
+  modes: [2]
+  margin: 12 %
+""")
+    model = torvib.load(path)
+    v = model.tuning.vary["springs.k.stiffness"]
+    assert (v.low, v.high, v.step, v.weight) == (1e5, 1e6, 5e3, 2.0)
+    assert model.tuning.modes == (2,) and model.tuning.margin == pytest.approx(0.12)
+    bad = path.read_text().replace("low: 0.1 MN*m/rad", "low: 2 MN*m/rad")
+    path.write_text(bad)
+    with pytest.raises(torvib.ModelError, match="below the high bound") as info:
+        torvib.load(path)
+    assert info.value.path == "tuning.vary.springs.k.stiffness.low"
