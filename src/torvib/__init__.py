@@ -7,6 +7,8 @@ The pipeline, one function a stage::
     modes = torvib.modal(system)                              # -> eigenfrequencies, shapes
     speeds = torvib.kinematics(system)                        # -> speeds, mesh frequencies
     check = torvib.resonance(model)                           # -> separation margins
+    sens = torvib.sensitivity(modes)                          # -> df/dp, relative
+    tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
 """
 
 from .assembly import Element, System, assemble
@@ -29,10 +31,13 @@ from .model import (
     Shaft,
     SpeedRange,
     Spring,
+    TuningSpec,
+    Variable,
 )
 from .parse import model_from_dict
 from .resonance import Resonance, resonance
 from .sensitivity import Sensitivity, sensitivity
+from .tuning import Tuning, tune
 from .validate import validate
 
 __version__ = "0.1.0"
@@ -43,5 +48,5 @@ __all__ = [
     "SpeedRange", "Spring", "System", "assemble", "kinematics", "load", "loads", "modal",
     "model_from_dict", "validate",
     "ExcitationLine", "Excitations", "Resonance", "excitations", "resonance",
-    "Sensitivity", "sensitivity",
+    "Sensitivity", "sensitivity", "TuningSpec", "Tuning", "Variable", "tune",
 ]
