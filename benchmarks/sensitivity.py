@@ -20,6 +20,7 @@ parameters cost less than two eigen-solves of the same model.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
@@ -30,17 +31,13 @@ from torvib.derivatives import parameter_derivatives
 from torvib.parameters import parameters
 from torvib.sensitivity import relative_difference, sensitivity
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import best_of  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "mill-side-drive.yaml"
 
 
-def best_of(function, repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def shaft_chain(n_dof: int) -> torvib.Model:

@@ -20,6 +20,9 @@ from .assembly import System
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
 
+SPARSE_FROM = 300
+"""Smallest model [DOF] solved sparsely when only a few lowest modes are asked for."""
+
 SPARSE_DEFAULT_MODES = 20
 """Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
 
@@ -132,8 +135,9 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
         Number of lowest modes, rigid-body modes included; default all modes for a model
         solved densely, :data:`SPARSE_DEFAULT_MODES` otherwise.
     solver
-        ``"auto"`` (dense up to :data:`DENSE_LIMIT` DOF or when most modes are asked for),
-        ``"dense"`` or ``"sparse"``.
+        ``"auto"``: dense for all modes up to :data:`DENSE_LIMIT` DOF, for a count of modes up
+        to :data:`SPARSE_FROM` DOF or when more than a quarter of the modes are asked for;
+        sparse otherwise. Or ``"dense"``, ``"sparse"``.
 
     Returns
     -------
@@ -145,7 +149,12 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     if n_modes is not None and not 1 <= n_modes:
         raise ValueError(f"n_modes must be 1 or more, not {n_modes}")
     if solver == "auto":
-        small = n <= DENSE_LIMIT or (n_modes is not None and n_modes > n // 4)
+        # All modes of a small model: dense. A few lowest modes: shift-invert Lanczos pays
+        # off from a few hundred DOF on (a 1,000-DOF chain: 5 ms against 70 ms dense).
+        if n_modes is None:
+            small = n <= DENSE_LIMIT
+        else:
+            small = n <= SPARSE_FROM or n_modes > n // 4
         solver = "dense" if small else "sparse"
     if n_modes is None:
         n_modes = n if solver == "dense" else SPARSE_DEFAULT_MODES

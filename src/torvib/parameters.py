@@ -147,14 +147,3 @@ def convert_tuning(model: Model) -> Model:
         vary[parameter.path] = dataclasses.replace(v, **si)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
 
-
-def touched_elements(model: Model, path: str) -> tuple[str, ...]:
-    """Names of the model elements (as in :class:`torvib.System`) a parameter acts on."""
-    parts = path.split(".")
-    group, name = parts[0], parts[1]
-    if group == "materials":
-        return tuple(f"{s}.sections.{i}" for s, shaft in model.shafts.items()
-                     if shaft.material == name for i in range(len(shaft.sections)))
-    if group == "shafts":
-        return (f"{name}.sections.{parts[3]}",)
-    return (name,)

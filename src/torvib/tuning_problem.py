@@ -167,12 +167,17 @@ class Problem:
 
     def touched_energy(self, number: int) -> float:
         """Largest of the strain and kinetic energy shares of a mode held by the elements
-        that the allowed parameters touch."""
-        from .parameters import touched_elements
+        that the allowed parameters touch (those with nonzero dK/dp or dM/dp triplets)."""
+        from .derivatives import parameter_derivatives
 
-        names = self.initial_modes.element_names
-        touched = [names.index(e) for p in self.paths for e in touched_elements(self.model, p)]
-        idx = sorted(set(touched))
+        system = self.initial_modes.system
+        derivs = parameter_derivatives(system, [p for p, _ in self.variables])
+        touched: set[int] = set()
+        for matrix, pattern in ((derivs.stiffness, system.layout.k),
+                                (derivs.mass, system.layout.m)):
+            owner = np.repeat(np.arange(len(pattern.span)), [b - a for a, b in pattern.span])
+            touched |= set(owner[np.unique(matrix.nonzero()[1])].tolist())
+        idx = sorted(touched)
         strain = float(self.initial_modes.strain_energy[number - 1, idx].sum())
         kinetic = float(self.initial_modes.kinetic_energy[number - 1, idx].sum())
         return max(strain, kinetic)
