@@ -309,4 +309,9 @@ class Problem:
             key = (max(0.0, -float(np.min(g, initial=0.0))), float(np.sum(self.weights * x * x)))
             if best_key is None or key < best_key:
                 best, best_key = x, key
+        # SLSQP leaves parameters that do not matter a hair off their start: put them back
+        # where the constraints still hold, so that the change names only what matters.
+        snapped = np.where(np.abs(best) < 1e-3, 0.0, best)
+        if np.any(snapped != best) and np.min(constraint["fun"](snapped), initial=0.0) >= 0:
+            best = snapped
         return self.initial_values * (1 + best)
