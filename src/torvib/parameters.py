@@ -9,6 +9,7 @@ whole numbers and not continuous parameters.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 
 from . import units
@@ -50,15 +51,21 @@ class Parameter:
         return self.path.rpartition(".")[2]
 
 
+@functools.cache
+def _parameter_fields(cls) -> tuple[str, ...]:
+    """The fields of a model dataclass that hold design parameters."""
+    return tuple(f.name for f in dataclasses.fields(cls) if f.name in FIELD_KINDS)
+
+
 def _numeric_fields(obj, prefix: str):
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
-        if f.name in FIELD_KINDS and isinstance(value, float | int) and value is not None:
+    for name in _parameter_fields(type(obj)):
+        value = getattr(obj, name)
+        if isinstance(value, float | int):
             # An inner diameter of 0 (a solid shaft) has a derivative of 0 and no relative
             # change; it is listed only for hollow sections.
-            if f.name == "inner_diameter" and value == 0:
+            if name == "inner_diameter" and value == 0:
                 continue
-            yield Parameter(f"{prefix}.{f.name}", float(value), FIELD_KINDS[f.name])
+            yield Parameter(f"{prefix}.{name}", float(value), FIELD_KINDS[name])
 
 
 def parameters(model: Model) -> tuple[Parameter, ...]:

@@ -153,6 +153,10 @@ def _variables(model: Model, vary: dict[str, Variable] | None):
         if not 0 < v.low < v.high:
             raise ModelError(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}",
                              path=f"tuning.vary.{name}")
+        if not v.weight > 0 or (v.step is not None and not v.step > 0):
+            raise ModelError(f"weight and step must be positive, got weight {v.weight:g}"
+                             + (f", step {v.step:g}" if v.step is not None else ""),
+                             path=f"tuning.vary.{name}")
         if parameter.value == 0:
             raise ModelError("a parameter at 0 has no relative change", path=name)
         out.append((parameter, v))
