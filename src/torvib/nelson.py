@@ -23,12 +23,12 @@ from scipy.sparse.linalg import splu
 from .clusters import CLUSTER_TOL, find_clusters
 from .derivatives import parameter_derivatives
 from .modal import DENSE_LIMIT, Modes
-from .parameters import Parameter
+from .parameters import Parameter, ParameterColumns
 from .sensitivity import choose_modes, choose_parameters
 
 
 @dataclass(frozen=True, eq=False)
-class ShapeSensitivity:
+class ShapeSensitivity(ParameterColumns):
     """Derivatives of one mass-normalised mode shape by the chosen parameters.
 
     Attributes
@@ -56,14 +56,6 @@ class ShapeSensitivity:
     @property
     def frequency_hz(self) -> float:
         return float(self.modes.frequencies_hz[self.number - 1])
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(p.path for p in self.parameters)
-
-    @property
-    def values(self) -> np.ndarray:
-        return np.array([p.value for p in self.parameters])
 
     @property
     def scaled(self) -> np.ndarray:

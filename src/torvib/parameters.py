@@ -12,6 +12,8 @@ import dataclasses
 import functools
 from dataclasses import dataclass
 
+import numpy as np
+
 from . import units
 from .errors import ModelError
 from .model import Model
@@ -106,6 +108,22 @@ def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
                          + ", ".join(p.path for p in matches), path=path)
     raise ModelError(f"'{name}' is not a design parameter of this model (see "
                      f"'torvib sensitivity MODEL --list')", path=path)
+
+
+class ParameterColumns:
+    """Mixin for results with one column per parameter (a ``parameters`` attribute)."""
+
+    parameters: tuple[Parameter, ...]
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Full parameter paths of the columns."""
+        return tuple(p.path for p in self.parameters)
+
+    @property
+    def values(self) -> np.ndarray:
+        """Parameter values p_0 [SI]."""
+        return np.array([p.value for p in self.parameters])
 
 
 def _replace(obj, segments: list[str], value: float):

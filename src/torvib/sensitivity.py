@@ -43,7 +43,7 @@ from .clusters import (
 from .derivatives import parameter_derivatives
 from .errors import ModelError
 from .modal import Modes
-from .parameters import Parameter, parameters, resolve
+from .parameters import Parameter, ParameterColumns, parameters, resolve
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 
@@ -58,7 +58,7 @@ step subtracts nothing and takes any tiny step.
 
 
 @dataclass(frozen=True, eq=False)
-class Sensitivity:
+class Sensitivity(ParameterColumns):
     """Sensitivities of chosen modes to chosen parameters.
 
     Attributes
@@ -89,15 +89,6 @@ class Sensitivity:
     method: str
     step: float | None
     cluster_tol: float
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(p.path for p in self.parameters)
-
-    @property
-    def values(self) -> np.ndarray:
-        """Parameter values p_0 [SI]."""
-        return np.array([p.value for p in self.parameters])
 
     @property
     def units(self) -> tuple[str, ...]:
