@@ -10,6 +10,7 @@ import torvib
 from torvib import Disk, Excitation, Model, Operation, ResonanceSpec, Spring
 from torvib.model import Variable
 from torvib.tuning import tune
+from torvib.tuning_problem import INSIDE
 
 J1, J2, K0 = 2.0, 3.0, 4.0e5
 F_EXC = 100.0  # Hz, a fixed excitation
@@ -42,15 +43,16 @@ K_START = stiffness_for(1.05 * F_EXC)  # the mode 5 % above the excitation: insi
 
 def test_closed_form_two_inertias():
     # Leaving upwards needs f = f_e (1 + m): k* = k0 ((1 + m) / 1.05)^2, a +9.75 % change;
-    # downwards (1 - m) / 1.05 would need -26.5 %: the optimum goes up.
+    # downwards (1 - m) / 1.05 would need -26.5 %: the optimum goes up, to the edge plus the
+    # documented clearance INSIDE (closed form with f = f_e (1 + m)(1 + INSIDE)).
     model = two_inertias(K_START)
     result = tune(model, vary={"springs.k.stiffness": Variable(0.5 * K_START, 2 * K_START)})
     assert result.feasible
-    expected = stiffness_for((1 + MARGIN) * F_EXC)
+    expected = stiffness_for((1 + MARGIN) * F_EXC * (1 + INSIDE))
     (change,) = result.changes
-    assert_allclose(change.tuned, expected, rtol=1e-5)
-    assert change.tuned > expected  # a margin of exactly m fails: the tuned one lies beyond
-    assert_allclose(result.objective, (expected / K_START - 1) ** 2, rtol=1e-4)
+    assert_allclose(change.tuned, expected, rtol=1e-6)
+    assert change.tuned > stiffness_for((1 + MARGIN) * F_EXC)  # exactly m would fail
+    assert_allclose(result.objective, (expected / K_START - 1) ** 2, rtol=1e-5)
     (check,) = result.after.checks
     assert check.ok and check.margin > MARGIN
     assert_allclose(check.frequency_hz, frequency(change.tuned), rtol=1e-12)
@@ -62,7 +64,9 @@ def test_downward_when_the_band_is_left_cheaper_below():
     result = tune(two_inertias(k_start),
                   vary={"springs.k.stiffness": Variable(0.5 * k_start, 2 * k_start)})
     assert result.feasible
-    assert_allclose(result.changes[0].tuned, stiffness_for((1 - MARGIN) * F_EXC), rtol=1e-5)
+    # f = f_e (1 - m) / (1 + INSIDE): the upper constraint is f / U <= 1 - INSIDE
+    assert_allclose(result.changes[0].tuned,
+                    stiffness_for((1 - MARGIN) * F_EXC * (1 - INSIDE)), rtol=1e-6)
 
 
 def test_discrete_step_rounds_to_the_next_feasible_size():

@@ -18,8 +18,10 @@ from .parameters import with_values
 from .resonance import Resonance
 from .sensitivity import sensitivity
 
-INSIDE = 1e-6
-"""Relative distance kept from a band edge: a mode exactly on an edge fails the check."""
+INSIDE = 1e-4
+"""Relative distance kept from a band edge (a mode exactly on an edge fails the check): a
+tuned mode keeps at least 0.01 % more than the margin, which survives rounding and reads
+unambiguously (10.01 %, not 10.00 %)."""
 
 ABOVE_CUTOFF = 3
 """Modes just above the cut-off that are kept above it (they must not fall into a band)."""
