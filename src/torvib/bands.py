@@ -24,7 +24,7 @@ import numpy as np
 from .assembly import assemble
 from .errors import ModelError
 from .modal import Modes, modal
-from .pairing import mac, pair_modes
+from .pairing import paired_mac
 from .parameters import resolve, with_values
 
 MAX_RANGES = 8
@@ -94,13 +94,10 @@ def corner_values(ranges: dict[str, tuple[float, float]]) -> list[dict[str, floa
 
 def _paired(reference: Modes, other: Modes) -> tuple[np.ndarray, np.ndarray]:
     """Frequency and MAC of the counterpart of each reference mode in ``other``."""
-    index = pair_modes(reference, other)
-    values = mac(reference.shapes, other.shapes, reference.system.mass)
+    index, quality = paired_mac(reference, other)
     f = np.full(len(index), np.nan)
-    quality = np.zeros(len(index))
     found = index >= 0
     f[found] = other.frequencies_hz[index[found]]
-    quality[found] = values[np.flatnonzero(found), index[found]]
     return f, quality
 
 

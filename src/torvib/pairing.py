@@ -35,17 +35,26 @@ def mac(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
     return np.nan_to_num(out)
 
 
-def pair_modes(reference, other) -> np.ndarray:
-    """For each mode of ``reference``, the index of its counterpart in ``other``.
+def paired_mac(reference, other) -> tuple[np.ndarray, np.ndarray]:
+    """For each mode of ``reference``, the index of its counterpart in ``other`` and the MAC
+    of the pair.
 
     Both are :class:`torvib.Modes` of models with the same DOFs. The assignment maximises
     the total MAC (Hungarian method); a reference mode left without a counterpart (the other
-    result has fewer modes) gets -1.
+    result has fewer modes) gets index -1 and MAC 0.
     """
     from scipy.optimize import linear_sum_assignment  # scipy.optimize is slow to import
 
     values = mac(reference.shapes, other.shapes, reference.system.mass)
     rows, cols = linear_sum_assignment(-values)
-    out = np.full(reference.shapes.shape[1], -1, dtype=np.intp)
-    out[rows] = cols
-    return out
+    index = np.full(reference.shapes.shape[1], -1, dtype=np.intp)
+    index[rows] = cols
+    quality = np.zeros(len(index))
+    quality[rows] = values[rows, cols]
+    return index, quality
+
+
+def pair_modes(reference, other) -> np.ndarray:
+    """For each mode of ``reference``, the index of its counterpart in ``other`` (-1: none);
+    see :func:`paired_mac`."""
+    return paired_mac(reference, other)[0]

@@ -33,7 +33,7 @@ import numpy as np
 
 from .errors import ModelError
 from .model import Model, Variable
-from .pairing import mac, pair_modes
+from .pairing import paired_mac
 from .parameters import resolve, with_values
 from .resonance import Resonance, resonance
 from .tuning_problem import Gaps, Problem, exclusion_gaps
@@ -187,9 +187,7 @@ class _Candidate:
 
 def _judge(before: Resonance, result: Resonance, targets, separation: float, values,
            objective: float) -> _Candidate:
-    pairing = pair_modes(before.modes, result.modes)
-    values_mac = mac(before.modes.shapes, result.modes.shapes, before.modes.system.mass)
-    pairing_mac = values_mac[np.arange(len(pairing)), pairing]
+    pairing, pairing_mac = paired_mac(before.modes, result.modes)
     fails, margins = [], []
     for number in targets:
         check = result.check_of(int(pairing[number - 1]) + 1)

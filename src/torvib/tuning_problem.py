@@ -8,6 +8,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -167,9 +168,9 @@ class Problem:
                 out.append(side)
         return tuple(out)
 
-    def touched_energy(self, number: int) -> float:
-        """Largest of the strain and kinetic energy shares of a mode held by the elements
-        that the allowed parameters touch (those with nonzero dK/dp or dM/dp triplets)."""
+    @cached_property
+    def _touched(self) -> list[int]:
+        """Elements the allowed parameters touch (those with nonzero dK/dp or dM/dp)."""
         from .derivatives import parameter_derivatives
 
         system = self.initial_modes.system
@@ -179,7 +180,12 @@ class Problem:
                                 (derivs.mass, system.layout.m)):
             owner = np.repeat(np.arange(len(pattern.span)), [b - a for a, b in pattern.span])
             touched |= set(owner[np.unique(matrix.nonzero()[1])].tolist())
-        idx = sorted(touched)
+        return sorted(touched)
+
+    def touched_energy(self, number: int) -> float:
+        """Largest of the strain and kinetic energy shares of a mode held by the elements
+        that the allowed parameters touch."""
+        idx = self._touched
         strain = float(self.initial_modes.strain_energy[number - 1, idx].sum())
         kinetic = float(self.initial_modes.kinetic_energy[number - 1, idx].sum())
         return max(strain, kinetic)
