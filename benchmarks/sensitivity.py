@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 
 import torvib
-from torvib.derivatives import parameter_derivatives
-from torvib.parameters import parameters
-from torvib.sensitivity import relative_difference, sensitivity
+from torvib.model._parameters import parameters
+from torvib.sensitivities._analytic import relative_difference, sensitivity
+from torvib.sensitivities._derivatives import parameter_derivatives
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import best_of  # noqa: E402

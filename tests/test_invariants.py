@@ -8,7 +8,8 @@ from numpy.testing import assert_allclose
 
 import torvib
 from torvib import Disk, Material, Model, Section, Shaft, Spring
-from torvib.elements import polar_moment
+from torvib.analysis._modal import SPARSE_DEFAULT_MODES
+from torvib.fe._elements import polar_moment
 
 
 def total_inertia(model: Model) -> float:
@@ -141,5 +142,4 @@ def test_solver_is_chosen_by_size():
     small = torvib.modal(torvib.assemble(long_chain(50, free=False)))
     large = torvib.modal(torvib.assemble(long_chain(3000, free=False)))
     assert small.solver == "dense" and len(small.eigenvalues) == 51
-    assert large.solver == "sparse" and len(large.eigenvalues) == torvib.modal.__globals__[
-        "SPARSE_DEFAULT_MODES"]
+    assert large.solver == "sparse" and len(large.eigenvalues) == SPARSE_DEFAULT_MODES

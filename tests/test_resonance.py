@@ -9,10 +9,10 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.bands import frequency_bands
-from torvib.load import from_data
-from torvib.parameters import with_values
-from torvib.resonance import check, crossings, passes, separation_margin
+from torvib.analysis._bands import frequency_bands
+from torvib.analysis._resonance import check, crossings, passes, separation_margin
+from torvib.model._load import from_data
+from torvib.model._parameters import with_values
 
 from .conftest import EXAMPLES, MILL
 

@@ -154,7 +154,7 @@ def test_plots_return_figures():
 
     model = torvib.load(MILL)
     result = torvib.resonance(model)
-    tuned = torvib.resonance(torvib.parameters.with_values(
+    tuned = torvib.resonance(torvib.with_values(
         model, {"gear_meshes.stage_1.face_width": 0.26}))
     swept = torvib.resonance(model, speed_range_rpm=(600.0, 1000.0))
     for figure in (frequency_chart(result), frequency_chart(result, tuned=tuned),

@@ -8,7 +8,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.load import from_data
+from torvib.model._load import from_data
 
 from .conftest import MILL
 

@@ -7,7 +7,7 @@ from numpy.testing import assert_allclose
 
 import torvib
 from torvib import Disk, Material, Model, Section, Shaft, Spring
-from torvib.sensitivity import (
+from torvib.sensitivities._analytic import (
     relative_difference,
     sensitivity,
     step_study,

@@ -9,8 +9,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from torvib.cli import main
-from torvib.parameters import parameters
-from torvib.sensitivity import sensitivity
+from torvib.model._parameters import parameters
+from torvib.sensitivities._analytic import sensitivity
 
 from .conftest import MILL
 

@@ -5,8 +5,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.clusters import clusters
-from torvib.sensitivity import sensitivity
+from torvib.sensitivities._analytic import sensitivity
+from torvib.sensitivities._clusters import clusters
 
 from .test_sensitivity_models import identical_branches
 
@@ -123,7 +123,7 @@ def test_near_repeated_pair_follows_the_eigenspace_derivative_for_design_steps(m
 def test_eigenspace_derivatives_match_a_dense_construction(mill_modes):
     # Independent: D_j built from the dense dK/dp_j, dM/dp_j of each parameter and solved by
     # numpy.linalg.eigvalsh, for a pair (closed-form 2 x 2 path) and the triple 41-43.
-    from torvib.derivatives import parameter_derivatives
+    from torvib.sensitivities._derivatives import parameter_derivatives
 
     result = sensitivity(mill_modes, numbers=[20, 21, 41, 42, 43])
     derivs = parameter_derivatives(mill_modes.system, result.parameters)

@@ -6,9 +6,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.assembly import coefficients
-from torvib.derivatives import parameter_derivatives
-from torvib.parameters import with_values
+from torvib.fe._assembly import coefficients
+from torvib.model._parameters import with_values
+from torvib.sensitivities._derivatives import parameter_derivatives
 
 from .conftest import EXAMPLES
 from .test_sensitivity_models import random_geared_chain

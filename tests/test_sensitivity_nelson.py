@@ -6,11 +6,11 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.derivatives import parameter_derivatives
-from torvib.nelson import shape_sensitivity
-from torvib.pairing import pair_modes
-from torvib.parameters import with_values
-from torvib.sensitivity import sensitivity
+from torvib.analysis._pairing import pair_modes
+from torvib.model._parameters import with_values
+from torvib.sensitivities._analytic import sensitivity
+from torvib.sensitivities._derivatives import parameter_derivatives
+from torvib.sensitivities._nelson import shape_sensitivity
 
 from .test_sensitivity_models import random_geared_chain
 

@@ -8,9 +8,9 @@ from numpy.testing import assert_allclose
 
 import torvib
 from torvib import Disk, Excitation, Model, Operation, ResonanceSpec, Spring
-from torvib.model import Variable
-from torvib.tuning import tune
-from torvib.tuning_problem import INSIDE
+from torvib.model._types import Variable
+from torvib.tuning._problem import INSIDE
+from torvib.tuning._tune import tune
 
 J1, J2, K0 = 2.0, 3.0, 4.0e5
 F_EXC = 100.0  # Hz, a fixed excitation

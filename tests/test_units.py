@@ -5,7 +5,8 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from torvib import ModelError, units
+from torvib import ModelError
+from torvib.model import _units as units
 
 
 @pytest.mark.parametrize(

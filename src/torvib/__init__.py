@@ -9,15 +9,41 @@ The pipeline, one function a stage::
     check = torvib.resonance(model)                           # -> separation margins
     sens = torvib.sensitivity(modes)                          # -> df/dp, relative
     tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
+
+The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
+:mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
+then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
-from .assembly import Element, System, assemble
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
+
+from .analysis import (
+    Crossing,
+    ExcitationLine,
+    Excitations,
+    FrequencyBands,
+    LeftOut,
+    ModeCheck,
+    Modes,
+    Resonance,
+    check,
+    crossings,
+    excitations,
+    fixed_bands,
+    frequency_bands,
+    mac,
+    modal,
+    pair_modes,
+    paired_mac,
+    passes,
+    resonance,
+    separation_margin,
+)
 from .errors import ModelError
-from .excitations import ExcitationLine, Excitations, excitations
-from .kinematics import Kinematics, kinematics
-from .load import load, loads
-from .modal import Modes, modal
+from .fe import Element, Kinematics, System, assemble, coefficients, kinematics
 from .model import (
+    GROUND,
     Disk,
     Excitation,
     Gear,
@@ -26,6 +52,7 @@ from .model import (
     Model,
     Operation,
     Order,
+    Parameter,
     ResonanceSpec,
     Section,
     Shaft,
@@ -33,20 +60,112 @@ from .model import (
     Spring,
     TuningSpec,
     Variable,
+    load,
+    loads,
+    model_from_dict,
+    model_text,
+    parameters,
+    resolve,
+    validate,
+    with_values,
+    write_model,
 )
-from .parse import model_from_dict
-from .resonance import Resonance, resonance
-from .sensitivity import Sensitivity, sensitivity
-from .tuning import Tuning, tune
-from .validate import validate
+from .sensitivities import (
+    Cluster,
+    ParameterDerivatives,
+    Sensitivity,
+    ShapeSensitivity,
+    StepStudy,
+    clusters,
+    complex_step,
+    find_clusters,
+    finite_differences,
+    parameter_derivatives,
+    relative_difference,
+    sensitivity,
+    shape_sensitivity,
+    step_study,
+)
+from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-__version__ = "0.1.0"
+try:
+    __version__ = _version("torvib")
+except PackageNotFoundError:  # running from a source tree that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
-    "Disk", "Element", "Excitation", "Gear", "GearMesh", "Kinematics", "Material", "Model",
-    "ModelError", "Modes", "Operation", "Order", "ResonanceSpec", "Section", "Shaft",
-    "SpeedRange", "Spring", "System", "assemble", "kinematics", "load", "loads", "modal",
-    "model_from_dict", "validate",
-    "ExcitationLine", "Excitations", "Resonance", "excitations", "resonance",
-    "Sensitivity", "sensitivity", "TuningSpec", "Tuning", "Variable", "tune",
+    "GROUND",
+    "Change",
+    "Cluster",
+    "Crossing",
+    "Disk",
+    "Element",
+    "Excitation",
+    "ExcitationLine",
+    "Excitations",
+    "FrequencyBands",
+    "Gaps",
+    "Gear",
+    "GearMesh",
+    "Kinematics",
+    "LeftOut",
+    "Material",
+    "ModeCheck",
+    "Model",
+    "ModelError",
+    "Modes",
+    "Operation",
+    "Order",
+    "Parameter",
+    "ParameterDerivatives",
+    "Resonance",
+    "ResonanceSpec",
+    "Section",
+    "Sensitivity",
+    "Shaft",
+    "ShapeSensitivity",
+    "SpeedRange",
+    "Spring",
+    "StepStudy",
+    "System",
+    "Tuning",
+    "TuningSpec",
+    "Uncleared",
+    "Variable",
+    "__version__",
+    "assemble",
+    "check",
+    "clusters",
+    "coefficients",
+    "complex_step",
+    "crossings",
+    "exclusion_gaps",
+    "excitations",
+    "find_clusters",
+    "finite_differences",
+    "fixed_bands",
+    "frequency_bands",
+    "kinematics",
+    "load",
+    "loads",
+    "mac",
+    "modal",
+    "model_from_dict",
+    "model_text",
+    "pair_modes",
+    "paired_mac",
+    "parameter_derivatives",
+    "parameters",
+    "passes",
+    "relative_difference",
+    "resolve",
+    "resonance",
+    "sensitivity",
+    "separation_margin",
+    "shape_sensitivity",
+    "step_study",
+    "tune",
+    "validate",
+    "with_values",
+    "write_model",
 ]

@@ -32,8 +32,8 @@ def add_parsers(subparsers) -> None:
 
 
 def _option(text: str, kind, flag: str) -> float:
-    from .. import units
     from ..errors import ModelError
+    from ..model import _units as units
 
     try:
         return units.parse(text, kind, path=flag)
@@ -42,8 +42,8 @@ def _option(text: str, kind, flag: str) -> float:
 
 
 def _speed_range(text: str) -> tuple[float, float]:
-    from .. import units
     from ..errors import ModelError
+    from ..model import _units as units
 
     low, sep, high = text.partition(":")
     if not sep or not low.strip() or not high.strip():
@@ -54,7 +54,7 @@ def _speed_range(text: str) -> tuple[float, float]:
 
 def options(args) -> dict:
     """Keyword arguments of :func:`torvib.resonance` from the command line."""
-    from .. import units
+    from ..model import _units as units
 
     kwargs = {}
     if args.margin is not None:
@@ -95,7 +95,7 @@ def _speed_text(exc) -> str:
 
 
 def _header(result, model_name: str) -> list[str]:
-    from ..parameters import resolve
+    from ..model._parameters import resolve
 
     exc = result.excitations
     m = result.separation_margin
@@ -235,7 +235,7 @@ def resonance_json(result) -> dict:
 
 def run_resonance(args) -> int:
     from .. import load
-    from ..resonance import resonance
+    from ..analysis._resonance import resonance
 
     kwargs = options(args)
     result = resonance(load(args.model), **kwargs)

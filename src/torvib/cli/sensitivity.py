@@ -44,8 +44,8 @@ def _number(text: str, *, allow_zero: bool) -> float:
 
 
 def add_parsers(subparsers) -> None:
-    from ..clusters import CLUSTER_TOL
-    from ..sensitivity import METHODS
+    from ..sensitivities._analytic import METHODS
+    from ..sensitivities._clusters import CLUSTER_TOL
 
     p = subparsers.add_parser(
         "sensitivity", help="sensitivities of the eigenfrequencies to the design parameters",
@@ -160,7 +160,7 @@ def sensitivity_json(result, top: int | None) -> dict:
 
 def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
-    from ..sensitivity import SENSITIVITY_FLOOR, relative_difference
+    from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
     diffs = {m: relative_difference(r.relative, analytic.relative) for m, r in others.items()}
     width = max([len(n) for n in analytic.names] + [9])
@@ -224,7 +224,7 @@ def study_json(study) -> dict:
 
 def shapes_report(result, top: int, cluster_tol: float) -> tuple[str, list]:
     """Nelson's mode-shape sensitivities of the simple flexible modes of ``result``."""
-    from ..nelson import shape_sensitivity
+    from ..sensitivities._nelson import shape_sensitivity
 
     lines, rows = ["", "mode-shape sensitivities (Nelson): mass norm of p dv/dp, the change "
                    "of the mass-normalised shape per relative change of p"], []
@@ -246,7 +246,7 @@ def shapes_report(result, top: int, cluster_tol: float) -> tuple[str, list]:
 
 
 def _modes(args, system):
-    from ..modal import DENSE_LIMIT, modal
+    from ..analysis._modal import DENSE_LIMIT, modal
 
     n_modes = None
     if args.modes and system.n_dof > DENSE_LIMIT:
@@ -257,7 +257,7 @@ def _modes(args, system):
 
 def run_sensitivity(args) -> int:
     from .. import assemble, load
-    from ..sensitivity import choose_parameters, sensitivity
+    from ..sensitivities._analytic import choose_parameters, sensitivity
 
     model = load(args.model)
     chosen = choose_parameters(model, args.parameters)
@@ -304,7 +304,7 @@ def run_sensitivity(args) -> int:
 def _study(result, args):
     """The step study for the first chosen flexible mode and its first (or largest) parameter."""
     from ..errors import ModelError
-    from ..sensitivity import step_study
+    from ..sensitivities._analytic import step_study
 
     flexible = [int(n) for i, n in enumerate(result.numbers) if not result.rigid[i]]
     if not flexible:

@@ -37,9 +37,9 @@ def add_parsers(subparsers) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ModelError
-    from ..model import Variable
-    from ..parameters import resolve
-    from ..units import parse
+    from ..model._parameters import resolve
+    from ..model._types import Variable
+    from ..model._units import parse
 
     weight_of = {}
     for item in weights:
@@ -78,7 +78,7 @@ def _modes(text: str | None):
 
 
 def _value(value: float, kind) -> str:
-    from ..units import in_display_unit
+    from ..model._units import in_display_unit
 
     number, unit = in_display_unit(value, kind)
     return f"{number:.5g} {unit}"
@@ -89,7 +89,7 @@ def _pct(x: float) -> str:
 
 
 def tune_text(result, model_name: str) -> str:
-    from ..parameters import FIELD_KINDS
+    from ..model._parameters import FIELD_KINDS
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
@@ -164,9 +164,9 @@ def tune_json(result, tuned_file: str | None) -> dict:
 
 def run_tune(args) -> int:
     from .. import load
-    from ..tuning import tune
-    from ..units import FRACTION
-    from ..writer import write_model
+    from ..model._units import FRACTION
+    from ..model._writer import write_model
+    from ..tuning._tune import tune
     from .resonance import _option
 
     model = load(args.model)

@@ -185,7 +185,7 @@ def campbell_diagram(result, *, max_speed_rpm: float | None = None):
         where they violate the margin; crossings inside the operating range are red dots,
         those outside it grey circles.
     """
-    from ..resonance import crossings
+    from ..analysis._resonance import crossings
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(9.5, 6.0))

@@ -15,7 +15,7 @@ import numpy as np
 import scipy.linalg
 from scipy.sparse.linalg import eigsh
 
-from .assembly import System
+from ..fe._assembly import System
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""

@@ -17,13 +17,13 @@ from functools import cached_property
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from . import elements as el
-from .errors import ModelError
-from .graph import Link, propagate
-from .model import GROUND, Model
-from .nodes import Nodes, number_nodes
-from .structure import Structure, structure
-from .validate import validate
+from ..errors import ModelError
+from ..model._nodes import Nodes, number_nodes
+from ..model._types import GROUND, Model
+from ..model._validate import validate
+from . import _elements as el
+from ._graph import Link, propagate
+from ._layout import Structure, structure
 
 
 @dataclass(frozen=True, eq=False)

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assembly import System
-from .errors import ModelError
-from .kinematics import Kinematics, kinematics
+from ..errors import ModelError
+from ..fe._assembly import System
+from ..fe._kinematics import Kinematics, kinematics
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""

@@ -32,18 +32,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import numerical
-from .clusters import (
+from ..analysis._modal import Modes
+from ..errors import ModelError
+from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from . import _numerical as numerical
+from ._clusters import (
     CLUSTER_TOL,
     Cluster,
     cluster_pairs,
     eigenspace_derivatives,
     find_clusters,
 )
-from .derivatives import parameter_derivatives
-from .errors import ModelError
-from .modal import Modes
-from .parameters import Parameter, ParameterColumns, parameters, resolve
+from ._derivatives import parameter_derivatives
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 

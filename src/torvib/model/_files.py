@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from .errors import ModelError
+from ..errors import ModelError
 
 
 class Mapping(dict):

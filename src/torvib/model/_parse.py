@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from . import units
-from .errors import ModelError
-from .model import (
+from ..errors import ModelError
+from . import _units as units
+from ._types import (
     Disk,
     Excitation,
     Gear,

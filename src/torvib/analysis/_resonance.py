@@ -28,12 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assembly import System, assemble
-from .bands import FrequencyBands, fixed_bands, frequency_bands
-from .errors import ModelError
-from .excitations import Excitations, excitations
-from .modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, modal
-from .model import Model
+from ..errors import ModelError
+from ..fe._assembly import System, assemble
+from ..model._types import Model
+from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._excitations import Excitations, excitations
+from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, modal
 
 MARGIN_DEFINITION = (
     "margin = (f_n - f_e) / f_e, signed (negative: the mode lies below the excitation), f_e "

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .modal import Modes
+from ..analysis._modal import Modes
 
 CLUSTER_TOL = 1e-3
 """Default relative frequency gap below which neighbouring modes form a cluster."""

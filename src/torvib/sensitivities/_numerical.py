@@ -25,10 +25,10 @@ import numpy as np
 from scipy.sparse import bmat, csc_matrix
 from scipy.sparse.linalg import splu
 
-from .assembly import System, assemble, coefficients
-from .modal import DENSE_LIMIT, Modes, modal
-from .pairing import pair_modes
-from .parameters import Parameter, with_values
+from ..analysis._modal import DENSE_LIMIT, Modes, modal
+from ..analysis._pairing import pair_modes
+from ..fe._assembly import System, assemble, coefficients
+from ..model._parameters import Parameter, with_values
 
 NEWTON_STEPS = 2
 """Newton steps of the complex eigen-solution: the first gives the O(h) part exactly (the

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import units
-from .errors import ModelError
-from .model import Model
+from ..errors import ModelError
+from . import _units as units
+from ._types import Model
 
 FIELD_KINDS: dict[str, units.Kind] = {
     "shear_modulus": units.MODULUS,

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import ModelError
-from .model import GROUND, Model
+from ..errors import ModelError
+from ._types import GROUND, Model
 
 
 @dataclass(frozen=True)
@@ -79,3 +79,15 @@ def number_nodes(model: Model) -> Nodes:
             labels.append(name)
     return Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
                  shaft_offsets=offsets, stations=stations)
+
+
+def layout_key(model: Model) -> tuple:
+    """Everything the layout depends on (and nothing that is a parameter value)."""
+    return (
+        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
+              for n, s in model.shafts.items()),
+        tuple((n, d.at) for n, d in model.disks.items()),
+        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
+              for n, g in model.gear_meshes.items()),
+    )

@@ -14,7 +14,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .errors import ModelError
+from ..errors import ModelError
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,10 @@ from pathlib import Path
 
 import yaml
 
-from . import files, units
-from .errors import ModelError
-from .parameters import FIELD_KINDS
+from ..errors import ModelError
+from . import _files as files
+from . import _units as units
+from ._parameters import FIELD_KINDS
 
 
 def _plain(data):

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from .assembly import System
-from .model import GearMesh, Model
-from .parameters import Parameter, parameters
+from ..fe._assembly import System
+from ..model._parameters import Parameter, parameters
+from ..model._types import GearMesh, Model
 
 
 @dataclass(frozen=True, eq=False)

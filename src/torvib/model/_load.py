@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import files
-from .errors import ModelError
-from .model import Model
-from .parameters import convert_ranges, convert_tuning
-from .parse import model_from_dict
-from .validate import validate
+from ..errors import ModelError
+from . import _files as files
+from ._parameters import convert_ranges, convert_tuning
+from ._parse import model_from_dict
+from ._types import Model
+from ._validate import validate
 
 
 def _line(data: dict, dotted_path: str | None) -> int | None:

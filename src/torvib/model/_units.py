@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-from .errors import ModelError
+from ..errors import ModelError
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .graph import bodies
-from .model import GROUND, Model
-from .nodes import Nodes
+from ..model._nodes import Nodes, layout_key
+from ..model._types import GROUND, Model
+from ._graph import bodies
 
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_SIZE = 16
@@ -55,18 +55,6 @@ class Structure:
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
     free_starts: tuple[int, ...]
-
-
-def layout_key(model: Model) -> tuple:
-    """Everything the layout depends on (and nothing that is a parameter value)."""
-    return (
-        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
-              for n, s in model.shafts.items()),
-        tuple((n, d.at) for n, d in model.disks.items()),
-        tuple((n, s.between) for n, s in model.springs.items()),
-        tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
-              for n, g in model.gear_meshes.items()),
-    )
 
 
 class _Builder:

@@ -12,12 +12,12 @@ from functools import cached_property
 
 import numpy as np
 
-from .assembly import assemble
-from .errors import ModelError
-from .modal import modal
-from .parameters import with_values
-from .resonance import Resonance
-from .sensitivity import sensitivity
+from ..analysis._modal import modal
+from ..analysis._resonance import Resonance
+from ..errors import ModelError
+from ..fe._assembly import assemble
+from ..model._parameters import with_values
+from ..sensitivities._analytic import sensitivity
 
 INSIDE = 1e-4
 """Relative distance kept from a band edge (a mode exactly on an edge fails the check): a
@@ -171,7 +171,7 @@ class Problem:
     @cached_property
     def _touched(self) -> list[int]:
         """Elements the allowed parameters touch (those with nonzero dK/dp or dM/dp)."""
-        from .derivatives import parameter_derivatives
+        from ..sensitivities._derivatives import parameter_derivatives
 
         system = self.initial_modes.system
         derivs = parameter_derivatives(system, [p for p, _ in self.variables])

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 
-from .errors import ModelError
-from .model import GROUND, Model, SpeedRange
-from .nodes import Nodes, number_nodes
+from ..errors import ModelError
+from ._geometry import gear_radii
+from ._nodes import Nodes, layout_key, number_nodes
+from ._types import GROUND, Model, SpeedRange
 
 _RATIO_TOLERANCE = 0.01
 
@@ -171,8 +172,6 @@ def _mesh_stiffness(mesh, path: str) -> None:
 
 
 def _radius_ratio(mesh, path: str) -> None:
-    from .elements import gear_radii
-
     r_p, r_w = gear_radii(mesh)
     teeth_ratio = mesh.pinion.teeth / mesh.wheel.teeth
     if abs(r_p / r_w / teeth_ratio - 1.0) > _RATIO_TOLERANCE:
@@ -273,14 +272,12 @@ def _tuning(model: Model) -> None:
 
 
 def _parameters(model: Model):
-    from .parameters import parameters
+    from ._parameters import parameters
 
     return parameters(model)
 
 
 def _layout_key(model: Model) -> tuple:
-    from .structure import layout_key
-
     return (layout_key(model), tuple(model.materials),
             model.operation.driver if model.operation else None,
             tuple((n, o.of) for n, o in model.resonance.orders.items()))

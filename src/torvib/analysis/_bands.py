@@ -21,11 +21,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import assemble
-from .errors import ModelError
-from .modal import Modes, modal
-from .pairing import paired_mac
-from .parameters import resolve, with_values
+from ..errors import ModelError
+from ..fe._assembly import assemble
+from ..model._parameters import resolve, with_values
+from ._modal import Modes, modal
+from ._pairing import paired_mac
 
 MAX_RANGES = 8
 """Most ranged parameters analysed at all corners (2^8 = 256 exact analyses)."""

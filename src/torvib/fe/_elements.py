@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import GearMesh, Material, Section
+from ..model._geometry import gear_radii
+from ..model._types import GearMesh, Material, Section
 
 
 def polar_moment(outer_diameter, inner_diameter):
@@ -28,16 +29,6 @@ def shaft_element(material: Material, section: Section):
     element_length = section.length / section.elements
     return (material.shear_modulus * jp / element_length,
             material.density * jp * element_length / 6.0)
-
-
-def gear_radii(mesh: GearMesh):
-    """Pitch radii (r_p, r_w) [m]: the given radius, else m_n z / (2 cos beta)."""
-    def radius(gear):
-        if gear.radius is not None:
-            return gear.radius
-        return mesh.normal_module * gear.teeth / (2.0 * np.cos(mesh.helix_angle))
-
-    return radius(mesh.pinion), radius(mesh.wheel)
 
 
 def mesh_stiffness(mesh: GearMesh):

@@ -20,11 +20,11 @@ import numpy as np
 import scipy.linalg
 from scipy.sparse.linalg import splu
 
-from .clusters import CLUSTER_TOL, find_clusters
-from .derivatives import parameter_derivatives
-from .modal import DENSE_LIMIT, Modes
-from .parameters import Parameter, ParameterColumns
-from .sensitivity import choose_modes, choose_parameters
+from ..analysis._modal import DENSE_LIMIT, Modes
+from ..model._parameters import Parameter, ParameterColumns
+from ._analytic import choose_modes, choose_parameters
+from ._clusters import CLUSTER_TOL, find_clusters
+from ._derivatives import parameter_derivatives
 
 
 @dataclass(frozen=True, eq=False)

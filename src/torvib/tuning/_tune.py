@@ -31,12 +31,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ModelError
-from .model import Model, Variable
-from .pairing import paired_mac
-from .parameters import resolve, with_values
-from .resonance import Resonance, resonance
-from .tuning_problem import Gaps, Problem, exclusion_gaps
+from ..analysis._pairing import paired_mac
+from ..analysis._resonance import Resonance, resonance
+from ..errors import ModelError
+from ..model._parameters import resolve, with_values
+from ..model._types import Model, Variable
+from ._problem import Gaps, Problem, exclusion_gaps
 
 TOUCHED_MIN = 0.2
 """Below this share of a mode's energy in the elements that the allowed parameters touch, the

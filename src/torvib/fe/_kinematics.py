@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assembly import System
-from .elements import mesh_sign
-from .errors import ModelError
-from .graph import propagate
-from .model import SpeedRange
+from ..errors import ModelError
+from ..model._types import SpeedRange
+from ._assembly import System
+from ._elements import mesh_sign
+from ._graph import propagate
 
 
 @dataclass(frozen=True)

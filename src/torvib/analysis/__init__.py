@@ -1,0 +1,40 @@
+"""Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
+
+from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._excitations import ExcitationLine, Excitations, excitations
+from ._modal import Modes, modal
+from ._pairing import mac, pair_modes, paired_mac
+from ._resonance import (
+    Crossing,
+    LeftOut,
+    ModeCheck,
+    Resonance,
+    check,
+    crossings,
+    passes,
+    resonance,
+    separation_margin,
+)
+
+__all__ = [
+    "Crossing",
+    "ExcitationLine",
+    "Excitations",
+    "FrequencyBands",
+    "LeftOut",
+    "ModeCheck",
+    "Modes",
+    "Resonance",
+    "check",
+    "crossings",
+    "excitations",
+    "fixed_bands",
+    "frequency_bands",
+    "mac",
+    "modal",
+    "pair_modes",
+    "paired_mac",
+    "passes",
+    "resonance",
+    "separation_margin",
+]
