@@ -40,7 +40,7 @@ from .analysis import (
     resonance,
     separation_margin,
 )
-from .errors import ModelError
+from .errors import ModelError, ModelWarning
 from .fe import Element, Kinematics, System, assemble, coefficients, kinematics
 from .model import (
     GROUND,
@@ -113,6 +113,7 @@ __all__ = [
     "ModeCheck",
     "Model",
     "ModelError",
+    "ModelWarning",
     "Modes",
     "Operation",
     "Order",

@@ -49,3 +49,38 @@ class ModelError(ValueError):
             where.append(f"key '{self.path}'")
         prefix = ", ".join(where)
         return f"{prefix}: {self.message}" if prefix else self.message
+
+
+class ModelWarning(UserWarning):
+    """A model that can be analysed but looks wrong (an implausible value, a loose part).
+
+    Issued with :func:`warnings.warn`; the command line prints every one on stderr
+    (``torvib: warning: ...``) and lists them under ``warnings`` in its JSON output.
+    Same fields as :class:`ModelError`.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str | None = None,
+        source: str | None = None,
+        line: int | None = None,
+    ) -> None:
+        self.message = message
+        self.path = path
+        self.source = source
+        self.line = line
+        super().__init__(str(self))
+
+    def located(self, *, source: str | None, line: int | None) -> ModelWarning:
+        """The same warning with the file and line filled in (where not already known)."""
+        return ModelWarning(self.message, path=self.path, source=self.source or source,
+                            line=self.line or line)
+
+    def as_dict(self) -> dict:
+        """JSON form: message, path, source, line (None where unknown)."""
+        return {"message": self.message, "path": self.path, "source": self.source,
+                "line": self.line}
+
+    __str__ = ModelError.__str__

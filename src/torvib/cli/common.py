@@ -6,7 +6,16 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import ModelError
+from ..errors import ModelError, ModelWarning
+
+#: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
+RECORDED_WARNINGS: list = []
+
+
+def model_warnings() -> list[dict]:
+    """The model warnings issued so far by the current command, in JSON form."""
+    return [w.message.as_dict() for w in RECORDED_WARNINGS
+            if isinstance(w.message, ModelWarning)]
 
 
 def percent(share: float) -> str:
@@ -14,7 +23,9 @@ def percent(share: float) -> str:
 
 
 def write_json(data: dict, target: str) -> None:
-    """Write ``data`` as JSON to a file, or to stdout for ``-``."""
+    """Write ``data`` as JSON to a file, or to stdout for ``-``, with the model warnings."""
+    if "warnings" not in data:
+        data = {**data, "warnings": model_warnings()}
     text = json.dumps(data, indent=2, allow_nan=False)
     if target == "-":
         sys.stdout.write(text + "\n")

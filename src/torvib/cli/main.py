@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
-from ..errors import ModelError
+from ..errors import ModelError, ModelWarning
+from . import common
 from . import modal as modal_command
 from . import resonance as resonance_command
 from . import sensitivity as sensitivity_command
@@ -38,7 +40,18 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.run(args) or 0)
+        with warnings.catch_warnings(record=True) as recorded:
+            warnings.simplefilter("always", ModelWarning)
+            common.RECORDED_WARNINGS = recorded
+            try:
+                return int(args.run(args) or 0)
+            finally:
+                common.RECORDED_WARNINGS = []
+                for w in recorded:
+                    if issubclass(w.category, ModelWarning):
+                        print(f"torvib: warning: {w.message}", file=sys.stderr)
+                    else:  # not the model's fault: pass it on as Python would
+                        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     except ModelError as exc:
         print(f"torvib: error: {exc}", file=sys.stderr)
         return 2
