@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ..errors import ModelError
+from . import _transient as transient
 from . import _units as units
 from ._types import (
     Disk,
@@ -99,10 +100,12 @@ def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
 
 def _material(data, path: Path) -> Material:
     data = _mapping(data, path)
-    _keys(data, path, required=("shear_modulus", "density"))
+    _keys(data, path, required=("shear_modulus", "density"), optional=("fatigue",))
     return Material(
         shear_modulus=_value(data, "shear_modulus", units.MODULUS, path),
         density=_value(data, "density", units.DENSITY, path),
+        fatigue=transient.fatigue(data["fatigue"], (*path, "fatigue"))
+        if data.get("fatigue") is not None else None,
     )
 
 
@@ -161,13 +164,14 @@ def _disk(data, path: Path) -> Disk:
 
 def _spring(data, path: Path) -> Spring:
     data = _mapping(data, path)
-    _keys(data, path, required=("between", "stiffness"))
+    _keys(data, path, required=("between", "stiffness"), optional=("rated_torque",))
     between = _nodes(data["between"], (*path, "between"))
     if len(between) != 2:
         raise ModelError(f"expected two nodes (one may be 'ground'), got {len(between)}",
                          path=dotted((*path, "between")))
     return Spring(between=between,
-                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path))
+                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path),
+                  rated_torque=_value(data, "rated_torque", transient.TORQUE, path))
 
 
 def _gear(data, path: Path) -> Gear:
@@ -317,7 +321,7 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning")
+             "resonance", "tuning", "transient")
 
 
 def model_from_dict(data: dict) -> Model:
@@ -344,5 +348,7 @@ def model_from_dict(data: dict) -> Model:
         if data.get("resonance") is not None else ResonanceSpec(),
         tuning=_tuning(data["tuning"], ("tuning",))
         if data.get("tuning") is not None else TuningSpec(),
+        transient=transient.transient(data["transient"])
+        if data.get("transient") is not None else None,
     )
     return model

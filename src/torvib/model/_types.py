@@ -12,16 +12,24 @@ addressed by reference strings:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._transient import Fatigue, TransientSpec
 
 GROUND = "ground"
 
 
 @dataclass(frozen=True)
 class Material:
-    """Shaft material: shear modulus G [Pa] and density rho [kg/m^3]."""
+    """Shaft material: shear modulus G [Pa] and density rho [kg/m^3].
+
+    ``fatigue``: its S-N curve in shear for the transient fatigue check (None: no check).
+    """
 
     shear_modulus: float
     density: float
+    fatigue: Fatigue | None = None
 
 
 @dataclass(frozen=True)
@@ -61,10 +69,15 @@ class Disk:
 
 @dataclass(frozen=True)
 class Spring:
-    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``."""
+    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``.
+
+    ``rated_torque`` [N m]: the peak torque the part may carry in a transient (None: no
+    check).
+    """
 
     between: tuple[str, str]
     stiffness: float
+    rated_torque: float | None = None
 
 
 @dataclass(frozen=True)
@@ -193,3 +206,4 @@ class Model:
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
+    transient: TransientSpec | None = None

@@ -8,6 +8,7 @@ from collections import OrderedDict
 from ..errors import ModelError
 from ._geometry import gear_radii
 from ._nodes import Nodes, layout_key, number_nodes
+from ._transient import check_fatigue, check_transient
 from ._types import GROUND, Model, SpeedRange
 
 _RATIO_TOLERANCE = 0.01
@@ -325,4 +326,15 @@ def validate(model: Model) -> Nodes:
     _operation_values(model)
     _resonance(model)
     _tuning(model)
+    _transient(model, nodes)
     return nodes
+
+
+def _transient(model: Model, nodes: Nodes) -> None:
+    for name, material in model.materials.items():
+        if material.fatigue is not None:
+            check_fatigue(material.fatigue, f"materials.{name}.fatigue")
+    for name, spring in model.springs.items():
+        _positive(spring.rated_torque, f"springs.{name}.rated_torque", "rated torque")
+    if model.transient is not None:
+        check_transient(model.transient, model, lambda ref, path: nodes.resolve(ref, path=path))

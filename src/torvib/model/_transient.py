@@ -1,0 +1,529 @@
+"""The ``transient`` section of a model file: its dataclasses, parsing and checks.
+
+A transient run (dynamics.md 5) starts from rest or from the steady running state and
+integrates the equations of motion under a driving motor, resisting torques and events.
+Everything here is SI (speeds in rpm, as everywhere in the model); nothing computes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from . import _units as units
+
+TORQUE = units.Kind("torque", "[mass] * [length] ** 2 / [time] ** 2", "N*m", "20 kN*m",
+                    display="kN*m")
+TIME = units.Kind("time", "[time]", "s", "10 s")
+STRESS = units.Kind("stress", "[mass] / [length] / [time] ** 2", "Pa", "200 MPa",
+                    display="MPa")
+
+MOTOR_KINDS = ("synchronous", "induction", "table")
+EVENT_KINDS = ("step", "ramp", "short_circuit", "trip")
+
+
+@dataclass(frozen=True)
+class SpeedTorque:
+    """A torque [N m] that may depend on speed [rpm].
+
+    Three forms: a constant ``value``; a power law T = value (|n| / at_speed_rpm)^exponent;
+    a table ``speeds_rpm`` -> ``values``, linear, held constant beyond its ends.
+    """
+
+    value: float | None = None
+    at_speed_rpm: float | None = None
+    exponent: float = 0.0
+    speeds_rpm: tuple[float, ...] | None = None
+    values: tuple[float, ...] | None = None
+
+    def at(self, speed_rpm):
+        """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
+        n = np.abs(np.asarray(speed_rpm, dtype=float))
+        if self.speeds_rpm is not None:
+            return np.interp(n, self.speeds_rpm, self.values)
+        if self.at_speed_rpm is None or self.exponent == 0:
+            return np.full_like(n, self.value)
+        return self.value * (n / self.at_speed_rpm) ** self.exponent
+
+
+@dataclass(frozen=True)
+class Fatigue:
+    """An S-N curve in shear (Basquin) with Goodman's mean-stress correction.
+
+    N = cycles (stress_amplitude / tau_a,eq)^exponent with tau_a,eq = tau_a / (1 - |tau_m| /
+    ultimate_strength) (dynamics.md 6); stresses in Pa.
+    """
+
+    stress_amplitude: float
+    cycles: float
+    exponent: float
+    ultimate_strength: float
+
+
+@dataclass(frozen=True)
+class SlipTable:
+    """A torque [N m] over the slip s = 1 - n / n_sync, interpolated linearly."""
+
+    slip: tuple[float, ...]
+    torque: tuple[float, ...]
+
+    def at(self, slip):
+        """T(s); beyond the table, held at its end values (standstill side, s > 1) or
+        continued along its last segment (s below the smallest tabulated slip)."""
+        order = np.argsort(self.slip)
+        s_tab = np.asarray(self.slip, dtype=float)[order]
+        t_tab = np.asarray(self.torque, dtype=float)[order]
+        s = np.asarray(slip, dtype=float)
+        value = np.interp(s, s_tab, t_tab)
+        if len(s_tab) >= 2 and s_tab[1] > s_tab[0]:
+            slope = (t_tab[1] - t_tab[0]) / (s_tab[1] - s_tab[0])
+            value = np.where(s < s_tab[0], t_tab[0] + slope * (s - s_tab[0]), value)
+        return value
+
+
+@dataclass(frozen=True)
+class Motor:
+    """The driving torque of a transient run, at node ``at`` (default: operation.driver).
+
+    ``kind`` ``"synchronous"``: asynchronous start, T = T_avg(s) + T_p(s) sin(psi) with
+    psi = 2 (omega_line t - p phi_motor) (dynamics.md 5); ``"induction"``: T_avg(s) only;
+    ``"table"``: T(t) from ``times`` [s] and ``torques`` [N m], linear.
+    """
+
+    kind: str
+    at: str | None = None
+    line_frequency_hz: float | None = None
+    pole_pairs: int | None = None
+    average_torque: SlipTable | None = None
+    pulsating_torque: SlipTable | None = None
+    times: tuple[float, ...] | None = None
+    torques: tuple[float, ...] | None = None
+
+    @property
+    def synchronous_rpm(self) -> float | None:
+        """n_sync = 60 f_line / p [rpm] (None for a time table)."""
+        if self.line_frequency_hz is None or self.pole_pairs is None:
+            return None
+        return 60.0 * self.line_frequency_hz / self.pole_pairs
+
+
+@dataclass(frozen=True)
+class Resisting:
+    """A torque opposing the motion of node ``at``: -sign(n) T(|n|), n the node's speed."""
+
+    at: str
+    torque: SpeedTorque
+
+
+@dataclass(frozen=True)
+class Event:
+    """A torque added at node ``at`` from time ``start`` [s].
+
+    ``step``: ``torque`` [N m] from ``start`` on; ``ramp``: rising linearly to ``torque``
+    over ``rise`` [s]; ``short_circuit``: base sum_h a_h exp(-t'/tau) sin(h omega_line t'),
+    t' = t - start; ``trip``: the motor is switched off at ``start`` (no ``at``).
+    """
+
+    kind: str
+    start: float
+    at: str | None = None
+    torque: float | None = None
+    rise: float | None = None
+    line_frequency_hz: float | None = None
+    amplitudes: tuple[float, ...] = ()
+    time_constant: float | None = None
+    base: float | None = None
+
+
+@dataclass(frozen=True)
+class GroundGears:
+    """The gears on the ground (a mill's girth gear) turning as one rigid body in the run:
+    a node ``name`` of inertia [kg m^2], to which resisting torques may be applied."""
+
+    inertia: float
+    name: str = "ground_gears"
+
+
+@dataclass(frozen=True)
+class TransientSpec:
+    """The file's ``transient`` section (see docs/transient.md).
+
+    ``until_speed`` is a fraction of the driver's synchronous speed (of operation.speed for
+    a table motor); ``rtol`` the integrator's relative error bound; ``modes_up_to_hz`` the
+    highest eigenfrequency integrated dynamically (None: automatic); ``events_required``
+    the number of such events the shafts must survive (``--strict``); ``fatigue_safety``
+    divides the allowable number of events.
+    """
+
+    start: str = "rest"
+    duration: float = 1.0
+    until_speed: float | None = None
+    motor: Motor | None = None
+    resisting: dict[str, Resisting] = field(default_factory=dict)
+    events: dict[str, Event] = field(default_factory=dict)
+    output_step: float | None = None
+    rtol: float | None = None
+    modes_up_to_hz: float | None = None
+    ground_gears: GroundGears | None = None
+    events_required: float | None = None
+    fatigue_safety: float = 1.0
+
+
+# --- parsing -----------------------------------------------------------------------------
+
+def _dotted(path) -> str:
+    return ".".join(str(p) for p in path)
+
+
+def _mapping(data, path, what="a mapping of keys") -> dict:
+    if not isinstance(data, dict):
+        raise ModelError(f"expected {what}, got {_describe(data)}", path=_dotted(path))
+    return data
+
+
+def _describe(value) -> str:
+    return "nothing (an empty value)" if value is None else f"{type(value).__name__} {value!r}"
+
+
+def _keys(data: dict, path, *, required=(), optional=()) -> None:
+    allowed = set(required) | set(optional)
+    for key in data:
+        if key not in allowed:
+            raise ModelError(f"unknown key '{key}'; allowed here: {', '.join(sorted(allowed))}",
+                             path=_dotted((*path, key)))
+    for key in required:
+        if key not in data:
+            raise ModelError(f"missing key '{key}'", path=_dotted((*path, key)))
+
+
+def _value(data: dict, key: str, kind, path, default=None):
+    if key not in data:
+        return default
+    return units.parse(data[key], kind, path=_dotted((*path, key)))
+
+
+def _number(data: dict, key: str, path, default=None):
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(f"expected a number, got {_describe(value)}",
+                         path=_dotted((*path, key)))
+    return float(value)
+
+
+def _node(data: dict, key: str, path) -> str:
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, str) or not value.strip():
+        raise ModelError(f"expected a node reference such as 'input.8' or 'motor', got "
+                         f"{_describe(value)}", path=_dotted((*path, key)))
+    return value.strip()
+
+
+def _list(data: dict, key: str, kind, path, *, least: int = 1) -> tuple[float, ...]:
+    raw = data[key]
+    if not isinstance(raw, list) or len(raw) < least:
+        raise ModelError(f"expected a list of {least} or more values, got {_describe(raw)}",
+                         path=_dotted((*path, key)))
+    return tuple(units.parse(v, kind, path=_dotted((*path, key, i))) for i, v in enumerate(raw))
+
+
+def speed_torque(data, path) -> SpeedTorque:
+    """A torque: a number or unit string, ``{value, at_speed, exponent}`` or a table
+    ``{speeds: [...], values: [...]}``."""
+    if not isinstance(data, dict):
+        return SpeedTorque(value=units.parse(data, TORQUE, path=_dotted(path)))
+    if "speeds" in data or "values" in data:
+        _keys(data, path, required=("speeds", "values"))
+        speeds = _list(data, "speeds", units.SPEED, path, least=2)
+        values = _list(data, "values", TORQUE, path, least=2)
+        if len(speeds) != len(values):
+            raise ModelError(f"{len(speeds)} speeds but {len(values)} values: the table "
+                             f"needs one torque per speed", path=_dotted((*path, "values")))
+        return SpeedTorque(speeds_rpm=speeds, values=values)
+    _keys(data, path, required=("value",), optional=("at_speed", "exponent"))
+    if "exponent" in data and "at_speed" not in data:
+        raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
+                         path=_dotted((*path, "at_speed")))
+    return SpeedTorque(value=_value(data, "value", TORQUE, path),
+                       at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
+                       exponent=_number(data, "exponent", path, 0.0))
+
+
+def fatigue(data, path) -> Fatigue:
+    """A material's ``fatigue`` mapping."""
+    data = _mapping(data, path, what="{stress_amplitude, cycles, exponent, ultimate_strength}")
+    _keys(data, path, required=("stress_amplitude", "cycles", "exponent", "ultimate_strength"))
+    return Fatigue(stress_amplitude=_value(data, "stress_amplitude", STRESS, path),
+                   cycles=_number(data, "cycles", path),
+                   exponent=_number(data, "exponent", path),
+                   ultimate_strength=_value(data, "ultimate_strength", STRESS, path))
+
+
+def _slip_table(data, path) -> SlipTable:
+    data = _mapping(data, path, what="a table {slip: [...], torque: [...]}")
+    _keys(data, path, required=("slip", "torque"))
+    slip = _list(data, "slip", units.FRACTION, path, least=2)
+    torque = _list(data, "torque", TORQUE, path, least=2)
+    if len(slip) != len(torque):
+        raise ModelError(f"{len(slip)} slips but {len(torque)} torques: the table needs one "
+                         f"torque per slip", path=_dotted((*path, "torque")))
+    return SlipTable(slip=slip, torque=torque)
+
+
+def _motor(data, path) -> Motor:
+    data = _mapping(data, path)
+    kind = data.get("kind", "synchronous")
+    if kind not in MOTOR_KINDS:
+        raise ModelError(f"kind must be one of {', '.join(MOTOR_KINDS)}, got {kind!r}",
+                         path=_dotted((*path, "kind")))
+    if kind == "table":
+        _keys(data, path, required=("kind", "time", "torque"), optional=("at",))
+        times = _list(data, "time", TIME, path, least=2)
+        torques = _list(data, "torque", TORQUE, path, least=2)
+        if len(times) != len(torques):
+            raise ModelError(f"{len(times)} times but {len(torques)} torques",
+                             path=_dotted((*path, "torque")))
+        return Motor(kind=kind, at=_node(data, "at", path) if "at" in data else None,
+                     times=times, torques=torques)
+    required = ("line_frequency", "pole_pairs", "average_torque")
+    optional = ("kind", "at") + (("pulsating_torque",) if kind == "synchronous" else ())
+    _keys(data, path, required=required, optional=optional)
+    pairs = data["pole_pairs"]
+    if isinstance(pairs, bool) or not isinstance(pairs, int) or pairs < 1:
+        raise ModelError(f"pole_pairs must be a whole number of 1 or more, got "
+                         f"{_describe(pairs)}", path=_dotted((*path, "pole_pairs")))
+    return Motor(
+        kind=kind, at=_node(data, "at", path) if "at" in data else None,
+        line_frequency_hz=_value(data, "line_frequency", units.FREQUENCY, path),
+        pole_pairs=pairs,
+        average_torque=_slip_table(data["average_torque"], (*path, "average_torque")),
+        pulsating_torque=_slip_table(data["pulsating_torque"], (*path, "pulsating_torque"))
+        if "pulsating_torque" in data else None)
+
+
+def _resisting(data, path) -> Resisting:
+    data = _mapping(data, path, what="{at: NODE, torque: ...}")
+    _keys(data, path, required=("at", "torque"))
+    return Resisting(at=_node(data, "at", path), torque=speed_torque(data["torque"],
+                                                                     (*path, "torque")))
+
+
+def _event(data, path) -> Event:
+    data = _mapping(data, path, what="an event {at, start, torque} or {kind: short_circuit, "
+                    "...}")
+    kind = data.get("kind", "ramp" if "rise" in data else "step")
+    if kind not in EVENT_KINDS:
+        raise ModelError(f"kind must be one of {', '.join(EVENT_KINDS)}, got {kind!r}",
+                         path=_dotted((*path, "kind")))
+    common = ("kind", "start")
+    if kind == "trip":
+        _keys(data, path, required=("start",), optional=common)
+        return Event(kind=kind, start=_value(data, "start", TIME, path))
+    if kind == "short_circuit":
+        _keys(data, path, required=("at", "start", "line_frequency", "amplitudes",
+                                    "time_constant", "base"), optional=common)
+        amplitudes = _list(data, "amplitudes", units.FRACTION, path)
+        return Event(kind=kind, start=_value(data, "start", TIME, path),
+                     at=_node(data, "at", path),
+                     line_frequency_hz=_value(data, "line_frequency", units.FREQUENCY, path),
+                     amplitudes=amplitudes,
+                     time_constant=_value(data, "time_constant", TIME, path),
+                     base=_value(data, "base", TORQUE, path))
+    _keys(data, path, required=("at", "start", "torque") + (("rise",) if kind == "ramp" else ()),
+          optional=common)
+    return Event(kind=kind, start=_value(data, "start", TIME, path), at=_node(data, "at", path),
+                 torque=_value(data, "torque", TORQUE, path),
+                 rise=_value(data, "rise", TIME, path))
+
+
+def _named(data: dict, key: str, path, build) -> dict:
+    if data.get(key) is None:
+        return {}
+    section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
+    return {str(name): build(item, (*path, key, name)) for name, item in section.items()}
+
+
+TRANSIENT_KEYS = ("start", "duration", "until", "motor", "resisting", "events", "output_step",
+                  "rtol", "modes_up_to", "ground_gears", "events_required", "fatigue_safety")
+
+
+def transient(data, path=("transient",)) -> TransientSpec:
+    """Parse the ``transient`` section."""
+    data = _mapping(data, path)
+    _keys(data, path, optional=TRANSIENT_KEYS)
+    start = data.get("start", "rest")
+    if start not in ("rest", "running"):
+        raise ModelError(f"start must be 'rest' or 'running', got {_describe(start)}",
+                         path=_dotted((*path, "start")))
+    until = None
+    if data.get("until") is not None:
+        raw = _mapping(data["until"], (*path, "until"), what="{speed: 98 %}")
+        _keys(raw, (*path, "until"), required=("speed",))
+        until = _value(raw, "speed", units.FRACTION, (*path, "until"))
+    ground = None
+    if data.get("ground_gears") is not None:
+        where = (*path, "ground_gears")
+        raw = _mapping(data["ground_gears"], where, what="{inertia: ..., name: ...}")
+        _keys(raw, where, required=("inertia",), optional=("name",))
+        name = raw.get("name", "ground_gears")
+        if not isinstance(name, str) or not name.strip() or "." in name:
+            raise ModelError(f"expected a name without '.', got {_describe(name)}",
+                             path=_dotted((*where, "name")))
+        ground = GroundGears(inertia=_value(raw, "inertia", units.INERTIA, where),
+                             name=name.strip())
+    return TransientSpec(
+        start=start,
+        duration=_value(data, "duration", TIME, path, TransientSpec.duration),
+        until_speed=until,
+        motor=_motor(data["motor"], (*path, "motor")) if data.get("motor") is not None
+        else None,
+        resisting=_named(data, "resisting", path, _resisting),
+        events=_named(data, "events", path, _event),
+        output_step=_value(data, "output_step", TIME, path),
+        rtol=_number(data, "rtol", path),
+        modes_up_to_hz=_value(data, "modes_up_to", units.FREQUENCY, path),
+        ground_gears=ground,
+        events_required=_number(data, "events_required", path),
+        fatigue_safety=_number(data, "fatigue_safety", path, 1.0),
+    )
+
+
+# --- checks ------------------------------------------------------------------------------
+
+def _positive(value, path: str, what: str, *, allow_zero: bool = False) -> None:
+    if value is None:
+        return
+    if not math.isfinite(value):
+        raise ModelError(f"{what} must be a finite number, got {value!r}", path=path)
+    if value < 0 or (value == 0 and not allow_zero):
+        bound = "zero or more" if allow_zero else "positive"
+        raise ModelError(f"{what} must be {bound}, got {value:g}", path=path)
+
+
+def check_fatigue(spec: Fatigue, path: str) -> None:
+    _positive(spec.stress_amplitude, f"{path}.stress_amplitude", "stress amplitude")
+    _positive(spec.cycles, f"{path}.cycles", "cycles")
+    _positive(spec.exponent, f"{path}.exponent", "exponent")
+    _positive(spec.ultimate_strength, f"{path}.ultimate_strength", "ultimate strength")
+    if spec.ultimate_strength <= spec.stress_amplitude:
+        raise ModelError(f"the ultimate strength {spec.ultimate_strength / 1e6:g} MPa must be "
+                         f"above the reference stress amplitude "
+                         f"{spec.stress_amplitude / 1e6:g} MPa",
+                         path=f"{path}.ultimate_strength")
+
+
+def _check_speed_torque(torque: SpeedTorque, path: str) -> None:
+    if torque.speeds_rpm is not None:
+        if any(b <= a for a, b in zip(torque.speeds_rpm, torque.speeds_rpm[1:], strict=False)):
+            raise ModelError("speeds must increase", path=f"{path}.speeds")
+        for i, n in enumerate(torque.speeds_rpm):
+            _positive(n, f"{path}.speeds.{i}", "speed", allow_zero=True)
+        for i, v in enumerate(torque.values):
+            _positive(v, f"{path}.values.{i}", "resisting torque", allow_zero=True)
+        return
+    _positive(torque.value, f"{path}.value" if torque.at_speed_rpm is not None else path,
+              "resisting torque", allow_zero=True)
+    _positive(torque.at_speed_rpm, f"{path}.at_speed", "speed")
+    _positive(torque.exponent, f"{path}.exponent", "exponent", allow_zero=True)
+
+
+def _check_slip_table(table: SlipTable, path: str) -> None:
+    for i, s in enumerate(table.slip):
+        if not 0.0 <= s <= 1.0:
+            raise ModelError(f"a slip lies in 0..1 (1 at standstill, 0 at synchronous speed), "
+                             f"got {s:g}", path=f"{path}.slip.{i}")
+    if len(set(table.slip)) != len(table.slip):
+        raise ModelError("a slip is listed twice", path=f"{path}.slip")
+
+
+def check_transient(spec: TransientSpec, model, resolve) -> None:
+    """Check the transient section's values and references.
+
+    ``resolve(ref, path)`` resolves a node reference of the model (raising ModelError);
+    the ground gears' node, where defined, is accepted too.
+    """
+    p = "transient"
+    extra = spec.ground_gears.name if spec.ground_gears is not None else None
+
+    def node(ref: str, path: str) -> None:
+        if ref != extra:
+            resolve(ref, path)
+
+    if not spec.duration > 0 or not math.isfinite(spec.duration):
+        raise ModelError(f"duration must be positive, got {spec.duration:g} s",
+                         path=f"{p}.duration")
+    if spec.until_speed is not None and not 0 < spec.until_speed <= 1.5:
+        raise ModelError(f"until speed must be a share in (0, 150 %] of the driver's "
+                         f"synchronous (or rated) speed, got {spec.until_speed:g}",
+                         path=f"{p}.until.speed")
+    _positive(spec.output_step, f"{p}.output_step", "output step")
+    if spec.output_step is not None and spec.output_step > spec.duration:
+        raise ModelError(f"output step {spec.output_step:g} s is longer than the duration "
+                         f"{spec.duration:g} s", path=f"{p}.output_step")
+    if spec.rtol is not None and not 1e-12 <= spec.rtol <= 1e-2:
+        raise ModelError(f"rtol must lie in [1e-12, 1e-2], got {spec.rtol:g}", path=f"{p}.rtol")
+    _positive(spec.modes_up_to_hz, f"{p}.modes_up_to", "frequency")
+    _positive(spec.events_required, f"{p}.events_required", "number of events")
+    _positive(spec.fatigue_safety, f"{p}.fatigue_safety", "safety factor")
+    if spec.ground_gears is not None:
+        gp = f"{p}.ground_gears"
+        _positive(spec.ground_gears.inertia, f"{gp}.inertia", "inertia")
+        if not any(g.ground for m in model.gear_meshes.values() for g in (m.pinion, m.wheel)):
+            raise ModelError("the model has no gear on the ground (ground: true) to turn",
+                             path=gp)
+        try:
+            resolve(spec.ground_gears.name, f"{gp}.name")
+        except ModelError:
+            pass
+        else:
+            raise ModelError(f"'{spec.ground_gears.name}' already names a node of the model",
+                             path=f"{gp}.name")
+    op = model.operation
+    if spec.start == "running" and (op is None or op.speed_rpm is None):
+        raise ModelError("a 'running' start needs operation.speed (the steady speed)",
+                         path=f"{p}.start")
+    motor = spec.motor
+    if motor is not None:
+        mp = f"{p}.motor"
+        if motor.at is not None:
+            node(motor.at, f"{mp}.at")
+        elif op is None:
+            raise ModelError("the motor needs a node: give 'at' or operation.driver",
+                             path=f"{mp}.at")
+        if motor.kind == "table":
+            if any(b <= a for a, b in zip(motor.times, motor.times[1:], strict=False)):
+                raise ModelError("times must increase", path=f"{mp}.time")
+        else:
+            _positive(motor.line_frequency_hz, f"{mp}.line_frequency", "line frequency")
+            _check_slip_table(motor.average_torque, f"{mp}.average_torque")
+            if motor.pulsating_torque is not None:
+                _check_slip_table(motor.pulsating_torque, f"{mp}.pulsating_torque")
+    if spec.until_speed is not None and motor is None:
+        raise ModelError("'until' needs a motor (its synchronous or rated speed)",
+                         path=f"{p}.until")
+    if spec.until_speed is not None and motor.kind == "table" and op is None:
+        raise ModelError("'until' with a table motor needs operation.speed (the rated speed)",
+                         path=f"{p}.until")
+    for name, res in spec.resisting.items():
+        rp = f"{p}.resisting.{name}"
+        node(res.at, f"{rp}.at")
+        _check_speed_torque(res.torque, f"{rp}.torque")
+    for name, event in spec.events.items():
+        ep = f"{p}.events.{name}"
+        _positive(event.start, f"{ep}.start", "start time", allow_zero=True)
+        if event.kind == "trip":
+            if motor is None:
+                raise ModelError("a trip switches the motor off: the run has no motor",
+                                 path=ep)
+            continue
+        node(event.at, f"{ep}.at")
+        if event.kind == "ramp":
+            _positive(event.rise, f"{ep}.rise", "rise time")
+        if event.kind == "short_circuit":
+            _positive(event.line_frequency_hz, f"{ep}.line_frequency", "line frequency")
+            _positive(event.time_constant, f"{ep}.time_constant", "time constant")
+            _positive(event.base, f"{ep}.base", "base torque")
