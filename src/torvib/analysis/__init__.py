@@ -3,6 +3,7 @@
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
+from ._modal_damping import ModalDamping, modal_damping
 from ._pairing import mac, pair_modes, paired_mac
 from ._resonance import (
     Crossing,
@@ -22,6 +23,7 @@ __all__ = [
     "Excitations",
     "FrequencyBands",
     "LeftOut",
+    "ModalDamping",
     "ModeCheck",
     "Modes",
     "Resonance",
@@ -32,6 +34,7 @@ __all__ = [
     "frequency_bands",
     "mac",
     "modal",
+    "modal_damping",
     "pair_modes",
     "paired_mac",
     "passes",

@@ -1,6 +1,29 @@
-"""The finite-element model: element coefficients, layout, assembly of M and K, kinematics."""
+"""The finite-element model: element coefficients, layout, assembly of M and K, damping
+matrices C and H, element torques, kinematics, static torques."""
 
 from ._assembly import Element, System, assemble, coefficients
+from ._damping import (
+    DampingMatrices,
+    TorqueRows,
+    damping_coefficients,
+    damping_matrices,
+    torque_rows,
+)
 from ._kinematics import Kinematics, kinematics
+from ._static import StaticTorques, static_torques
 
-__all__ = ["Element", "Kinematics", "System", "assemble", "coefficients", "kinematics"]
+__all__ = [
+    "DampingMatrices",
+    "Element",
+    "Kinematics",
+    "StaticTorques",
+    "System",
+    "TorqueRows",
+    "assemble",
+    "coefficients",
+    "damping_coefficients",
+    "damping_matrices",
+    "kinematics",
+    "static_torques",
+    "torque_rows",
+]

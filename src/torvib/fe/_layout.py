@@ -43,7 +43,17 @@ class Pattern:
 
 @dataclass(frozen=True, eq=False)
 class Structure:
-    """Topology of a model: DOFs, element names and kinds, triplet layout, bodies."""
+    """Topology of a model: DOFs, element names and kinds, triplet layout, bodies.
+
+    ``c`` holds the triplets of the elements' viscous damping matrix (disks to the frame,
+    springs' parallel dampers, dampers), over the damping coefficients of
+    :func:`torvib.fe.damping_coefficients`. The element torques are rows: ``tk`` gives the
+    elastic torque of each row from the K coefficients (rows of a pattern are torque rows,
+    columns DOFs), ``tc`` the damping torque per unit angular velocity from the C
+    coefficients; ``torque_element[row]`` is the element of each row and
+    ``torque_rows[e]`` the (start, stop) rows of element e (one row per finite element of a
+    shaft section, one per spring, mesh (the pinion torque) and damper; none for disks).
+    """
 
     nodes: Nodes
     names: tuple[str, ...]
@@ -55,6 +65,15 @@ class Structure:
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
     free_starts: tuple[int, ...]
+    c: Pattern | None = None
+    tk: Pattern | None = None
+    tc: Pattern | None = None
+    torque_element: np.ndarray | None = None
+    torque_rows: tuple[tuple[int, int], ...] = ()
+
+    @property
+    def n_torques(self) -> int:
+        return 0 if self.torque_element is None else len(self.torque_element)
 
 
 class _Builder:
@@ -71,8 +90,9 @@ class _Builder:
                            np.asarray(pattern, dtype=float)))
         self.n_coef += n_coef
 
-    def empty(self) -> None:
+    def empty(self, n_coef: int = 0) -> None:
         self.parts.append((np.zeros(0, np.intp),) * 3 + (np.zeros(0),))
+        self.n_coef += n_coef
 
     def build(self, n_dof: int) -> Pattern:
         lengths = [len(p[0]) for p in self.parts]
@@ -91,8 +111,52 @@ def _pair(i: np.ndarray, j: np.ndarray):
     return np.concatenate([i, j, i, j]), np.concatenate([i, j, j, i])
 
 
+class _Torques:
+    """Torque rows of the elements: elastic (over K coefficients), viscous (over C ones)."""
+
+    def __init__(self) -> None:
+        self.tk, self.tc = _Builder(), _Builder()
+        self.element: list[int] = []
+        self.spans: list[tuple[int, int]] = []
+
+    def add(self, element: int, n_rows: int, elastic=None, viscous=None) -> None:
+        """``elastic``/``viscous``: (local rows, cols, coefficient offsets, pattern, n_coef),
+        or the number of the element's coefficients (of K, of C) that give no torque."""
+        start = len(self.element)
+        for builder, part in ((self.tk, elastic), (self.tc, viscous)):
+            if part is None or isinstance(part, int):
+                builder.empty(part or 0)
+            else:
+                rows, cols, offsets, pattern, n_coef = part
+                builder.add(start + np.asarray(rows, dtype=np.intp), cols, offsets, pattern,
+                            n_coef)
+        self.element.extend([element] * n_rows)
+        self.spans.append((start, start + n_rows))
+
+    def two_node(self, element: int, ends, n_coef_k: int | None, n_coef_c: int | None):
+        """One row: coefficient x (x_b - x_a), or x at the one end off the frame."""
+        if None in ends:
+            dof = ends[0] if ends[1] is None else ends[1]
+            part = ([0], [dof], [0], [1.0])
+        else:
+            part = ([0, 0], [ends[0], ends[1]], [0, 0], [-1.0, 1.0])
+        self.add(element, 1, None if n_coef_k is None else (*part, n_coef_k),
+                 None if n_coef_c is None else (*part, n_coef_c))
+
+
+def _two_node(builder: _Builder, ends) -> None:
+    """[[1, -1], [-1, 1]] between two DOFs, or 1 on the diagonal where one end is ground."""
+    if None in ends:
+        dof = ends[0] if ends[1] is None else ends[1]
+        builder.add([dof], [dof], [0], [1.0], 1)
+    else:
+        rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
+        builder.add(rows, cols, np.zeros(4), [1.0, 1.0, -1.0, -1.0], 1)
+
+
 def _build(model: Model, nodes: Nodes) -> Structure:
-    k, m = _Builder(), _Builder()
+    k, m, c = _Builder(), _Builder(), _Builder()
+    torques = _Torques()
     names, kinds = [], []
     positions = {}
     for name, shaft in model.shafts.items():
@@ -104,6 +168,11 @@ def _build(model: Model, nodes: Nodes) -> Structure:
             rows, cols = _pair(i, i + 1)
             k.add(rows, cols, np.zeros(4 * n), np.repeat([1.0, 1.0, -1.0, -1.0], n), 1)
             m.add(rows, cols, np.zeros(4 * n), np.repeat([2.0, 2.0, 1.0, 1.0], n), 1)
+            c.empty()
+            local = np.arange(n)
+            torques.add(len(names), n, elastic=(np.concatenate([local, local]),
+                                                np.concatenate([i, i + 1]), np.zeros(2 * n),
+                                                np.repeat([-1.0, 1.0], n), 1))
             names.append(f"{name}.sections.{index}")
             kinds.append("shaft section")
             steps.append(np.full(n, section.length / n))
@@ -114,6 +183,8 @@ def _build(model: Model, nodes: Nodes) -> Structure:
                 [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
         k.empty()
         m.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
+        c.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
+        torques.add(len(names), 0, viscous=1)
         names.append(name)
         kinds.append("disk")
     # Shaft elements and springs between nodes join nodes into rigidly turning bodies.
@@ -133,6 +204,8 @@ def _build(model: Model, nodes: Nodes) -> Structure:
             joined_rows.append(rows)
             joined_cols.append(cols)
         m.empty()
+        _two_node(c, ends)
+        torques.two_node(len(names), ends, 1, 1)
         names.append(name)
         kinds.append("spring")
     mesh_dofs = {}
@@ -150,8 +223,22 @@ def _build(model: Model, nodes: Nodes) -> Structure:
         else:
             k.add([p, w, p, w], [p, w, w, p], [0, 2, 1, 1], np.ones(4), 3)
         m.empty()
+        c.empty()
+        # the pinion torque: c r_p^2 phi_p + s c r_p r_w phi_w (coefficients 0 and 1)
+        present = [(dof, offset) for dof, offset in ((p, 0), (w, 1)) if dof is not None]
+        torques.add(len(names), 1, elastic=([0] * len(present), [d for d, _ in present],
+                                            [o for _, o in present], [1.0] * len(present), 3))
         names.append(name)
         kinds.append("gear mesh")
+    for name, damper in model.dampers.items():
+        ends = [None if ref == GROUND else nodes.resolve(ref, path=f"dampers.{name}.between")
+                for ref in damper.between]
+        k.empty()
+        m.empty()
+        _two_node(c, ends)
+        torques.two_node(len(names), ends, None, 1)
+        names.append(name)
+        kinds.append("damper")
     n_bodies, body = bodies(nodes.n_dof, np.concatenate(joined_rows),
                             np.concatenate(joined_cols))
     # Parts = bodies joined through meshes; a part with a grounded body has no rigid mode.
@@ -166,7 +253,10 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
                      k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
                      body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
-                     free_starts=free_starts)
+                     free_starts=free_starts, c=c.build(nodes.n_dof),
+                     tk=torques.tk.build(nodes.n_dof), tc=torques.tc.build(nodes.n_dof),
+                     torque_element=np.array(torques.element, dtype=np.intp),
+                     torque_rows=tuple(torques.spans))
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:

@@ -8,6 +8,8 @@ from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
 from ._types import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -20,7 +22,10 @@ from ._types import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
 )
@@ -29,6 +34,8 @@ from ._writer import model_text, write_model
 
 __all__ = [
     "GROUND",
+    "Damper",
+    "Damping",
     "Disk",
     "Excitation",
     "Gear",
@@ -42,7 +49,10 @@ __all__ = [
     "Section",
     "Shaft",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "TorqueLoad",
+    "TransmissionError",
     "TuningSpec",
     "Variable",
     "load",

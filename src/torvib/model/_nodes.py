@@ -90,4 +90,5 @@ def layout_key(model: Model) -> tuple:
         tuple((n, s.between) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
+        tuple((n, d.between) for n, d in model.dampers.items()),
     )

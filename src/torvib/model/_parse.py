@@ -12,6 +12,8 @@ from collections.abc import Callable
 from ..errors import ModelError
 from . import _units as units
 from ._types import (
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -24,7 +26,10 @@ from ._types import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
 )
@@ -99,22 +104,26 @@ def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
 
 def _material(data, path: Path) -> Material:
     data = _mapping(data, path)
-    _keys(data, path, required=("shear_modulus", "density"))
+    _keys(data, path, required=("shear_modulus", "density"),
+          optional=("loss_factor", "allowable_shear_stress"))
     return Material(
         shear_modulus=_value(data, "shear_modulus", units.MODULUS, path),
         density=_value(data, "density", units.DENSITY, path),
+        loss_factor=_value(data, "loss_factor", units.FRACTION, path, 0.0),
+        allowable_shear_stress=_value(data, "allowable_shear_stress", units.STRESS, path),
     )
 
 
 def _section(data, path: Path) -> Section:
     data = _mapping(data, path)
     _keys(data, path, required=("length", "outer_diameter"),
-          optional=("inner_diameter", "elements"))
+          optional=("inner_diameter", "elements", "stress_concentration"))
     return Section(
         length=_value(data, "length", units.LENGTH, path),
         outer_diameter=_value(data, "outer_diameter", units.LENGTH, path),
         inner_diameter=_value(data, "inner_diameter", units.LENGTH, path, 0.0),
         elements=_integer(data, "elements", path, 1),
+        stress_concentration=_value(data, "stress_concentration", units.FRACTION, path, 1.0),
     )
 
 
@@ -154,20 +163,41 @@ def _nodes(value, path: Path) -> tuple[str, ...]:
 
 def _disk(data, path: Path) -> Disk:
     data = _mapping(data, path)
-    _keys(data, path, required=("inertia",), optional=("at",))
+    _keys(data, path, required=("inertia",), optional=("at", "damping"))
     at = _nodes(data["at"], (*path, "at")) if "at" in data else None
-    return Disk(inertia=_value(data, "inertia", units.INERTIA, path), at=at)
+    return Disk(inertia=_value(data, "inertia", units.INERTIA, path), at=at,
+                damping=_value(data, "damping", units.DAMPING, path, 0.0))
 
 
-def _spring(data, path: Path) -> Spring:
-    data = _mapping(data, path)
-    _keys(data, path, required=("between", "stiffness"))
+def _between(data: dict, path: Path) -> tuple[str, str]:
     between = _nodes(data["between"], (*path, "between"))
     if len(between) != 2:
         raise ModelError(f"expected two nodes (one may be 'ground'), got {len(between)}",
                          path=dotted((*path, "between")))
-    return Spring(between=between,
-                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path))
+    return between
+
+
+def _spring(data, path: Path) -> Spring:
+    data = _mapping(data, path)
+    _keys(data, path, required=("between", "stiffness"),
+          optional=("loss_factor", "relative_damping", "damping", "rated_vibratory_torque"))
+    if "loss_factor" in data and "relative_damping" in data:
+        raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = 2 pi "
+                         "eta), not both", path=dotted((*path, "relative_damping")))
+    return Spring(between=_between(data, path),
+                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path),
+                  loss_factor=_value(data, "loss_factor", units.FRACTION, path),
+                  relative_damping=_value(data, "relative_damping", units.FRACTION, path),
+                  damping=_value(data, "damping", units.DAMPING, path, 0.0),
+                  rated_vibratory_torque=_value(data, "rated_vibratory_torque", units.TORQUE,
+                                                path))
+
+
+def _damper(data, path: Path) -> Damper:
+    data = _mapping(data, path)
+    _keys(data, path, required=("between", "coefficient"))
+    return Damper(between=_between(data, path),
+                  coefficient=_value(data, "coefficient", units.DAMPING, path))
 
 
 def _gear(data, path: Path) -> Gear:
@@ -195,7 +225,7 @@ def _gear(data, path: Path) -> Gear:
 
 
 _MESH_KEYS = ("kind", "normal_module", "pressure_angle", "helix_angle", "mesh_stiffness",
-              "stiffness_per_width", "face_width")
+              "stiffness_per_width", "face_width", "loss_factor")
 
 
 def _mesh(data, path: Path) -> GearMesh:
@@ -216,12 +246,13 @@ def _mesh(data, path: Path) -> GearMesh:
         mesh_stiffness=_value(data, "mesh_stiffness", units.LINEAR_STIFFNESS, path),
         stiffness_per_width=_value(data, "stiffness_per_width", units.STIFFNESS_PER_WIDTH, path),
         face_width=_value(data, "face_width", units.LENGTH, path),
+        loss_factor=_value(data, "loss_factor", units.FRACTION, path, 0.0),
     )
 
 
 def _operation(data, path: Path) -> Operation:
     data = _mapping(data, path)
-    _keys(data, path, required=("driver", "speed"))
+    _keys(data, path, required=("driver", "speed"), optional=("power", "absorbed"))
     speed = data["speed"]
     if isinstance(speed, dict):
         _keys(speed, (*path, "speed"), required=("min", "max"))
@@ -231,7 +262,113 @@ def _operation(data, path: Path) -> Operation:
         )
     else:
         speed_rpm = _value(data, "speed", units.SPEED, path)
-    return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm)
+    absorbed = {}
+    if data.get("absorbed") is not None:
+        raw = _mapping(data["absorbed"], (*path, "absorbed"),
+                       what="a mapping of nodes to their shares of the power (e.g. 60 %)")
+        for node in raw:
+            absorbed[str(node)] = units.parse(raw[node], units.FRACTION,
+                                              path=dotted((*path, "absorbed", node)))
+    return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm,
+                     power=_value(data, "power", units.POWER, path), absorbed=absorbed)
+
+
+def _damping(data, path: Path) -> Damping:
+    data = _mapping(data, path)
+    _keys(data, path, optional=("modal", "rayleigh"))
+    modal, modes = None, {}
+    if data.get("modal") is not None:
+        raw = data["modal"]
+        where = (*path, "modal")
+        if isinstance(raw, dict):
+            _keys(raw, where, optional=("default", "modes"))
+            modal = _value(raw, "default", units.FRACTION, where)
+            if raw.get("modes") is not None:
+                table = _mapping(raw["modes"], (*where, "modes"),
+                                 what="a mapping of mode numbers to damping ratios")
+                for number, ratio in table.items():
+                    key = (*where, "modes", number)
+                    text = str(number).strip()
+                    if isinstance(number, bool) or not text.isdigit() or int(text) < 1:
+                        raise ModelError(f"expected a mode number (1, 2, ...), got "
+                                         f"{_describe(number)}", path=dotted(key))
+                    modes[int(text)] = units.parse(ratio, units.FRACTION, path=dotted(key))
+        else:
+            modal = units.parse(raw, units.FRACTION, path=dotted(where))
+    a = b = 0.0
+    if data.get("rayleigh") is not None:
+        where = (*path, "rayleigh")
+        raw = _mapping(data["rayleigh"], where, what="a mapping {mass: A 1/s, stiffness: B s}")
+        _keys(raw, where, optional=("mass", "stiffness"))
+        a = _value(raw, "mass", units.RATE, where, 0.0)
+        b = _value(raw, "stiffness", units.TIME, where, 0.0)
+    return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
+
+
+def _number(data: dict, key: str, path: Path, default=None) -> float | None:
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(f"expected a number, got {_describe(value)}", path=dotted((*path, key)))
+    return float(value)
+
+
+def speed_torque(data, path: Path) -> SpeedTorque:
+    """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
+    table ``{speeds: [...], values: [...]}``."""
+    if not isinstance(data, dict):
+        return SpeedTorque(value=units.parse(data, units.TORQUE, path=dotted(path)))
+    if "speeds" in data or "values" in data:
+        _keys(data, path, required=("speeds", "values"))
+        lists = {}
+        for key, kind in (("speeds", units.SPEED), ("values", units.TORQUE)):
+            raw = data[key]
+            if not isinstance(raw, list) or len(raw) < 2:
+                raise ModelError(f"expected a list of two or more {key}, got {_describe(raw)}",
+                                 path=dotted((*path, key)))
+            lists[key] = tuple(units.parse(v, kind, path=dotted((*path, key, i)))
+                               for i, v in enumerate(raw))
+        if len(lists["speeds"]) != len(lists["values"]):
+            raise ModelError(f"{len(lists['speeds'])} speeds but {len(lists['values'])} "
+                             f"values: the table needs one torque per speed",
+                             path=dotted((*path, "values")))
+        return SpeedTorque(speeds_rpm=lists["speeds"], values=lists["values"])
+    _keys(data, path, required=("value",), optional=("at_speed", "exponent"))
+    if "exponent" in data and "at_speed" not in data:
+        raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
+                         path=dotted((*path, "at_speed")))
+    return SpeedTorque(value=_value(data, "value", units.TORQUE, path),
+                       at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
+                       exponent=_number(data, "exponent", path, 0.0))
+
+
+def _load(data, path: Path) -> TorqueLoad | TransmissionError:
+    data = _mapping(data, path, what="a load: {mesh, transmission_error} or {at, torque, "
+                    "frequency or order}")
+    phase = _value(data, "phase", units.ANGLE, path, 0.0)
+    if "mesh" in data or "transmission_error" in data:
+        _keys(data, path, required=("mesh", "transmission_error"), optional=("phase",))
+        raw = data["transmission_error"]
+        if not isinstance(raw, list):
+            raw = [raw]
+        if not raw:
+            raise ModelError("expected the amplitudes of mesh harmonics 1, 2, ... (e.g. "
+                             "[4 um, 1.5 um])", path=dotted((*path, "transmission_error")))
+        return TransmissionError(
+            mesh=_nodes(data["mesh"], (*path, "mesh"))[0],
+            amplitudes=tuple(units.parse(v, units.LENGTH,
+                                         path=dotted((*path, "transmission_error", i)))
+                             for i, v in enumerate(raw)),
+            phase=phase)
+    _keys(data, path, required=("at", "torque"), optional=("frequency", "order", "phase"))
+    if ("frequency" in data) == ("order" in data):
+        raise ModelError("give either 'frequency' (a fixed frequency) or 'order' (of the "
+                         "speed of the node it acts on)", path=dotted((*path, "frequency")))
+    return TorqueLoad(at=_nodes(data["at"], (*path, "at"))[0],
+                      torque=speed_torque(data["torque"], (*path, "torque")),
+                      frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
+                      order=_number(data, "order", path), phase=phase)
 
 
 def _excitation(data, path: Path) -> Excitation:
@@ -317,7 +454,7 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning")
+             "resonance", "tuning", "dampers", "damping", "loads")
 
 
 def model_from_dict(data: dict) -> Model:
@@ -344,5 +481,9 @@ def model_from_dict(data: dict) -> Model:
         if data.get("resonance") is not None else ResonanceSpec(),
         tuning=_tuning(data["tuning"], ("tuning",))
         if data.get("tuning") is not None else TuningSpec(),
+        dampers=_named(data, "dampers", (), _damper),
+        damping=_damping(data["damping"], ("damping",))
+        if data.get("damping") is not None else Damping(),
+        loads=_named(data, "loads", (), _load),
     )
     return model

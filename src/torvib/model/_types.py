@@ -11,27 +11,41 @@ addressed by reference strings:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 GROUND = "ground"
 
 
 @dataclass(frozen=True)
 class Material:
-    """Shaft material: shear modulus G [Pa] and density rho [kg/m^3]."""
+    """Shaft material: shear modulus G [Pa] and density rho [kg/m^3].
+
+    ``loss_factor`` eta: hysteretic damping, shaft elements get k (1 + i eta) (dynamics.md 1);
+    ``allowable_shear_stress`` [Pa]: the vibratory shear stress amplitude limit of shafts of
+    this material (None: no check).
+    """
 
     shear_modulus: float
     density: float
+    loss_factor: float = 0.0
+    allowable_shear_stress: float | None = None
 
 
 @dataclass(frozen=True)
 class Section:
-    """A prismatic shaft section of ``elements`` equal finite elements (lengths in m)."""
+    """A prismatic shaft section of ``elements`` equal finite elements (lengths in m).
+
+    ``stress_concentration`` is the factor SCF of its shear stress tau = SCF |T| (D/2) / Jp.
+    """
 
     length: float
     outer_diameter: float
     inner_diameter: float = 0.0
     elements: int = 1
+    stress_concentration: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -52,19 +66,48 @@ class Disk:
     """A rigid inertia J [kg m^2].
 
     ``at`` is None for a rigid body with a node of its own, or a tuple of node references
-    over which J is spread equally (theory.md section 3).
+    over which J is spread equally (theory.md section 3). ``damping`` [N m s/rad] is an
+    absolute viscous damping to the frame (propellers, fans: c = dT/domega), spread like J.
     """
 
     inertia: float
     at: tuple[str, ...] | None = None
+    damping: float = 0.0
 
 
 @dataclass(frozen=True)
 class Spring:
-    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``."""
+    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``.
+
+    Damping (dynamics.md 1): ``loss_factor`` eta or ``relative_damping`` psi (coupling
+    catalogues, eta = psi / (2 pi)), not both: hysteretic, k (1 + i eta); ``damping``
+    [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
+    continuous vibratory torque rating T_KW (None: no check).
+    """
 
     between: tuple[str, str]
     stiffness: float
+    loss_factor: float | None = None
+    relative_damping: float | None = None
+    damping: float = 0.0
+    rated_vibratory_torque: float | None = None
+
+    @property
+    def hysteretic_loss_factor(self) -> float:
+        """eta: the loss factor, or psi / (2 pi), or 0."""
+        if self.loss_factor is not None:
+            return self.loss_factor
+        if self.relative_damping is not None:
+            return self.relative_damping / (2.0 * math.pi)
+        return 0.0
+
+
+@dataclass(frozen=True)
+class Damper:
+    """A viscous damper c [N m s/rad] between two nodes; the second may be ``"ground"``."""
+
+    between: tuple[str, str]
+    coefficient: float
 
 
 @dataclass(frozen=True)
@@ -95,6 +138,7 @@ class GearMesh:
     mesh_stiffness: float | None = None
     stiffness_per_width: float | None = None
     face_width: float | None = None
+    loss_factor: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -107,10 +151,17 @@ class SpeedRange:
 
 @dataclass(frozen=True)
 class Operation:
-    """The operating point: the driver node and its speed [rpm] (or speed range)."""
+    """The operating point: the driver node and its speed [rpm] (or speed range).
+
+    ``power`` [W] is transmitted by the driver (static torques in every element);
+    ``absorbed`` maps the nodes where it leaves a free (ungrounded) train to their shares
+    (fractions summing to 1).
+    """
 
     driver: str
     speed_rpm: float | SpeedRange
+    power: float | None = None
+    absorbed: dict[str, float] = field(default_factory=dict)
 
     @property
     def nominal_rpm(self) -> float:
@@ -181,6 +232,82 @@ class TuningSpec:
 
 
 @dataclass(frozen=True)
+class Damping:
+    """Global damping (the file's ``damping`` section).
+
+    ``modal``: the damping ratio zeta of every flexible mode (None: no modal damping);
+    ``modal_modes``: ratios of single modes by 1-based mode number (rigid-body modes
+    counted), overriding ``modal``; ``rayleigh_mass`` a [1/s] and ``rayleigh_stiffness``
+    b [s]: C += a M + b K.
+    """
+
+    modal: float | None = None
+    modal_modes: dict[int, float] = field(default_factory=dict)
+    rayleigh_mass: float = 0.0
+    rayleigh_stiffness: float = 0.0
+
+    @property
+    def has_modal(self) -> bool:
+        return self.modal is not None or bool(self.modal_modes)
+
+    def modal_ratio(self, mode: int) -> float:
+        """zeta of 1-based mode ``mode`` (0 where no modal damping is given for it)."""
+        return self.modal_modes.get(mode, self.modal if self.modal is not None else 0.0)
+
+
+@dataclass(frozen=True)
+class SpeedTorque:
+    """A torque amplitude [N m] that may depend on speed [rpm], and its evaluation.
+
+    Three forms: a constant ``value`` (``at_speed_rpm`` None); a power law
+    T = value (|n| / at_speed_rpm)^exponent; a table ``speeds_rpm`` -> ``values``,
+    interpolated linearly and held constant beyond its ends.
+    """
+
+    value: float | None = None
+    at_speed_rpm: float | None = None
+    exponent: float = 0.0
+    speeds_rpm: tuple[float, ...] | None = None
+    values: tuple[float, ...] | None = None
+
+    @property
+    def constant(self) -> bool:
+        return self.speeds_rpm is None and (self.at_speed_rpm is None or self.exponent == 0)
+
+    def at(self, speed_rpm):
+        """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
+        n = np.abs(np.asarray(speed_rpm, dtype=float))
+        if self.speeds_rpm is not None:
+            return np.interp(n, self.speeds_rpm, self.values)
+        if self.at_speed_rpm is None or self.exponent == 0:
+            return np.full_like(n, self.value)
+        return self.value * (n / self.at_speed_rpm) ** self.exponent
+
+
+@dataclass(frozen=True)
+class TorqueLoad:
+    """A harmonic torque at a node: amplitude ``torque`` (maybe speed-dependent, speeds of
+    that node), at a fixed ``frequency_hz`` or at ``order`` times the node's speed; phase
+    [rad]."""
+
+    at: str
+    torque: SpeedTorque
+    frequency_hz: float | None = None
+    order: float | None = None
+    phase: float = 0.0
+
+
+@dataclass(frozen=True)
+class TransmissionError:
+    """Transmission error amplitudes [m] of a mesh at its harmonics 1, 2, ...; phase [rad]
+    (of every harmonic)."""
+
+    mesh: str
+    amplitudes: tuple[float, ...]
+    phase: float = 0.0
+
+
+@dataclass(frozen=True)
 class Model:
     """A whole drivetrain. Element names are unique across all element kinds."""
 
@@ -193,3 +320,6 @@ class Model:
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
+    dampers: dict[str, Damper] = field(default_factory=dict)
+    damping: Damping = field(default_factory=Damping)
+    loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=dict)

@@ -45,6 +45,14 @@ ANGLE = Kind("angle", "", "rad", "20 deg", display="deg")
 FRACTION = Kind("fraction", "", "1", "10 %")
 FREQUENCY = Kind("frequency", "1 / [time]", "Hz", "50 Hz")
 SPEED = Kind("speed", "1 / [time]", "rpm", "990 rpm")
+RATE = Kind("rate", "1 / [time]", "1/s", "0.5 1/s")
+TIME = Kind("time", "[time]", "s", "2e-5 s")
+DAMPING = Kind("torsional damping coefficient", "[mass] * [length] ** 2 / [time]",
+               "N*m*s/rad", "3 kN*m*s/rad", display="kN*m*s/rad")
+TORQUE = Kind("torque", "[mass] * [length] ** 2 / [time] ** 2", "N*m", "20 kN*m",
+              display="kN*m")
+STRESS = Kind("stress", "[mass] / [length] / [time] ** 2", "Pa", "30 MPa", display="MPa")
+POWER = Kind("power", "[mass] * [length] ** 2 / [time] ** 3", "W", "6 MW", display="kW")
 
 _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecond", "gradian"}
 

@@ -8,7 +8,7 @@ from collections import OrderedDict
 from ..errors import ModelError
 from ._geometry import gear_radii
 from ._nodes import Nodes, layout_key, number_nodes
-from ._types import GROUND, Model, SpeedRange
+from ._types import GROUND, Model, SpeedRange, TorqueLoad
 
 _RATIO_TOLERANCE = 0.01
 
@@ -25,7 +25,7 @@ def _positive(value, path: str, what: str, *, allow_zero: bool = False) -> None:
 
 def _names(model: Model) -> None:
     seen: dict[str, str] = {}
-    for group in ("shafts", "disks", "springs", "gear_meshes"):
+    for group in ("shafts", "disks", "springs", "gear_meshes", "dampers"):
         for name in getattr(model, group):
             path = f"{group}.{name}"
             if not name or "." in name or name == GROUND or name.isdigit():
@@ -34,8 +34,8 @@ def _names(model: Model) -> None:
                     f"'ground' and not a number", path=path)
             if name in seen:
                 raise ModelError(f"duplicate name '{name}': already used in {seen[name]}; "
-                                 f"element names are unique across shafts, disks, springs "
-                                 f"and gear meshes", path=path)
+                                 f"element names are unique across shafts, disks, springs, "
+                                 f"gear meshes and dampers", path=path)
             seen[name] = path
 
 
@@ -66,6 +66,10 @@ def _shaft_values(model: Model) -> None:
     for m_name, material in model.materials.items():
         _positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
         _positive(material.density, f"materials.{m_name}.density", "density")
+        _positive(material.loss_factor, f"materials.{m_name}.loss_factor", "loss factor",
+                  allow_zero=True)
+        _positive(material.allowable_shear_stress,
+                  f"materials.{m_name}.allowable_shear_stress", "allowable shear stress")
     for name, shaft in model.shafts.items():
         for i, s in enumerate(shaft.sections):
             sp = f"shafts.{name}.sections.{i}"
@@ -77,6 +81,11 @@ def _shaft_values(model: Model) -> None:
                 raise ModelError(
                     f"inner diameter {s.inner_diameter * 1e3:g} mm must be smaller than the "
                     f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
+            _positive(s.stress_concentration, f"{sp}.stress_concentration",
+                      "stress concentration factor")
+            if s.stress_concentration < 1:
+                raise ModelError(f"a stress concentration factor is 1 or more, got "
+                                 f"{s.stress_concentration:g}", path=f"{sp}.stress_concentration")
 
 
 def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | None]:
@@ -104,14 +113,35 @@ def _discrete_layout(model: Model, nodes: Nodes) -> None:
         if a == b:
             raise ModelError("a spring joins two different nodes; both ends are "
                              f"'{spring.between[0]}' and '{spring.between[1]}'", path=path)
+    for name, damper in model.dampers.items():
+        path = f"dampers.{name}.between"
+        a, b = _refs(nodes, damper.between, path, ground=True)
+        if a is None and b is None:
+            raise ModelError("a damper cannot join the ground to itself", path=path)
+        if a == b:
+            raise ModelError("a damper joins two different nodes; both ends are "
+                             f"'{damper.between[0]}' and '{damper.between[1]}'", path=path)
 
 
 def _discrete_values(model: Model) -> None:
     for name, disk in model.disks.items():
         _positive(disk.inertia, f"disks.{name}.inertia", "inertia (a node with no inertia "
                   "makes the mass matrix singular)")
+        _positive(disk.damping, f"disks.{name}.damping", "damping", allow_zero=True)
     for name, spring in model.springs.items():
-        _positive(spring.stiffness, f"springs.{name}.stiffness", "stiffness")
+        path = f"springs.{name}"
+        _positive(spring.stiffness, f"{path}.stiffness", "stiffness")
+        if spring.loss_factor is not None and spring.relative_damping is not None:
+            raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = "
+                             "2 pi eta), not both", path=f"{path}.relative_damping")
+        _positive(spring.loss_factor, f"{path}.loss_factor", "loss factor", allow_zero=True)
+        _positive(spring.relative_damping, f"{path}.relative_damping", "relative damping",
+                  allow_zero=True)
+        _positive(spring.damping, f"{path}.damping", "damping", allow_zero=True)
+        _positive(spring.rated_vibratory_torque, f"{path}.rated_vibratory_torque",
+                  "rated vibratory torque")
+    for name, damper in model.dampers.items():
+        _positive(damper.coefficient, f"dampers.{name}.coefficient", "damping coefficient")
 
 
 def _mesh_layout(model: Model, nodes: Nodes) -> None:
@@ -149,6 +179,7 @@ def _mesh_values(model: Model) -> None:
                              f"{math.degrees(mesh.helix_angle):g} deg (a plain number is in "
                              f"rad; write e.g. '10 deg')", path=f"{path}.helix_angle")
         _mesh_stiffness(mesh, path)
+        _positive(mesh.loss_factor, f"{path}.loss_factor", "loss factor", allow_zero=True)
         if mesh.kind == "internal" and mesh.wheel.teeth <= mesh.pinion.teeth:
             raise ModelError(f"an internal mesh needs a ring wheel with more teeth than the "
                              f"pinion ({mesh.wheel.teeth} <= {mesh.pinion.teeth})",
@@ -301,6 +332,133 @@ def _layout(model: Model) -> Nodes:
     return nodes
 
 
+def _ratio(value: float, path: str) -> None:
+    if not 0 <= value < 1:
+        raise ModelError(f"a damping ratio lies in [0, 1) (0 % to below 100 %), got {value:g} "
+                         f"(a plain number is a fraction: write 0.015 or '1.5 %')", path=path)
+
+
+def _damping(model: Model) -> None:
+    spec = model.damping
+    if spec.modal is not None:
+        _ratio(spec.modal, "damping.modal" if not spec.modal_modes
+               else "damping.modal.default")
+    for number, ratio in spec.modal_modes.items():
+        _ratio(ratio, f"damping.modal.modes.{number}")
+    _positive(spec.rayleigh_mass, "damping.rayleigh.mass", "Rayleigh mass factor",
+              allow_zero=True)
+    _positive(spec.rayleigh_stiffness, "damping.rayleigh.stiffness",
+              "Rayleigh stiffness factor", allow_zero=True)
+
+
+def _grounded(model: Model, nodes: Nodes, start: int) -> bool:
+    """Whether the part of the train that holds DOF ``start`` is tied to the frame through
+    springs or gear meshes (static torques then have a reaction)."""
+    joined: dict[int, list[int]] = {}
+
+    def join(a, b):
+        joined.setdefault(a, []).append(b)
+        joined.setdefault(b, []).append(a)
+
+    for name, shaft in model.shafts.items():
+        first = nodes.shaft_offsets[name]
+        for k in range(shaft.n_elements):
+            join(first + k, first + k + 1)
+    ground = -1
+    for spring in model.springs.values():
+        a, b = (ground if r == GROUND else nodes.resolve(r, path="springs")
+                for r in spring.between)
+        join(a, b)
+    for mesh in model.gear_meshes.values():
+        p, w = (ground if g.ground else nodes.resolve(g.at, path="gear_meshes")
+                for g in (mesh.pinion, mesh.wheel))
+        join(p, w)
+    seen, stack = {start}, [start]
+    while stack:
+        for there in joined.get(stack.pop(), ()):
+            if there not in seen:
+                seen.add(there)
+                stack.append(there)
+    return ground in seen
+
+
+def _power(model: Model, nodes: Nodes) -> None:
+    op = model.operation
+    if op is None:
+        return
+    _positive(op.power, "operation.power", "power")
+    if op.absorbed and op.power is None:
+        raise ModelError("'absorbed' shares need the driver's 'power'", path="operation.absorbed")
+    for ref, share in op.absorbed.items():
+        path = f"operation.absorbed.{ref}"
+        nodes.resolve(ref, path=path)
+        if not 0 < share <= 1:
+            raise ModelError(f"a share of the power lies in (0 %, 100 %], got {share:g}",
+                             path=path)
+    if op.absorbed and abs(sum(op.absorbed.values()) - 1.0) > 1e-6:
+        raise ModelError(f"the absorbed shares sum to {100 * sum(op.absorbed.values()):.6g} %, "
+                         f"not 100 %", path="operation.absorbed")
+    if op.power is not None and not op.absorbed:
+        driver = nodes.resolve(op.driver, path="operation.driver")
+        if not _grounded(model, nodes, driver):
+            raise ModelError("the driven train is free (not tied to the frame): say where the "
+                             "power leaves it with 'absorbed: {NODE: SHARE, ...}'",
+                             path="operation.power")
+
+
+def _ground_gear(model: Model, ref: str) -> str | None:
+    """The mesh whose ground gear ``ref`` names (``girth_a.wheel``), if any."""
+    mesh, _, role = ref.rpartition(".")
+    if mesh in model.gear_meshes and role in ("pinion", "wheel"):
+        if getattr(model.gear_meshes[mesh], role).ground:
+            return mesh
+    return None
+
+
+def _loads(model: Model, nodes: Nodes) -> None:
+    for name, load in model.loads.items():
+        path = f"loads.{name}"
+        if isinstance(load, TorqueLoad):
+            mesh = _ground_gear(model, load.at)
+            if mesh is not None:
+                raise ModelError(f"'{load.at}' is a gear on the ground (the frame): it has no "
+                                 f"degree of freedom to load", path=f"{path}.at")
+            nodes.resolve(load.at, path=f"{path}.at")
+            _positive(load.frequency_hz, f"{path}.frequency", "frequency")
+            _positive(load.order, f"{path}.order", "order")
+            _torque(load.torque, f"{path}.torque")
+            continue
+        if load.mesh not in model.gear_meshes:
+            mesh = _ground_gear(model, load.mesh)
+            if mesh is not None:
+                raise ModelError(f"'{load.mesh}' is the gear on the ground of mesh '{mesh}': a "
+                                 f"transmission error belongs to a mesh; write 'mesh: {mesh}' "
+                                 f"(it loads the pinion, the wheel on the frame has no degree "
+                                 f"of freedom)", path=f"{path}.mesh")
+            known = ", ".join(model.gear_meshes) or "none defined"
+            raise ModelError(f"unknown gear mesh '{load.mesh}' (gear meshes: {known})",
+                             path=f"{path}.mesh")
+        for i, amplitude in enumerate(load.amplitudes):
+            _positive(amplitude, f"{path}.transmission_error.{i}", "transmission error",
+                      allow_zero=True)
+
+
+def _torque(torque, path: str) -> None:
+    if torque.speeds_rpm is not None:
+        for i, (n, t) in enumerate(zip(torque.speeds_rpm, torque.values, strict=True)):
+            _positive(n, f"{path}.speeds.{i}", "speed", allow_zero=True)
+            _positive(t, f"{path}.values.{i}", "torque", allow_zero=True)
+            if i and n <= torque.speeds_rpm[i - 1]:
+                raise ModelError("the table's speeds must rise from one entry to the next",
+                                 path=f"{path}.speeds.{i}")
+        return
+    where = f"{path}.value" if torque.at_speed_rpm is not None else path
+    _positive(torque.value, where, "torque amplitude", allow_zero=True)
+    _positive(torque.at_speed_rpm, f"{path}.at_speed", "reference speed")
+    if not math.isfinite(torque.exponent):
+        raise ModelError("the exponent must be a finite number", path=f"{path}.exponent")
+
+
 def validate(model: Model) -> Nodes:
     """Check every value and reference of a model; return its node numbering.
 
@@ -325,4 +483,7 @@ def validate(model: Model) -> Nodes:
     _operation_values(model)
     _resonance(model)
     _tuning(model)
+    _damping(model)
+    _power(model, nodes)
+    _loads(model, nodes)
     return nodes

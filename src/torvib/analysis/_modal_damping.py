@@ -1,0 +1,90 @@
+"""Modal damping (dynamics.md 1): C_m = M Phi diag(2 zeta_r omega_r) Phi^T M.
+
+Phi holds the mass-normalised flexible modes that were computed; rigid-body modes are
+undamped. Over the whole basis this gives every flexible mode exactly its ratio zeta_r
+(Phi^T C_m Phi = diag(2 zeta_r omega_r)). With a truncated basis (sparse solver, a few lowest
+modes), the modes left out get no modal damping: they are undamped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from ._modal import Modes
+
+
+@dataclass(frozen=True, eq=False)
+class ModalDamping:
+    """The low-rank factors of a modal damping matrix.
+
+    Attributes
+    ----------
+    modes : Modes
+        The modes it was built on.
+    ratios : numpy.ndarray
+        zeta_r of every computed mode (0 for rigid-body modes).
+    numbers : numpy.ndarray
+        1-based numbers of the damped modes (flexible, zeta > 0).
+    factor : numpy.ndarray
+        ``n_dof x n_damped``: M phi_r of the damped modes.
+    weights : numpy.ndarray
+        2 zeta_r omega_r [1/s] of the damped modes.
+    complete : bool
+        True where every mode of the model was computed (the form is then exact).
+    """
+
+    modes: Modes
+    ratios: np.ndarray
+    numbers: np.ndarray
+    factor: np.ndarray
+    weights: np.ndarray
+    complete: bool
+
+    def matrix(self) -> np.ndarray:
+        """C_m = M Phi diag(2 zeta omega) Phi^T M [N m s/rad], dense ``n_dof x n_dof``."""
+        return (self.factor * self.weights) @ self.factor.T
+
+    def apply(self, x: np.ndarray) -> np.ndarray:
+        """C_m @ x without forming C_m."""
+        return self.factor @ (self.weights[:, None] * (self.factor.T @ x)) if x.ndim > 1 \
+            else self.factor @ (self.weights * (self.factor.T @ x))
+
+
+def modal_damping(modes: Modes, ratios=None) -> ModalDamping:
+    """Modal damping on computed modes.
+
+    Parameters
+    ----------
+    modes
+        Mass-normalised modes (:func:`torvib.modal`).
+    ratios
+        zeta per computed mode (an array) or one for all; default the model's
+        ``damping.modal`` section (``modal`` for every flexible mode, ``modes`` per mode).
+
+    Raises
+    ------
+    ModelError
+        A ratio is given for a rigid-body mode or for a mode that was not computed.
+    """
+    n = len(modes.eigenvalues)
+    if ratios is None:
+        spec = modes.system.model.damping
+        for number in spec.modal_modes:
+            path = f"damping.modal.modes.{number}"
+            if number > n:
+                raise ModelError(f"mode {number} was not computed ({n} modes)", path=path)
+            if modes.rigid[number - 1]:
+                raise ModelError(f"mode {number} is a rigid-body mode: it has no damping "
+                                 f"ratio", path=path)
+        zeta = np.array([spec.modal_ratio(i + 1) for i in range(n)])
+    else:
+        zeta = np.broadcast_to(np.asarray(ratios, dtype=float), (n,)).copy()
+    zeta[modes.rigid] = 0.0
+    damped = np.flatnonzero(zeta > 0)
+    factor = modes.system.mass @ modes.shapes[:, damped]
+    return ModalDamping(modes=modes, ratios=zeta, numbers=damped + 1,
+                        factor=np.asarray(factor), weights=2.0 * zeta[damped] *
+                        modes.omega[damped], complete=n == modes.system.n_dof)
