@@ -7,6 +7,7 @@ Everything here is SI (speeds in rpm, as everywhere in the model); nothing compu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -14,39 +15,14 @@ import numpy as np
 
 from ..errors import ModelError
 from . import _units as units
+from ._types import SpeedTorque
 
-TORQUE = units.Kind("torque", "[mass] * [length] ** 2 / [time] ** 2", "N*m", "20 kN*m",
-                    display="kN*m")
-TIME = units.Kind("time", "[time]", "s", "10 s")
-STRESS = units.Kind("stress", "[mass] / [length] / [time] ** 2", "Pa", "200 MPa",
-                    display="MPa")
+TORQUE = units.TORQUE
+TIME = units.TIME
+STRESS = units.STRESS
 
 MOTOR_KINDS = ("synchronous", "induction", "table")
 EVENT_KINDS = ("step", "ramp", "short_circuit", "trip")
-
-
-@dataclass(frozen=True)
-class SpeedTorque:
-    """A torque [N m] that may depend on speed [rpm].
-
-    Three forms: a constant ``value``; a power law T = value (|n| / at_speed_rpm)^exponent;
-    a table ``speeds_rpm`` -> ``values``, linear, held constant beyond its ends.
-    """
-
-    value: float | None = None
-    at_speed_rpm: float | None = None
-    exponent: float = 0.0
-    speeds_rpm: tuple[float, ...] | None = None
-    values: tuple[float, ...] | None = None
-
-    def at(self, speed_rpm):
-        """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
-        n = np.abs(np.asarray(speed_rpm, dtype=float))
-        if self.speeds_rpm is not None:
-            return np.interp(n, self.speeds_rpm, self.values)
-        if self.at_speed_rpm is None or self.exponent == 0:
-            return np.full_like(n, self.value)
-        return self.value * (n / self.at_speed_rpm) ** self.exponent
 
 
 @dataclass(frozen=True)
@@ -91,6 +67,11 @@ class Motor:
     ``kind`` ``"synchronous"``: asynchronous start, T = T_avg(s) + T_p(s) sin(psi) with
     psi = 2 (omega_line t - p phi_motor) (dynamics.md 5); ``"induction"``: T_avg(s) only;
     ``"table"``: T(t) from ``times`` [s] and ``torques`` [N m], linear.
+
+    In a ``running`` start a synchronous motor runs in synchronism: it gives the static
+    torque plus ``synchronous_stiffness`` [N m/rad] times the lag of its rotor behind the
+    rotating field and ``synchronous_damping`` [N m s/rad] times its slip speed (both 0 when
+    not given: a constant torque).
     """
 
     kind: str
@@ -101,6 +82,8 @@ class Motor:
     pulsating_torque: SlipTable | None = None
     times: tuple[float, ...] | None = None
     torques: tuple[float, ...] | None = None
+    synchronous_stiffness: float = 0.0
+    synchronous_damping: float = 0.0
 
     @property
     def synchronous_rpm(self) -> float | None:
@@ -170,6 +153,17 @@ class TransientSpec:
     ground_gears: GroundGears | None = None
     events_required: float | None = None
     fatigue_safety: float = 1.0
+    cases: dict[str, TransientSpec] = field(default_factory=dict)
+
+    def case(self, name: str | None) -> TransientSpec:
+        """The run named ``name`` (None: the section's own run)."""
+        if name is None:
+            return self
+        if name not in self.cases:
+            known = ", ".join(self.cases) or "none defined"
+            raise ModelError(f"no transient case '{name}' (cases: {known})",
+                             path="transient.cases")
+        return self.cases[name]
 
 
 # --- parsing -----------------------------------------------------------------------------
@@ -231,28 +225,6 @@ def _list(data: dict, key: str, kind, path, *, least: int = 1) -> tuple[float, .
     return tuple(units.parse(v, kind, path=_dotted((*path, key, i))) for i, v in enumerate(raw))
 
 
-def speed_torque(data, path) -> SpeedTorque:
-    """A torque: a number or unit string, ``{value, at_speed, exponent}`` or a table
-    ``{speeds: [...], values: [...]}``."""
-    if not isinstance(data, dict):
-        return SpeedTorque(value=units.parse(data, TORQUE, path=_dotted(path)))
-    if "speeds" in data or "values" in data:
-        _keys(data, path, required=("speeds", "values"))
-        speeds = _list(data, "speeds", units.SPEED, path, least=2)
-        values = _list(data, "values", TORQUE, path, least=2)
-        if len(speeds) != len(values):
-            raise ModelError(f"{len(speeds)} speeds but {len(values)} values: the table "
-                             f"needs one torque per speed", path=_dotted((*path, "values")))
-        return SpeedTorque(speeds_rpm=speeds, values=values)
-    _keys(data, path, required=("value",), optional=("at_speed", "exponent"))
-    if "exponent" in data and "at_speed" not in data:
-        raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
-                         path=_dotted((*path, "at_speed")))
-    return SpeedTorque(value=_value(data, "value", TORQUE, path),
-                       at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
-                       exponent=_number(data, "exponent", path, 0.0))
-
-
 def fatigue(data, path) -> Fatigue:
     """A material's ``fatigue`` mapping."""
     data = _mapping(data, path, what="{stress_amplitude, cycles, exponent, ultimate_strength}")
@@ -290,7 +262,8 @@ def _motor(data, path) -> Motor:
         return Motor(kind=kind, at=_node(data, "at", path) if "at" in data else None,
                      times=times, torques=torques)
     required = ("line_frequency", "pole_pairs", "average_torque")
-    optional = ("kind", "at") + (("pulsating_torque",) if kind == "synchronous" else ())
+    optional = ("kind", "at") + (("pulsating_torque", "synchronous_stiffness",
+                                  "synchronous_damping") if kind == "synchronous" else ())
     _keys(data, path, required=required, optional=optional)
     pairs = data["pole_pairs"]
     if isinstance(pairs, bool) or not isinstance(pairs, int) or pairs < 1:
@@ -302,12 +275,17 @@ def _motor(data, path) -> Motor:
         pole_pairs=pairs,
         average_torque=_slip_table(data["average_torque"], (*path, "average_torque")),
         pulsating_torque=_slip_table(data["pulsating_torque"], (*path, "pulsating_torque"))
-        if "pulsating_torque" in data else None)
+        if "pulsating_torque" in data else None,
+        synchronous_stiffness=_value(data, "synchronous_stiffness", units.TORSIONAL_STIFFNESS,
+                                     path, 0.0),
+        synchronous_damping=_value(data, "synchronous_damping", units.DAMPING, path, 0.0))
 
 
 def _resisting(data, path) -> Resisting:
     data = _mapping(data, path, what="{at: NODE, torque: ...}")
     _keys(data, path, required=("at", "torque"))
+    from ._parse import speed_torque
+
     return Resisting(at=_node(data, "at", path), torque=speed_torque(data["torque"],
                                                                      (*path, "torque")))
 
@@ -348,12 +326,35 @@ def _named(data: dict, key: str, path, build) -> dict:
 
 
 TRANSIENT_KEYS = ("start", "duration", "until", "motor", "resisting", "events", "output_step",
-                  "rtol", "modes_up_to", "ground_gears", "events_required", "fatigue_safety")
+                  "rtol", "modes_up_to", "ground_gears", "events_required", "fatigue_safety",
+                  "cases")
 
 
 def transient(data, path=("transient",)) -> TransientSpec:
-    """Parse the ``transient`` section."""
+    """Parse the ``transient`` section.
+
+    ``cases`` maps names to further runs of the same train: each case is the section with
+    the case's keys replacing the section's own (a key given as null is removed).
+    """
     data = _mapping(data, path)
+    _keys(data, path, optional=TRANSIENT_KEYS)
+    cases = {}
+    if data.get("cases") is not None:
+        raw = _mapping(data["cases"], (*path, "cases"), what="a mapping of cases by name")
+        base = {k: v for k, v in data.items() if k != "cases"}
+        for name, item in raw.items():
+            where = (*path, "cases", name)
+            item = _mapping(item, where, what="a mapping of the keys this case changes")
+            if "cases" in item:
+                raise ModelError("a case cannot hold cases", path=_dotted((*where, "cases")))
+            merged = {**base, **item}
+            merged = {k: v for k, v in merged.items() if v is not None}
+            cases[str(name)] = _single(merged, where)
+    return dataclasses.replace(_single({k: v for k, v in data.items() if k != "cases"}, path),
+                               cases=cases)
+
+
+def _single(data: dict, path) -> TransientSpec:
     _keys(data, path, optional=TRANSIENT_KEYS)
     start = data.get("start", "rest")
     if start not in ("rest", "running"):
@@ -440,13 +441,14 @@ def _check_slip_table(table: SlipTable, path: str) -> None:
         raise ModelError("a slip is listed twice", path=f"{path}.slip")
 
 
-def check_transient(spec: TransientSpec, model, resolve) -> None:
-    """Check the transient section's values and references.
+def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -> None:
+    """Check the transient section's values and references (and those of its cases).
 
     ``resolve(ref, path)`` resolves a node reference of the model (raising ModelError);
     the ground gears' node, where defined, is accepted too.
     """
-    p = "transient"
+    for name, case in spec.cases.items():
+        check_transient(case, model, resolve, f"transient.cases.{name}")
     extra = spec.ground_gears.name if spec.ground_gears is not None else None
 
     def node(ref: str, path: str) -> None:
@@ -500,6 +502,10 @@ def check_transient(spec: TransientSpec, model, resolve) -> None:
         else:
             _positive(motor.line_frequency_hz, f"{mp}.line_frequency", "line frequency")
             _check_slip_table(motor.average_torque, f"{mp}.average_torque")
+            _positive(motor.synchronous_stiffness, f"{mp}.synchronous_stiffness",
+                      "synchronous stiffness", allow_zero=True)
+            _positive(motor.synchronous_damping, f"{mp}.synchronous_damping",
+                      "synchronous damping", allow_zero=True)
             if motor.pulsating_torque is not None:
                 _check_slip_table(motor.pulsating_torque, f"{mp}.pulsating_torque")
     if spec.until_speed is not None and motor is None:
