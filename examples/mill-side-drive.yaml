@@ -90,3 +90,25 @@ operation:
 resonance:
   mesh_harmonics: 3
   separation_margin: 10 %
+
+# A direct-on-line start of the 6 MW induction motor (50 Hz, 3 pole pairs: 1000 rpm
+# synchronous, 990 rpm at rated load) against the charged mill. The modal model takes the
+# girth gear as the frame; in this run it turns with the mill's inertia (ground_gears), and
+# the mill's charge resists at its own speed. `torvib transient examples/mill-side-drive.yaml`
+transient:
+  start: rest
+  duration: 6 s
+  ground_gears: {name: mill, inertia: 1.5e6 kg*m^2}   # shell, liners and charge
+  motor:
+    kind: induction                 # a torque-speed curve: average torque over slip
+    line_frequency: 50 Hz
+    pole_pairs: 3
+    average_torque:
+      slip:   [1, 0.7, 0.3, 0.1, 0.06, 0.03, 0.01, 0]
+      torque: [92.6 kN*m, 81 kN*m, 95 kN*m, 125 kN*m, 139 kN*m, 110 kN*m, 57.9 kN*m, 0 kN*m]
+  resisting:
+    charge: {at: mill, torque: {speeds: [0 rpm, 1 rpm, 15 rpm], values: [3.0 MN*m, 3.4 MN*m, 3.8 MN*m]}}
+  events:
+    switch_on: {at: motor, start: 0 s, kind: short_circuit, line_frequency: 50 Hz,
+                amplitudes: [2.0], time_constant: 30 ms, base: 57.9 kN*m}   # the inrush
+  output_step: 1 ms

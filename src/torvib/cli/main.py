@@ -15,9 +15,11 @@ from . import common
 from . import modal as modal_command
 from . import resonance as resonance_command
 from . import sensitivity as sensitivity_command
+from . import transient as transient_command
 from . import tune as tune_command
 
-COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
+COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
+            transient_command]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -6,6 +6,15 @@ The lowest stage: imports nothing from the rest of torvib but :mod:`torvib.error
 from ._load import load, loads
 from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
+from ._transient import (
+    Fatigue,
+    GroundGears,
+    Motor,
+    ResistingTorque,
+    SlipTable,
+    TransientEvent,
+    TransientSpec,
+)
 from ._types import (
     GROUND,
     Damper,
@@ -38,20 +47,27 @@ __all__ = [
     "Damping",
     "Disk",
     "Excitation",
+    "Fatigue",
     "Gear",
     "GearMesh",
+    "GroundGears",
     "Material",
     "Model",
+    "Motor",
     "Operation",
     "Order",
     "Parameter",
+    "ResistingTorque",
     "ResonanceSpec",
     "Section",
     "Shaft",
+    "SlipTable",
     "SpeedRange",
     "SpeedTorque",
     "Spring",
     "TorqueLoad",
+    "TransientEvent",
+    "TransientSpec",
     "TransmissionError",
     "TuningSpec",
     "Variable",

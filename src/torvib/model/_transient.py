@@ -94,7 +94,7 @@ class Motor:
 
 
 @dataclass(frozen=True)
-class Resisting:
+class ResistingTorque:
     """A torque opposing the motion of node ``at``: -sign(n) T(|n|), n the node's speed."""
 
     at: str
@@ -102,7 +102,7 @@ class Resisting:
 
 
 @dataclass(frozen=True)
-class Event:
+class TransientEvent:
     """A torque added at node ``at`` from time ``start`` [s].
 
     ``step``: ``torque`` [N m] from ``start`` on; ``ramp``: rising linearly to ``torque``
@@ -145,8 +145,8 @@ class TransientSpec:
     duration: float = 1.0
     until_speed: float | None = None
     motor: Motor | None = None
-    resisting: dict[str, Resisting] = field(default_factory=dict)
-    events: dict[str, Event] = field(default_factory=dict)
+    resisting: dict[str, ResistingTorque] = field(default_factory=dict)
+    events: dict[str, TransientEvent] = field(default_factory=dict)
     output_step: float | None = None
     rtol: float | None = None
     modes_up_to_hz: float | None = None
@@ -203,7 +203,12 @@ def _number(data: dict, key: str, path, default=None):
     if key not in data:
         return default
     value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float):
+    if isinstance(value, str):  # YAML 1.1 reads 1e6 as text
+        try:
+            value = float(value)
+        except ValueError:
+            pass
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise ModelError(f"expected a number, got {_describe(value)}",
                          path=_dotted((*path, key)))
     return float(value)
@@ -281,16 +286,16 @@ def _motor(data, path) -> Motor:
         synchronous_damping=_value(data, "synchronous_damping", units.DAMPING, path, 0.0))
 
 
-def _resisting(data, path) -> Resisting:
+def _resisting(data, path) -> ResistingTorque:
     data = _mapping(data, path, what="{at: NODE, torque: ...}")
     _keys(data, path, required=("at", "torque"))
     from ._parse import speed_torque
 
-    return Resisting(at=_node(data, "at", path), torque=speed_torque(data["torque"],
+    return ResistingTorque(at=_node(data, "at", path), torque=speed_torque(data["torque"],
                                                                      (*path, "torque")))
 
 
-def _event(data, path) -> Event:
+def _event(data, path) -> TransientEvent:
     data = _mapping(data, path, what="an event {at, start, torque} or {kind: short_circuit, "
                     "...}")
     kind = data.get("kind", "ramp" if "rise" in data else "step")
@@ -300,12 +305,12 @@ def _event(data, path) -> Event:
     common = ("kind", "start")
     if kind == "trip":
         _keys(data, path, required=("start",), optional=common)
-        return Event(kind=kind, start=_value(data, "start", TIME, path))
+        return TransientEvent(kind=kind, start=_value(data, "start", TIME, path))
     if kind == "short_circuit":
         _keys(data, path, required=("at", "start", "line_frequency", "amplitudes",
                                     "time_constant", "base"), optional=common)
         amplitudes = _list(data, "amplitudes", units.FRACTION, path)
-        return Event(kind=kind, start=_value(data, "start", TIME, path),
+        return TransientEvent(kind=kind, start=_value(data, "start", TIME, path),
                      at=_node(data, "at", path),
                      line_frequency_hz=_value(data, "line_frequency", units.FREQUENCY, path),
                      amplitudes=amplitudes,
@@ -313,9 +318,9 @@ def _event(data, path) -> Event:
                      base=_value(data, "base", TORQUE, path))
     _keys(data, path, required=("at", "start", "torque") + (("rise",) if kind == "ramp" else ()),
           optional=common)
-    return Event(kind=kind, start=_value(data, "start", TIME, path), at=_node(data, "at", path),
-                 torque=_value(data, "torque", TORQUE, path),
-                 rise=_value(data, "rise", TIME, path))
+    return TransientEvent(kind=kind, start=_value(data, "start", TIME, path),
+                          at=_node(data, "at", path), torque=_value(data, "torque", TORQUE, path),
+                          rise=_value(data, "rise", TIME, path))
 
 
 def _named(data: dict, key: str, path, build) -> dict:
@@ -447,8 +452,6 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
     ``resolve(ref, path)`` resolves a node reference of the model (raising ModelError);
     the ground gears' node, where defined, is accepted too.
     """
-    for name, case in spec.cases.items():
-        check_transient(case, model, resolve, f"transient.cases.{name}")
     extra = spec.ground_gears.name if spec.ground_gears is not None else None
 
     def node(ref: str, path: str) -> None:
@@ -533,3 +536,5 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
             _positive(event.line_frequency_hz, f"{ep}.line_frequency", "line frequency")
             _positive(event.time_constant, f"{ep}.time_constant", "time constant")
             _positive(event.base, f"{ep}.base", "base torque")
+    for name, case in spec.cases.items():
+        check_transient(case, model, resolve, f"transient.cases.{name}")

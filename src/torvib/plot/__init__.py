@@ -7,5 +7,7 @@ computed here beyond layout, and no function calls ``show()``: each returns its 
 from .modes import mode_shapes
 from .resonance import campbell_diagram, frequency_chart
 from .sensitivity import sensitivity_bars
+from .transient import transient_history
 
-__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes", "sensitivity_bars"]
+__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes", "sensitivity_bars",
+           "transient_history"]

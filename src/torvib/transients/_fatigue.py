@@ -1,0 +1,76 @@
+"""Fatigue from a stress history (dynamics.md 6).
+
+Cycles are counted by rainflow (ASTM E1049, the ``rainflow`` package; a residual half cycle
+counts 0.5). Each cycle of range 2 tau_a about the mean tau_m is corrected for its mean by
+Goodman, tau_a,eq = tau_a / (1 - |tau_m| / tau_u), and lasts N = N_ref (tau_ref /
+tau_a,eq)^m cycles (Basquin, no endurance limit: every cycle counts, the safe side). Miner
+sums the damage D = sum n_i / N_i; the allowable number of events is 1 / (D S) with S the
+safety factor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model._transient import Fatigue
+
+
+def turning_points(values: np.ndarray) -> np.ndarray:
+    """The local extrema of a sampled history (ends included), each refined by a parabola
+    through it and its two neighbours (the history between samples is smooth)."""
+    x = np.asarray(values, dtype=float)
+    if len(x) < 3:
+        return x.copy()
+    d = np.diff(x)
+    nz = np.flatnonzero(d != 0)
+    if not len(nz):
+        return x[[0, -1]]
+    sign = np.sign(d[nz])
+    change = nz[1:][sign[1:] != sign[:-1]]  # index of the first step after each turn
+    inner = change  # the extremum sits at sample `change`
+    y0, y1, y2 = x[inner - 1], x[inner], x[np.minimum(inner + 1, len(x) - 1)]
+    curvature = y0 - 2 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        peak = y1 - (y2 - y0) ** 2 / (8 * curvature)
+    peak = np.where(np.abs(curvature) > 0, peak, y1)
+    # a refined extremum never lies inside its neighbours' range
+    peak = np.where(curvature < 0, np.maximum(peak, y1), np.minimum(peak, y1))
+    return np.concatenate([[x[0]], peak, [x[-1]]])
+
+
+def cycles(stress: np.ndarray, *, refine: bool = True) -> np.ndarray:
+    """Rainflow cycles of a history: rows (range, mean, count).
+
+    ``refine``: the history is a smooth signal sampled finely, and its extrema are refined
+    between samples (:func:`turning_points`); off, the values are taken as they are (a
+    sequence of reversals, as in ASTM E1049's examples).
+    """
+    import rainflow
+
+    points = turning_points(stress) if refine else np.asarray(stress, dtype=float)
+    out = [(rng, mean, count) for rng, mean, count, _, _ in rainflow.extract_cycles(points)]
+    return np.array(out, dtype=float).reshape(-1, 3)
+
+
+def damage(counted: np.ndarray, curve: Fatigue) -> float:
+    """Miner's damage of rainflow cycles (range, mean, count) on an S-N curve."""
+    if not len(counted):
+        return 0.0
+    amplitude = counted[:, 0] / 2.0
+    mean = np.abs(counted[:, 1])
+    margin = 1.0 - mean / curve.ultimate_strength
+    if np.any((margin <= 0) & (amplitude > 0)):
+        return float("inf")  # a mean stress at or beyond the ultimate strength
+    with np.errstate(divide="ignore"):
+        equivalent = np.where(amplitude > 0, amplitude / np.where(margin > 0, margin, 1.0), 0.0)
+    life = curve.cycles * (curve.stress_amplitude / np.where(equivalent > 0, equivalent,
+                                                             np.inf)) ** curve.exponent
+    with np.errstate(divide="ignore"):
+        return float(np.sum(np.where(equivalent > 0, counted[:, 2] / life, 0.0)))
+
+
+def allowable_events(damage_per_event: float, safety: float = 1.0) -> float:
+    """1 / (D S): the number of events the part survives (inf where D is 0)."""
+    if damage_per_event <= 0:
+        return float("inf")
+    return 1.0 / (damage_per_event * safety)

@@ -1,0 +1,268 @@
+"""Transient runs against closed forms, an independent integration and invariants."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import torvib
+from torvib.transients import cycles, damage, turning_points
+from torvib.transients._sources import RPM
+
+
+def two_inertias(transient: str, *, j1=2.0, j2=3.0, k=1.0e5, extra="",
+                 top="") -> torvib.Model:
+    return torvib.loads(f"""
+name: two inertias
+{top}
+disks:
+  a: {{inertia: {j1}}}
+  b: {{inertia: {j2}}}
+springs:
+  s: {{between: [a, b], stiffness: {k}{extra}}}
+operation: {{driver: a, speed: 300 rpm}}
+transient:
+{transient}
+""")
+
+
+def test_torque_step_on_two_inertias_from_rest():
+    # dynamics.md 5: shaft torque T0 J2/(J1+J2) (1 - cos wt), peak 2 T0 J2/(J1+J2),
+    # w^2 = k (J1 + J2) / (J1 J2); undamped.
+    j1, j2, k, t0 = 2.0, 3.0, 1.0e5, 100.0
+    model = two_inertias("""
+  duration: 0.2 s
+  output_step: 0.5 ms
+  events:
+    step: {at: a, start: 0 s, torque: 100 N*m}
+""", j1=j1, j2=j2, k=k)
+    run = torvib.transient(model)
+    omega = math.sqrt(k * (j1 + j2) / (j1 * j2))
+    exact = t0 * j2 / (j1 + j2) * (1 - np.cos(omega * run.times))
+    assert_allclose(run.torque("s"), exact, atol=2e-4 * t0)
+    peak = run.element("s")
+    assert peak.max_torque == pytest.approx(2 * t0 * j2 / (j1 + j2), rel=1e-4)
+    # the peak lies at an odd multiple of half a period
+    half = math.pi / omega
+    assert abs((peak.time_of_max_s / half) % 2 - 1) < 1e-3
+    assert run.stopped_by == "duration" and run.final_time_s == pytest.approx(0.2)
+    assert peak.reversals == 0
+
+
+def _reference_start(model, duration):
+    """An independent integration in physical coordinates (Radau, tight tolerances) of the
+    same start-up: M phi'' + K phi = T_motor(t, phi_1, phi_1') - resisting(phi_3')."""
+    from scipy.integrate import solve_ivp
+
+    system = torvib.assemble(model)
+    k, m = system.dense()
+    spec = model.transient
+    motor = spec.motor
+    w_line = 2 * np.pi * motor.line_frequency_hz
+    w_sync = w_line / motor.pole_pairs
+    n = system.n_dof
+
+    def torque(t, phi, w):
+        s = 1 - w[0] / w_sync
+        avg = np.interp(s, [0, 1], [motor.average_torque.torque[1],
+                                    motor.average_torque.torque[0]])
+        pul = np.interp(s, [0, 1], [motor.pulsating_torque.torque[1],
+                                    motor.pulsating_torque.torque[0]])
+        out = np.zeros(n)
+        out[0] = avg + pul * np.sin(2 * (w_line * t - motor.pole_pairs * phi[0]))
+        return out
+
+    flexibility = np.linalg.solve(m, k)  # M^-1 K and M^-1 e_1, fine for 3 DOF in a test
+    unit = np.linalg.solve(m, np.eye(n)[:, 0])
+
+    def rhs(t, y):
+        phi, w = y[:n], y[n:]
+        return np.concatenate([w, unit * torque(t, phi, w)[0] - flexibility @ phi])
+
+    times = np.linspace(0, duration, 12501)
+    sol = solve_ivp(rhs, (0, duration), np.zeros(2 * n), method="DOP853", t_eval=times,
+                    rtol=1e-10, atol=1e-12)
+    phi = sol.y[:n].T
+    return times, phi, k
+
+
+def test_resonance_passage_against_a_fine_reference_integration():
+    # A synchronous motor (5 Hz line, 1 pole pair: 300 rpm) runs up through the 4.5 Hz mode
+    # of a three-inertia train whose stiff third mode (~700 Hz) is truncated by the default
+    # cutoff and enters quasi-statically. Peak torques agree with a direct integration of
+    # all DOFs in physical coordinates to 0.1 % (the issue's accuracy target).
+    model = torvib.loads("""
+name: passage
+disks:
+  motor: {inertia: 1.0}
+  load: {inertia: 2.0}
+  tip: {inertia: 0.01}
+springs:
+  shaft: {between: [motor, load], stiffness: 600}
+  stub: {between: [load, tip], stiffness: 2.0e5}
+operation: {driver: motor, speed: 300 rpm}
+transient:
+  duration: 2.5 s
+  output_step: 1 ms
+  motor:
+    kind: synchronous
+    line_frequency: 5 Hz
+    pole_pairs: 1
+    average_torque: {slip: [1, 0], torque: [25 N*m, 30 N*m]}
+    pulsating_torque: {slip: [1, 0], torque: [10 N*m, 2 N*m]}
+""")
+    run = torvib.transient(model)
+    assert run.modes_integrated == 2 < run.modes_total  # the stiff mode is quasi-static
+    times, phi, _ = _reference_start(model, 2.5)
+    labels = run.dof_labels
+    i_m, i_l, i_t = (labels.index(x) for x in ("motor", "load", "tip"))
+    reference = {"shaft": 600 * (phi[:, i_m] - phi[:, i_l]),
+                 "stub": 2.0e5 * (phi[:, i_l] - phi[:, i_t])}
+    for name, history in reference.items():
+        peak = run.element(name)
+        assert peak.max_torque == pytest.approx(history.max(), rel=1e-3)
+        assert peak.min_torque == pytest.approx(history.min(), abs=1e-3 * history.max())
+    # the passage: the largest torque comes after the pulsation 2 s f_line crossed the mode
+    f1 = torvib.modal(torvib.assemble(model)).frequencies_hz[1]
+    crossing_rpm = 300 * (1 - f1 / (2 * 5.0))
+    assert run.element("shaft").speed_at_max_rpm > crossing_rpm - 5
+
+
+def test_energy_balance_in_physical_terms():
+    # Work in = kinetic + strain + dissipated, every term from the run's histories: node
+    # speeds (kinetic, work of the step, dissipation c (w_a - w_b)^2) and the elastic part of
+    # the spring torque (strain (T - c dDelta)^2 / 2k). Viscous spring damping and 3 % modal
+    # damping together.
+    c, k, t0 = 40.0, 1.0e5, 100.0
+    model = two_inertias("""
+  duration: 0.3 s
+  output_step: 0.05 ms
+  events:
+    step: {at: a, start: 0 s, torque: 100 N*m}
+""", k=k, extra=f", damping: {c}", top="damping: {modal: 3 %}")
+    run = torvib.transient(model)
+    w = run.node_speeds_rpm * RPM
+    wa, wb = w[:, 0], w[:, 1]
+    t = run.times
+    work = np.trapezoid(t0 * wa, t)
+    kinetic = 0.5 * (2.0 * wa[-1] ** 2 + 3.0 * wb[-1] ** 2)
+    modal = run.energy["dissipated_j"] - np.trapezoid(c * (wa - wb) ** 2, t)
+    assert modal > 0  # the modal damping dissipates too
+    elastic = run.torque("s")[-1] - c * (wa[-1] - wb[-1])
+    strain = elastic**2 / (2 * k)
+    dissipated = run.energy["dissipated_j"]
+    assert work == pytest.approx(kinetic + strain + dissipated, rel=1e-5)
+    assert abs(run.energy["balance_error"]) < 1e-7
+
+
+def test_running_start_without_event_stays_static():
+    # A free train running at its synchronous speed with a quadratic load: the static state
+    # (motor torque = load torque x speed ratio) is an equilibrium, so nothing moves.
+    model = torvib.loads("""
+name: running
+disks:
+  motor: {inertia: 40}
+  hub: {inertia: 2}
+  compressor: {inertia: 25}
+springs:
+  coupling: {between: [motor, hub], stiffness: 2 MN*m/rad}
+  shaft: {between: [hub, compressor], stiffness: 5 MN*m/rad}
+operation: {driver: motor, speed: 1800 rpm}
+transient:
+  start: running
+  duration: 0.5 s
+  motor:
+    kind: synchronous
+    line_frequency: 60 Hz
+    pole_pairs: 2
+    average_torque: {slip: [1, 0], torque: [5 kN*m, 6 kN*m]}
+    synchronous_stiffness: 50 kN*m/rad
+  resisting:
+    load: {at: compressor, torque: {value: 3 kN*m, at_speed: 1800 rpm, exponent: 2}}
+""")
+    # to the integrator's error bound: 3 rtol at the default, 1e-8 at rtol 1e-10
+    for rtol, bound in ((None, 3e-5), (1e-10, 1e-8)):
+        run = torvib.transient(model, rtol=rtol)
+        for name in ("coupling", "shaft"):
+            assert_allclose(run.torque(name), 3000.0, rtol=bound)
+        assert_allclose(run.node_speeds_rpm, 1800.0, rtol=bound)
+
+
+ASTM = [-2, 1, -3, 5, -1, 3, -4, 4, -2]  # ASTM E1049-85, section 5.4.4 (Fig. 6)
+
+
+def test_rainflow_counts_the_astm_example():
+    # ASTM E1049 Table 4: range 3: 0.5, 4: 1.5, 6: 0.5, 8: 1.0, 9: 0.5 cycles.
+    counted = cycles(np.array(ASTM, dtype=float), refine=False)
+    by_range: dict[float, float] = {}
+    for rng, _, count in counted:
+        by_range[rng] = by_range.get(rng, 0.0) + count
+    assert by_range == {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
+
+
+def test_miner_on_a_synthetic_history_with_a_known_count():
+    # 50 full cycles of amplitude 120 MPa about a mean of 150 MPa, sampled 20 times per
+    # cycle: rainflow finds 50 cycles of range 240 MPa (one counted as two halves at the
+    # ends); Goodman: tau_eq = 120 / (1 - 150/750) = 150 MPa; Basquin: N = 1e6 (200/150)^8;
+    # Miner: D = 50 / N.
+    from torvib.model import Fatigue
+
+    t = np.arange(50 * 20 + 1) / 20.0
+    stress = 150e6 + 120e6 * np.sin(2 * np.pi * t + 0.3)
+    counted = cycles(stress)
+    full = np.abs(counted[:, 0] - 240e6) < 1e6
+    assert_allclose(counted[full, 0], 240e6, rtol=2e-3)  # the refined extrema
+    assert counted[full, 2].sum() == pytest.approx(49.5, abs=0.51)
+    # what is left are the two half cycles from the ends of the record to the first peaks
+    assert counted[~full, 2].sum() == 1.0 and np.all(counted[~full, 0] < 240e6)
+    curve = Fatigue(stress_amplitude=200e6, cycles=1e6, exponent=8, ultimate_strength=750e6)
+    life = 1e6 * (200.0 / 150.0) ** 8
+    # the end half cycles (amplitudes below 80 MPa) add less than 1e-4 of the damage
+    assert damage(counted, curve) == pytest.approx(counted[full, 2].sum() / life, rel=2e-3)
+    # the turning points of a sampled sine are refined to its true extrema
+    points = turning_points(stress)
+    assert_allclose(np.max(points), 270e6, rtol=2e-3)
+
+
+def test_synchronous_speed_and_slip_bookkeeping():
+    # n_sync = 60 f / p; the air-gap pulsation phase psi = 2 (omega_line t - p phi) turns at
+    # 2 s omega_line; 'until' stops the run at its share of n_sync.
+    model = torvib.loads("""
+name: slip
+disks:
+  motor: {inertia: 0.5}
+  load: {inertia: 0.5}
+springs:
+  shaft: {between: [motor, load], stiffness: 2.0e4}
+operation: {driver: motor, speed: 1500 rpm}
+transient:
+  duration: 5 s
+  until: {speed: 90 %}
+  motor:
+    kind: synchronous
+    line_frequency: 50 Hz
+    pole_pairs: 2
+    average_torque: {slip: [1, 0], torque: [400 N*m, 300 N*m]}
+    pulsating_torque: {slip: [1, 0], torque: [100 N*m, 0 N*m]}
+""")
+    motor = model.transient.motor
+    assert motor.synchronous_rpm == 1500.0
+    run = torvib.transient(model)
+    assert run.stopped_by == "until"
+    assert run.driver_speed_rpm[-1] == pytest.approx(0.9 * 1500.0, rel=1e-6)
+    assert run.time_to_until_s == pytest.approx(run.final_time_s)
+    from torvib.transients._sources import build_sources
+
+    sources = build_sources(model.transient, model, lambda r, p: 0, driver=0,
+                            ratio=np.array([1.0, 1.0]), reference_rpm=1500.0)
+    omega = 0.25 * 1500 * RPM  # slip 0.75
+    t = np.linspace(0, 0.2, 4001)
+    torque = np.array([sources.motor_torque(x, omega * x, omega) for x in t])
+    average = 300 + 100 * 0.75
+    pulsating = 100 * 0.75
+    assert_allclose(torque.mean(), average, rtol=2e-3)
+    assert_allclose(torque.max(), average + pulsating, rtol=1e-4)
+    # 2 s f_line = 75 Hz: 15 periods in 0.2 s, i.e. 15 upward crossings of the average
+    up = np.count_nonzero((torque[:-1] < average) & (torque[1:] >= average))
+    assert up == 15

@@ -1,0 +1,121 @@
+"""``torvib transient``: the JSON contract, the history file, the plot, --strict, bad input."""
+
+import csv
+import json
+
+import pytest
+
+import torvib
+from torvib.cli import main
+
+from .conftest import EXAMPLES
+
+COMPRESSOR = EXAMPLES / "synchronous-compressor.yaml"
+TEXT = COMPRESSOR.read_text()
+
+ELEMENT_KEYS = {"name", "kind", "max_torque", "time_of_max_s", "speed_at_max_rpm",
+                "min_torque", "time_of_min_s", "reversals", "damage_per_event",
+                "allowable_events"}
+
+
+def test_load_step_case_json_history_and_plot(tmp_path, capsys):
+    history = tmp_path / "history.csv"
+    plot = tmp_path / "step.png"
+    code = main(["transient", str(COMPRESSOR), "--case", "load_step", "--duration", "0.6 s",
+                 "--json", "-", "--history", str(history), "--plot", str(plot)])
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    # the contract of the issue, checked against the Python API (an independent path)
+    run = torvib.transient(torvib.load(COMPRESSOR), case="load_step", duration=0.6)
+    assert data["model"] == run.model.name
+    assert data["final_time_s"] == pytest.approx(0.6)
+    assert data["stopped_by"] == "duration"
+    assert [e["name"] for e in data["elements"]] == list(run.element_names)
+    for item, peak in zip(data["elements"], run.elements, strict=True):
+        assert set(item) >= ELEMENT_KEYS
+        assert item["max_torque"] == pytest.approx(peak.max_torque, rel=1e-12)
+        assert item["reversals"] == peak.reversals
+        if peak.kind == "shaft section":  # the steel has an S-N curve
+            assert item["damage_per_event"] > 0 and item["allowable_events"] > 0
+        else:
+            assert item["damage_per_event"] is None and item["allowable_events"] is None
+    assert "equivalent viscous" in data["damping"] and "DOP853" in data["method"]
+    assert data["warnings"] == []
+    with history.open() as handle:
+        rows = list(csv.reader(handle))
+    header = rows[0]
+    assert header[:2] == ["time_s", "driver_speed_rpm"]
+    assert f"speed_rpm:{run.dof_labels[0]}" in header
+    assert [h for h in header if h.startswith("torque_Nm:")] == [
+        f"torque_Nm:{n}" for n in run.element_names]
+    assert len(rows) == len(run.times) + 1
+    assert plot.stat().st_size > 10_000
+
+
+def test_the_mill_start_up_turns_the_girth_gear(capsys):
+    # The modal model takes the girth gear as the frame; the run turns it with the mill.
+    code = main(["transient", str(EXAMPLES / "mill-side-drive.yaml"), "--duration", "0.3 s",
+                 "--json", "-"])
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    assert "mill" in data["final_state"]["node_speeds_rpm"]
+    assert data["final_state"]["driver_speed_rpm"] > 10.0
+    names = [e["name"] for e in data["elements"]]
+    assert "girth_a" in names and "pencoflex" in names
+
+
+def _write(tmp_path, old: str, new: str):
+    assert TEXT.count(old) == 1, f"test setup: {old!r} must occur once"
+    path = tmp_path / "model.yaml"
+    path.write_text(TEXT.replace(old, new))
+    return path
+
+
+def test_strict_fails_on_a_rated_torque(tmp_path, capsys):
+    path = _write(tmp_path, "rated_torque: 180 kN*m", "rated_torque: 45 kN*m")
+    args = ["transient", str(path), "--case", "load_step", "--duration", "0.6 s"]
+    assert main(args) == 0
+    assert main(args + ["--strict"]) == 1
+    assert "check failed: coupling rated_torque" in capsys.readouterr().out
+
+
+BAD = [
+    ("unknown node", "compressor: {at: compressor, torque",
+     "compressor: {at: compresor, torque", "transient.resisting.compressor.at",
+     "'compresor' is no node"),
+    ("slip outside 0..1", "average_torque:   {slip: [1, 0.5, 0]",
+     "average_torque:   {slip: [1.2, 0.5, 0]", "transient.motor.average_torque.slip.0",
+     "slip lies in 0..1"),
+    ("negative duration", "duration: 10 s", "duration: -10 s", "transient.duration",
+     "must be positive"),
+    ("running without speed", "  driver: motor\n  speed: 1800 rpm\n", "  driver: motor\n",
+     "operation.speed", "missing key 'speed'"),
+]
+
+
+@pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
+def test_bad_input(tmp_path, capsys, case):
+    _, old, new, path, message = case
+    model = _write(tmp_path, old, new)
+    assert main(["transient", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert f"key '{path}'" in err and message in err and str(model) in err
+    assert "Traceback" not in err
+
+
+def test_running_start_without_operation_speed():
+    # A model may have no operation section at all; a running start then has no speed.
+    model = torvib.model_from_dict({
+        "name": "no speed",
+        "disks": {"a": {"inertia": 1}, "b": {"inertia": 1}},
+        "springs": {"s": {"between": ["a", "b"], "stiffness": 1e4}},
+        "transient": {"start": "running", "events": {"e": {"at": "a", "start": 0,
+                                                           "torque": 1}}}})
+    with pytest.raises(torvib.ModelError, match="needs operation.speed") as info:
+        torvib.validate(model)
+    assert info.value.path == "transient.start"
+
+
+def test_no_transient_section(capsys):
+    assert main(["transient", str(EXAMPLES / "compressor-train.toml")]) == 2
+    assert "no 'transient' section" in capsys.readouterr().err
