@@ -27,15 +27,21 @@ transient:
 """)
 
 
-def test_torque_step_on_two_inertias_from_rest():
+STEP_FORMS = {
+    "event": "  events:\n    step: {at: a, start: 0 s, torque: 100 N*m}",
+    "table motor": "  motor: {kind: table, time: [0 s, 1 s], torque: [100 N*m, 100 N*m]}",
+}
+
+
+@pytest.mark.parametrize("form", list(STEP_FORMS))
+def test_torque_step_on_two_inertias_from_rest(form):
     # dynamics.md 5: shaft torque T0 J2/(J1+J2) (1 - cos wt), peak 2 T0 J2/(J1+J2),
-    # w^2 = k (J1 + J2) / (J1 J2); undamped.
+    # w^2 = k (J1 + J2) / (J1 J2); undamped. The step as an event or as a motor's table.
     j1, j2, k, t0 = 2.0, 3.0, 1.0e5, 100.0
-    model = two_inertias("""
+    model = two_inertias(f"""
   duration: 0.2 s
   output_step: 0.5 ms
-  events:
-    step: {at: a, start: 0 s, torque: 100 N*m}
+{STEP_FORMS[form]}
 """, j1=j1, j2=j2, k=k)
     run = torvib.transient(model)
     omega = math.sqrt(k * (j1 + j2) / (j1 * j2))
@@ -266,3 +272,77 @@ transient:
     # 2 s f_line = 75 Hz: 15 periods in 0.2 s, i.e. 15 upward crossings of the average
     up = np.count_nonzero((torque[:-1] < average) & (torque[1:] >= average))
     assert up == 15
+
+
+@pytest.mark.parametrize("load, omega", [
+    ("{at: b, order: 2, torque: 50 N*m}", 2 * 300 * RPM),   # follows the node's angle
+    ("{at: b, frequency: 20 Hz, torque: 50 N*m, phase: 30 deg}", 2 * np.pi * 20.0),
+])
+def test_forced_response_loads_in_the_time_domain(load, omega):
+    # A free pair coasting at 300 rpm with a harmonic torque F on J2: the relative twist
+    # obeys mu x'' + c x' + k x = -J1/(J1 + J2) F cos(omega t), mu = J1 J2 / (J1 + J2), so
+    # the steady spring torque amplitude is J1/(J1+J2) F / sqrt((1 - r^2)^2 + (2 zeta r)^2)
+    # (modal damping zeta on the one flexible mode). Transients have decayed after 3 s.
+    j1, j2, k, zeta, force = 2.0, 3.0, 1.0e4, 0.05, 50.0
+    model = two_inertias("""
+  start: running
+  duration: 3 s
+  output_step: 0.2 ms
+""", j1=j1, j2=j2, k=k, top=f"damping: {{modal: {zeta}}}\nloads:\n  pulse: {load}")
+    run = torvib.transient(model)
+    omega_n = math.sqrt(k * (j1 + j2) / (j1 * j2))
+    r = omega / omega_n
+    expected = j1 / (j1 + j2) * force / math.sqrt((1 - r * r) ** 2 + (2 * zeta * r) ** 2)
+    last = run.times > 3.0 - 2 * 2 * np.pi / omega  # two periods
+    torque = run.torque("s")[last]
+    assert (torque.max() - torque.min()) / 2 == pytest.approx(expected, rel=2e-3)
+    assert abs(torque.mean()) < 1e-2 * expected
+    # it keeps coasting; the harmonic torque swings the whole train by F / (omega J) rad/s
+    assert_allclose(run.driver_speed_rpm, 300.0, rtol=2e-2)
+
+
+def test_sparse_reduction_agrees_with_dense(monkeypatch):
+    # Large models take the sparse path (lowest modes by shift-invert Lanczos, residual
+    # flexibility by a sparse solve); on a model both paths can do, they agree.
+    import torvib.transients._reduce as reduce_module
+
+    model = torvib.model_from_dict({
+        "name": "chain",
+        "materials": {"steel": {"shear_modulus": 80e9, "density": 7850}},
+        "shafts": {"s": {"material": "steel", "sections": [
+            {"length": 6.0, "outer_diameter": 0.2, "elements": 120}]}},
+        "disks": {"motor": {"inertia": 50.0}, "load": {"at": "s.120", "inertia": 80.0}},
+        "springs": {"coupling": {"between": ["motor", "s.0"], "stiffness": 2e6}},
+        "damping": {"modal": 0.02},
+        "operation": {"driver": "motor", "speed": 1000},
+        "transient": {"duration": 0.08, "output_step": 2e-4,
+                      "events": {"step": {"at": "motor", "start": 0, "torque": 5e3}}}})
+    dense = torvib.transient(model)
+    monkeypatch.setattr(reduce_module, "DENSE_LIMIT", 50)
+    sparse = torvib.transient(model)
+    assert sparse.modes_integrated == dense.modes_integrated
+    for a, b in zip(dense.elements, sparse.elements, strict=True):
+        assert b.max_torque == pytest.approx(a.max_torque, rel=1e-6)
+        assert b.min_torque == pytest.approx(a.min_torque, abs=1e-6 * a.peak_torque)
+
+
+def test_a_trip_removes_the_motor_torque():
+    # Driven by a constant table torque, tripped at 0.1 s: from then on the train coasts
+    # against its quadratic load, so its angular momentum J1 w1 + J2 w2 only falls, and the
+    # shaft torque settles to the inertial share J1/(J1 + J2) T_load of the load.
+    model = two_inertias("""
+  duration: 0.6 s
+  motor: {kind: table, time: [0 s, 1 s], torque: [2 kN*m, 2 kN*m]}
+  resisting:
+    load: {at: b, torque: {value: 500 N*m, at_speed: 300 rpm, exponent: 2}}
+  events:
+    off: {kind: trip, start: 0.1 s}
+""", top="damping: {modal: 10 %}")
+    run = torvib.transient(model)
+    after = run.times > 0.1
+    momentum = run.node_speeds_rpm[after] @ np.array([2.0, 3.0])
+    assert np.all(np.diff(momentum) < 0)
+    n_b = run.node_speeds_rpm[-1, 1]
+    load = 500 * (n_b / 300) ** 2
+    # positive in the driving sense: the motor's inertia now drives the braked load
+    assert run.torque("s")[-1] == pytest.approx(2.0 / 5.0 * load, rel=2e-2)

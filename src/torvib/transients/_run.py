@@ -314,7 +314,9 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         sources = _running(sources, spec, model, system, ratio, driver, reference_rpm)
         omega0 = np.nan_to_num(ratio) * float(op.nominal_rpm) * RPM
         w_f0 = omega0[sources.dofs]
-        force0 = sources.torques(0.0, np.zeros(len(sources.dofs)), w_f0)
+        # the static state carries the steady torques: harmonic loads and events excluded
+        steady = dataclasses.replace(sources, loads=[], steps=[], faults=[])
+        force0 = steady.torques(0.0, np.zeros(len(sources.dofs)), w_f0)
         flex = ~red.rigid
         q0 = np.zeros(r)
         q0[flex] = (phi_f[:, flex].T @ force0) / red.eigenvalues[flex]
