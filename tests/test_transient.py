@@ -1,6 +1,7 @@
 """Transient runs against closed forms, an independent integration and invariants."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -346,3 +347,44 @@ def test_a_trip_removes_the_motor_torque():
     load = 500 * (n_b / 300) ** 2
     # positive in the driving sense: the motor's inertia now drives the braked load
     assert run.torque("s")[-1] == pytest.approx(2.0 / 5.0 * load, rel=2e-2)
+
+
+ISSUE = Path(__file__).resolve().parent / "data" / "issue-10-transient.yaml"
+
+
+def test_the_issue_section_loads_as_written():
+    # The transient section and the fatigue entry of the issue, verbatim (tests/data), on a
+    # small train with the nodes they name.
+    model = torvib.loads(ISSUE.read_text())
+    spec = model.transient
+    assert spec.motor.synchronous_rpm == 1800.0
+    assert spec.until_speed == pytest.approx(0.98)
+    assert spec.events["fault"].amplitudes == (6.0, -3.0)
+    assert spec.events["step"].torque == -26.5e3
+    assert spec.resisting["compressor"].torque.exponent == 2.0
+    assert model.materials["steel"].fatigue.cycles == 1e6
+    run = torvib.transient(model, duration=0.05)  # the first 50 ms: the fault's peak
+    assert run.element("coupling").max_torque > 53.05e3
+
+
+def test_a_synchronous_start_past_pull_in_warns():
+    # The asynchronous-start torque holds up to pull-in; running on past n_sync (no
+    # 'until') gives a result the model cannot vouch for, and the run says so.
+    model = torvib.loads("""
+name: past pull-in
+disks:
+  motor: {inertia: 0.5}
+  load: {inertia: 0.5}
+springs:
+  shaft: {between: [motor, load], stiffness: 2.0e4}
+operation: {driver: motor, speed: 1500 rpm}
+transient:
+  duration: 1.5 s
+  motor:
+    kind: synchronous
+    line_frequency: 50 Hz
+    pole_pairs: 2
+    average_torque: {slip: [1, 0], torque: [400 N*m, 300 N*m]}
+""")
+    with pytest.warns(torvib.ModelWarning, match="past its synchronous speed"):
+        torvib.transient(model)

@@ -428,7 +428,7 @@ def _check_speed_torque(torque: SpeedTorque, path: str) -> None:
             raise ModelError("speeds must increase", path=f"{path}.speeds")
         for i, n in enumerate(torque.speeds_rpm):
             _positive(n, f"{path}.speeds.{i}", "speed", allow_zero=True)
-        for i, v in enumerate(torque.values):
+        for i, v in enumerate(torque.values or ()):
             _positive(v, f"{path}.values.{i}", "resisting torque", allow_zero=True)
         return
     _positive(torque.value, f"{path}.value" if torque.at_speed_rpm is not None else path,
@@ -499,10 +499,10 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
         elif op is None:
             raise ModelError("the motor needs a node: give 'at' or operation.driver",
                              path=f"{mp}.at")
-        if motor.kind == "table":
+        if motor.times is not None:
             if any(b <= a for a, b in zip(motor.times, motor.times[1:], strict=False)):
                 raise ModelError("times must increase", path=f"{mp}.time")
-        else:
+        if motor.average_torque is not None:
             _positive(motor.line_frequency_hz, f"{mp}.line_frequency", "line frequency")
             _check_slip_table(motor.average_torque, f"{mp}.average_torque")
             _positive(motor.synchronous_stiffness, f"{mp}.synchronous_stiffness",
@@ -514,7 +514,8 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
     if spec.until_speed is not None and motor is None:
         raise ModelError("'until' needs a motor (its synchronous or rated speed)",
                          path=f"{p}.until")
-    if spec.until_speed is not None and motor.kind == "table" and op is None:
+    if spec.until_speed is not None and motor is not None and motor.kind == "table" \
+            and op is None:
         raise ModelError("'until' with a table motor needs operation.speed (the rated speed)",
                          path=f"{p}.until")
     for name, res in spec.resisting.items():
@@ -529,6 +530,7 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
                 raise ModelError("a trip switches the motor off: the run has no motor",
                                  path=ep)
             continue
+        assert event.at is not None
         node(event.at, f"{ep}.at")
         if event.kind == "ramp":
             _positive(event.rise, f"{ep}.rise", "rise time")

@@ -74,9 +74,9 @@ def _characteristic(sources: Sources, n_forced: int) -> np.ndarray:
     out = np.zeros(n_forced)
     m = sources.motor
     if m is not None and sources.motor_slot is not None:
-        if m.kind == "table":
+        if m.torques is not None:
             out[sources.motor_slot] += max(abs(t) for t in m.torques)
-        else:
+        if m.average_torque is not None:
             out[sources.motor_slot] += max(abs(t) for t in m.average_torque.torque)
             if m.pulsating_torque is not None:
                 out[sources.motor_slot] += max(abs(t) for t in m.pulsating_torque.torque)
@@ -169,8 +169,8 @@ class _Integrator:
         if until is not None:
             def event(t, y):
                 return until(t, y)
-            event.terminal = True
-            event.direction = 1
+            event.terminal = True  # type: ignore[attr-defined]
+            event.direction = 1  # type: ignore[attr-defined]
             events = [event]
         for a, b in zip(edges[:-1], edges[1:], strict=True):
             inside = samples[(samples > a) & (samples < b)]
@@ -311,6 +311,7 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     # --- initial state ---------------------------------------------------------------
     z0 = np.zeros(2 * r + 2)
     if spec.start == "running":
+        assert op is not None  # validation: a running start has operation.speed
         sources = _running(sources, spec, model, system, ratio, driver, reference_rpm)
         omega0 = np.nan_to_num(ratio) * float(op.nominal_rpm) * RPM
         w_f0 = omega0[sources.dofs]
@@ -422,6 +423,7 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         work += 0.5 * float(z0[r:2 * r] @ z0[r:2 * r]) + 0.5 * float(np.sum(lam * z0[:r] ** 2))
     balance = (work - kinetic - strain - dissipated) / max(abs(work), kinetic + strain, 1e-300)
     stopped = "until" if t_stop is not None else "duration"
+    _plausibility(spec, sources, driver_rpm, balance)
     return Transient(
         model=model, case=case, times=times, dof_labels=system.dof_labels,
         node_speeds_rpm=speeds, driver_speed_rpm=driver_rpm, element_names=tuple(names),
@@ -437,6 +439,23 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         energy={"work_in_j": work, "kinetic_j": kinetic, "strain_j": strain,
                 "dissipated_j": dissipated, "balance_error": balance},
         rtol=float(rtol))
+
+
+def _plausibility(spec, sources: Sources, driver_rpm: np.ndarray, balance: float) -> None:
+    """Warnings for runs whose results must not be trusted as they stand."""
+    m = sources.motor
+    if m is not None and m.kind == "synchronous" and not sources.running \
+            and sources.synchronous_rpm is not None \
+            and float(np.max(driver_rpm)) > sources.synchronous_rpm * (1 + 1e-6):
+        warnings.warn(ModelWarning(
+            f"the synchronous motor ran past its synchronous speed "
+            f"({float(np.max(driver_rpm)):.1f} > {sources.synchronous_rpm:g} rpm): its "
+            f"asynchronous-start torque does not hold beyond pull-in; stop the run with "
+            f"'until'", path="transient.until"), stacklevel=3)
+    if abs(balance) > 1e-3:
+        warnings.warn(ModelWarning(
+            f"the energy balance of the run is off by {100 * abs(balance):.2g} %: the "
+            f"integration is not accurate; lower rtol", path="transient.rtol"), stacklevel=3)
 
 
 def _grounded_rigid(model: Model) -> int:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -102,9 +103,9 @@ class Sources:
     running: bool = False
     static_motor_torque: float = 0.0
     motor_angle0: float = 0.0
-    _average: object = field(default=None, init=False)
-    _pulsating: object = field(default=None, init=False)
-    _table: object = field(default=None, init=False)
+    _average: Any = field(default=None, init=False)
+    _pulsating: Any = field(default=None, init=False)
+    _table: Any = field(default=None, init=False)
     _resisting_fn: list = field(default_factory=list, init=False)
     _load_fn: list = field(default_factory=list, init=False)
 
@@ -115,6 +116,7 @@ class Sources:
             if m.pulsating_torque is not None:
                 object.__setattr__(self, "_pulsating", slip_function(m.pulsating_torque))
         if m is not None and m.kind == "table":
+            assert m.times is not None and m.torques is not None
             object.__setattr__(self, "_table", _interp(list(m.times), list(m.torques)))
         self._resisting_fn.extend((slot, speed_function(t),
                                    SIGN_BAND * float(self.reference_rpm[slot]))
@@ -129,7 +131,7 @@ class Sources:
         times += [f[1] for f in self.faults]
         if self.trip_time is not None:
             times.append(self.trip_time)
-        if self.motor is not None and self.motor.kind == "table":
+        if self.motor is not None and self.motor.times is not None:
             times += list(self.motor.times)
         return sorted(set(t for t in times if t > 0))
 
@@ -138,14 +140,14 @@ class Sources:
         f = 0.0
         m = self.motor
         if m is not None and m.kind == "synchronous" and m.pulsating_torque is not None \
-                and not self.running:
+                and m.line_frequency_hz is not None and not self.running:
             f = max(f, 2.0 * m.line_frequency_hz)
         for _, _, _, omega, amps, _ in self.faults:
             f = max(f, len(amps) * omega / (2 * np.pi))
         for slot, load in self.loads:
             if load.frequency_hz is not None:
                 f = max(f, load.frequency_hz)
-            else:
+            elif load.order is not None:
                 ratio = self.reference_rpm[slot] / max(self.reference_rpm[self.motor_slot or 0],
                                                        1e-300)
                 f = max(f, load.order * abs(ratio) * max_driver_rpm / 60.0)
@@ -161,6 +163,8 @@ class Sources:
             return 0.0
         if m.kind == "table":
             return self._table(t)
+        assert self.synchronous_rpm is not None and m.line_frequency_hz is not None
+        assert m.pole_pairs is not None
         omega_sync = self.synchronous_rpm * RPM
         if self.running and m.kind == "synchronous":
             lag = omega_sync * t - (phi - self.motor_angle0)
@@ -224,7 +228,9 @@ def build_sources(spec: TransientSpec, model, resolve, *, driver: int | None,
     motor = spec.motor
     motor_slot = None
     if motor is not None:
-        motor_slot = slot(driver if motor.at is None else resolve(motor.at, "transient.motor.at"))
+        at = driver if motor.at is None else resolve(motor.at, "transient.motor.at")
+        assert at is not None  # validation: a motor has a node
+        motor_slot = slot(at)
     resisting = [(slot(resolve(r.at, f"transient.resisting.{name}.at")), r.torque)
                  for name, r in spec.resisting.items()]
     steps, faults, trip = [], [], None
@@ -237,8 +243,10 @@ def build_sources(spec: TransientSpec, model, resolve, *, driver: int | None,
         # an event's torque is positive in its node's running direction
         sense = -1.0 if np.isfinite(ratio[dof]) and ratio[dof] < 0 else 1.0
         if e.kind in ("step", "ramp"):
+            assert e.torque is not None
             steps.append((s, e.start, sense * e.torque, e.rise if e.kind == "ramp" else 0.0))
         else:
+            assert e.base is not None and e.line_frequency_hz is not None
             faults.append((s, e.start, sense * e.base, 2 * np.pi * e.line_frequency_hz,
                            e.amplitudes, e.time_constant))
     loads = []
