@@ -20,7 +20,7 @@ shafts:
   lp_shaft:                              # coupling hub to the LP compressor rotor
     material: steel
     sections:
-      - {length: 300 mm, outer_diameter: 190 mm, elements: 2, stress_concentration: 1.4}
+      - {length: 300 mm, outer_diameter: 150 mm, elements: 2, stress_concentration: 1.6}
       - {length: 900 mm, outer_diameter: 220 mm, elements: 4}
     stations: {hub: 0, rotor: 6}
   gear_shaft:                            # LP compressor rotor to the bull gear

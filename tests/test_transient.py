@@ -291,6 +291,7 @@ def test_forced_response_loads_in_the_time_domain(load, omega):
   output_step: 0.2 ms
 """, j1=j1, j2=j2, k=k, top=f"damping: {{modal: {zeta}}}\nloads:\n  pulse: {load}")
     run = torvib.transient(model)
+    assert run.loads == ("pulse",)
     omega_n = math.sqrt(k * (j1 + j2) / (j1 * j2))
     r = omega / omega_n
     expected = j1 / (j1 + j2) * force / math.sqrt((1 - r * r) ** 2 + (2 * zeta * r) ** 2)
@@ -300,6 +301,14 @@ def test_forced_response_loads_in_the_time_domain(load, omega):
     assert abs(torque.mean()) < 1e-2 * expected
     # it keeps coasting; the harmonic torque swings the whole train by F / (omega J) rad/s
     assert_allclose(run.driver_speed_rpm, 300.0, rtol=2e-2)
+    # 'loads: []' leaves the load out: nothing then moves the coasting pair
+    quiet = torvib.model_from_dict({
+        "name": "quiet", "disks": {"a": {"inertia": j1}, "b": {"inertia": j2}},
+        "springs": {"s": {"between": ["a", "b"], "stiffness": k}},
+        "operation": {"driver": "a", "speed": 300},
+        "loads": {"pulse": {"at": "b", "frequency": 20.0, "torque": 50.0}},
+        "transient": {"start": "running", "duration": 0.1, "loads": []}})
+    assert np.max(np.abs(torvib.transient(quiet).torque("s"))) < 1e-9
 
 
 def test_sparse_reduction_agrees_with_dense(monkeypatch):

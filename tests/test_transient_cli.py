@@ -119,3 +119,14 @@ def test_running_start_without_operation_speed():
 def test_no_transient_section(capsys):
     assert main(["transient", str(EXAMPLES / "compressor-train.toml")]) == 2
     assert "no 'transient' section" in capsys.readouterr().err
+
+
+def test_a_transient_names_an_unknown_load():
+    model = torvib.model_from_dict({
+        "name": "loads", "disks": {"a": {"inertia": 1}, "b": {"inertia": 1}},
+        "springs": {"s": {"between": ["a", "b"], "stiffness": 1e4}},
+        "operation": {"driver": "a", "speed": 300},
+        "transient": {"start": "running", "loads": ["pulse"]}})
+    with pytest.raises(torvib.ModelError, match="no load 'pulse'") as info:
+        torvib.validate(model)
+    assert info.value.path == "transient.loads.0"

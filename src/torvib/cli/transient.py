@@ -117,6 +117,7 @@ def summary(result) -> str:
                 else f", driver at {result.driver_speed_rpm[-1]:.1f} rpm"),
              f"  method: {result.method}",
              f"  damping: {result.damping}",
+             f"  loads: {', '.join(result.loads)}" if result.loads else "  loads: none",
              "  torques in the driving sense (positive: as the driver loads the element)",
              peak_table(result)]
     for c in result.checks:
@@ -149,6 +150,7 @@ def transient_json(result) -> dict:
         "rtol": result.rtol,
         "cutoff_hz": result.cutoff_hz,
         "modes_integrated": result.modes_integrated,
+        "loads": list(result.loads),
         "final_state": {
             "driver_speed_rpm": float(result.driver_speed_rpm[-1]),
             "node_speeds_rpm": {label: float(n) for label, n in

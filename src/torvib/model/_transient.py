@@ -138,7 +138,8 @@ class TransientSpec:
     a table motor); ``rtol`` the integrator's relative error bound; ``modes_up_to_hz`` the
     highest eigenfrequency integrated dynamically (None: automatic); ``events_required``
     the number of such events the shafts must survive (``--strict``); ``fatigue_safety``
-    divides the allowable number of events.
+    divides the allowable number of events; ``loads`` names the torque loads of the model's
+    ``loads`` section applied in the run (None: all of them).
     """
 
     start: str = "rest"
@@ -153,6 +154,7 @@ class TransientSpec:
     ground_gears: GroundGears | None = None
     events_required: float | None = None
     fatigue_safety: float = 1.0
+    loads: tuple[str, ...] | None = None
     cases: dict[str, TransientSpec] = field(default_factory=dict)
 
     def case(self, name: str | None) -> TransientSpec:
@@ -332,7 +334,7 @@ def _named(data: dict, key: str, path, build) -> dict:
 
 TRANSIENT_KEYS = ("start", "duration", "until", "motor", "resisting", "events", "output_step",
                   "rtol", "modes_up_to", "ground_gears", "events_required", "fatigue_safety",
-                  "cases")
+                  "loads", "cases")
 
 
 def transient(data, path=("transient",)) -> TransientSpec:
@@ -381,7 +383,15 @@ def _single(data: dict, path) -> TransientSpec:
                              path=_dotted((*where, "name")))
         ground = GroundGears(inertia=_value(raw, "inertia", units.INERTIA, where),
                              name=name.strip())
+    loads = None
+    if "loads" in data:
+        raw = data["loads"]
+        if not isinstance(raw, list) or any(not isinstance(x, str) for x in raw):
+            raise ModelError(f"expected a list of load names (of the 'loads' section), got "
+                             f"{_describe(raw)}", path=_dotted((*path, "loads")))
+        loads = tuple(raw)
     return TransientSpec(
+        loads=loads,
         start=start,
         duration=_value(data, "duration", TIME, path, TransientSpec.duration),
         until_speed=until,
@@ -538,5 +548,10 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
             _positive(event.line_frequency_hz, f"{ep}.line_frequency", "line frequency")
             _positive(event.time_constant, f"{ep}.time_constant", "time constant")
             _positive(event.base, f"{ep}.base", "base torque")
+    for i, name in enumerate(spec.loads or ()):
+        if name not in model.loads:
+            known = ", ".join(model.loads) or "none defined"
+            raise ModelError(f"no load '{name}' in the 'loads' section (loads: {known})",
+                             path=f"{p}.loads.{i}")
     for name, case in spec.cases.items():
         check_transient(case, model, resolve, f"transient.cases.{name}")

@@ -94,6 +94,8 @@ class Transient:
         Work in, kinetic, strain and dissipated energy at the end [J] (of the integrated
         modes) and the relative balance error.
     rtol : float
+    loads : tuple of str
+        The torque loads of the model's ``loads`` section that acted in the run.
     """
 
     model: Model
@@ -118,6 +120,7 @@ class Transient:
     modes_total: int
     energy: dict
     rtol: float
+    loads: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:

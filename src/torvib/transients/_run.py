@@ -438,7 +438,7 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         modes_total=system.n_dof,
         energy={"work_in_j": work, "kinetic_j": kinetic, "strain_j": strain,
                 "dissipated_j": dissipated, "balance_error": balance},
-        rtol=float(rtol))
+        rtol=float(rtol), loads=sources.load_names)
 
 
 def _plausibility(spec, sources: Sources, driver_rpm: np.ndarray, balance: float) -> None:

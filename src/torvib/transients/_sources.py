@@ -99,6 +99,7 @@ class Sources:
     steps: list = field(default_factory=list)          # (slot, start, torque, rise or 0)
     faults: list = field(default_factory=list)         # (slot, start, base, omega, amps, tau)
     loads: list = field(default_factory=list)          # (slot, TorqueLoad)
+    load_names: tuple = ()
     trip_time: float | None = None
     running: bool = False
     static_motor_torque: float = 0.0
@@ -249,14 +250,16 @@ def build_sources(spec: TransientSpec, model, resolve, *, driver: int | None,
             assert e.base is not None and e.line_frequency_hz is not None
             faults.append((s, e.start, sense * e.base, 2 * np.pi * e.line_frequency_hz,
                            e.amplitudes, e.time_constant))
-    loads = []
-    for name, load in getattr(model, "loads", {}).items():
-        if isinstance(load, TorqueLoad):
+    loads, names = [], []
+    for name, load in model.loads.items():
+        if isinstance(load, TorqueLoad) and (spec.loads is None or name in spec.loads):
             loads.append((slot(resolve(load.at, f"loads.{name}.at")), load))
+            names.append(name)
     index = np.array(dofs, dtype=np.intp)
     ref = np.abs(ratio[index]) * reference_rpm if len(index) else np.zeros(0)
     ref = np.where(np.isfinite(ref) & (ref > 0), ref, max(reference_rpm, 1.0))
     return Sources(spec=spec, dofs=index, motor_slot=motor_slot, motor=motor,
                    synchronous_rpm=None if motor is None else motor.synchronous_rpm,
                    reference_rpm=ref, resisting=resisting, steps=steps, faults=faults,
-                   loads=loads, trip_time=trip, running=spec.start == "running")
+                   loads=loads, load_names=tuple(names), trip_time=trip,
+                   running=spec.start == "running")
