@@ -23,7 +23,7 @@ from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Structure, structure
+from ._layout import Structure, node_positions, structure
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,10 +118,11 @@ class System:
     def element_names(self) -> tuple[str, ...]:
         return self.layout.names
 
-    @property
+    @cached_property
     def positions(self) -> dict[str, np.ndarray]:
-        """Axial coordinate [m] of each node of each shaft, for plots."""
-        return self.layout.positions
+        """Axial coordinate [m] of each node of each shaft, for plots (from this model's
+        section lengths; the shared layout holds no values)."""
+        return node_positions(self.model)
 
     @property
     def body(self) -> np.ndarray:

@@ -2,7 +2,9 @@
 
 Two models that differ only in parameter values (diameters, stiffnesses, inertias...) share
 one :class:`Structure`; it is cached, so re-analysis in sweeps and tuning pays only for the
-values.
+values. The cache key is :func:`torvib.model._nodes.layout_key`, and a :class:`Structure`
+holds nothing that depends on anything else: node positions along the shafts depend on the
+section lengths and are computed per model (:func:`node_positions`).
 """
 
 from __future__ import annotations
@@ -50,7 +52,6 @@ class Structure:
     kinds: tuple[str, ...]
     k: Pattern
     m: Pattern
-    positions: dict[str, np.ndarray]
     body: np.ndarray
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
@@ -94,10 +95,8 @@ def _pair(i: np.ndarray, j: np.ndarray):
 def _build(model: Model, nodes: Nodes) -> Structure:
     k, m = _Builder(), _Builder()
     names, kinds = [], []
-    positions = {}
     for name, shaft in model.shafts.items():
         first = nodes.shaft_offsets[name]
-        steps = []
         for index, section in enumerate(shaft.sections):
             n = section.elements
             i = np.arange(first, first + n, dtype=np.intp)
@@ -106,9 +105,7 @@ def _build(model: Model, nodes: Nodes) -> Structure:
             m.add(rows, cols, np.zeros(4 * n), np.repeat([2.0, 2.0, 1.0, 1.0], n), 1)
             names.append(f"{name}.sections.{index}")
             kinds.append("shaft section")
-            steps.append(np.full(n, section.length / n))
             first += n
-        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
     for name, disk in model.disks.items():
         dofs = ([nodes.index[name]] if disk.at is None else
                 [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
@@ -164,9 +161,18 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
-                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
+                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof),
                      body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
                      free_starts=free_starts)
+
+
+def node_positions(model: Model) -> dict[str, np.ndarray]:
+    """Axial coordinate [m] of every node of every shaft, from the section lengths."""
+    positions = {}
+    for name, shaft in model.shafts.items():
+        steps = [np.full(s.elements, s.length / s.elements) for s in shaft.sections]
+        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
+    return positions
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:

@@ -81,10 +81,23 @@ def number_nodes(model: Model) -> Nodes:
                  shaft_offsets=offsets, stations=stations)
 
 
+def _exact(value: object) -> tuple[type, object]:
+    """A value with its type, for cache keys: 1, 1.0 and True are equal in Python but are
+    not the same input (validation refuses 1.0 and True where a whole number is due)."""
+    return type(value), value
+
+
 def layout_key(model: Model) -> tuple:
-    """Everything the layout depends on (and nothing that is a parameter value)."""
+    """Everything the layout depends on (and nothing that is a parameter value).
+
+    Names and order of all elements, each shaft's material and element counts per section,
+    stations, disks' ``at``, springs' ``between``, and where each gear sits. Section lengths,
+    diameters and every other value are not in it: the layout built from this key
+    (:mod:`torvib.fe`) holds nothing that depends on them.
+    """
     return (
-        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
+        tuple((n, s.material, tuple(_exact(x.elements) for x in s.sections),
+               tuple((k, _exact(v)) for k, v in s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
         tuple((n, s.between) for n, s in model.springs.items()),

@@ -57,6 +57,9 @@ def _shaft_layout(model: Model) -> None:
             if station.isdigit() or "." in station or not station:
                 raise ModelError(f"'{station}' cannot be a station name (not a number, no '.')",
                                  path=sp)
+            if isinstance(k, bool) or not isinstance(k, int):
+                raise ModelError(f"a station is a node number (a whole number), got {k!r}",
+                                 path=sp)
             if not 0 <= k <= shaft.n_elements:
                 raise ModelError(f"station node {k} does not exist: shaft '{name}' has nodes "
                                  f"0..{shaft.n_elements}", path=sp)
@@ -278,6 +281,8 @@ def _parameters(model: Model):
 
 
 def _layout_key(model: Model) -> tuple:
+    """What the layout checks (:func:`_layout`) read: the layout, the material names, the
+    driver and the orders' speed sources; nothing else."""
     return (layout_key(model), tuple(model.materials),
             model.operation.driver if model.operation else None,
             tuple((n, o.of) for n, o in model.resonance.orders.items()))
