@@ -228,9 +228,22 @@ def test_check_reuses_excitations_on_a_modified_model():
     assert after.check_of(54) is None
 
 
-def test_bad_margin_is_a_model_error():
-    with pytest.raises(torvib.ModelError, match="separation margin"):
+def test_bad_margin_argument_is_an_argument_error():
+    with pytest.raises(torvib.ArgumentError, match="separation margin"):
         torvib.resonance(torvib.load(MILL), margin=1.5)
+    with pytest.raises(torvib.ArgumentError, match="cut-off"):
+        torvib.resonance(torvib.load(MILL), max_frequency_hz=-1.0)
+
+
+def test_bad_margin_in_the_model_is_a_model_error_at_its_key_path():
+    import dataclasses
+
+    model = torvib.load(MILL)
+    bad = dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
+                                                                   separation_margin=1.5))
+    with pytest.raises(torvib.ModelError, match="separation margin") as info:
+        torvib.resonance(bad)
+    assert info.value.path == "resonance.separation_margin"
 
 
 # --- examples --------------------------------------------------------------------------------

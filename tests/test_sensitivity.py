@@ -235,26 +235,31 @@ def test_result_arrays_and_selection(mill_modes, mill_analytic):
 
 
 def test_bad_requests(mill_modes):
-    with pytest.raises(torvib.ModelError, match="not a design parameter"):
+    # Bad arguments to a library call are ArgumentErrors (ValueErrors), not model errors.
+    with pytest.raises(torvib.ArgumentError, match="not a design parameter"):
         sensitivity(mill_modes, parameters=["stage_9.face_width"])
-    with pytest.raises(torvib.ModelError, match="ambiguous"):
+    with pytest.raises(torvib.ArgumentError, match="ambiguous"):
         sensitivity(mill_modes, parameters=["face_width"])
-    with pytest.raises(torvib.ModelError, match="numbered 1..54"):
+    with pytest.raises(torvib.ArgumentError, match="numbered 1..54"):
         sensitivity(mill_modes, numbers=[55])
-    with pytest.raises(ValueError, match="method"):
+    with pytest.raises(torvib.ArgumentError, match="method"):
         sensitivity(mill_modes, method="backward")
-    with pytest.raises(ValueError, match="step"):
+    with pytest.raises(torvib.ArgumentError, match="step"):
         sensitivity(mill_modes, method="forward", step=0.0)
+    with pytest.raises(torvib.ArgumentError, match="not in this result"):
+        sensitivity(mill_modes, numbers=[3]).row(4)
+    assert issubclass(torvib.ArgumentError, ValueError)
+    assert not issubclass(torvib.ArgumentError, torvib.ModelError)
 
 
 def test_partial_solution_leaves_out_its_highest_mode(mill_model):
     modes = torvib.modal(torvib.assemble(mill_model), n_modes=10)
     assert sensitivity(modes).numbers.tolist() == list(range(1, 10))
-    with pytest.raises(torvib.ModelError, match="highest of the 10 modes"):
+    with pytest.raises(torvib.ArgumentError, match="highest of the 10 modes"):
         sensitivity(modes, numbers=[10])
     # modes 20 and 21 are a cluster (gap 2e-5): with 21 modes it may go on above
     modes = torvib.modal(torvib.assemble(mill_model), n_modes=21)
-    with pytest.raises(torvib.ModelError, match="cluster of modes 20, 21 reaches"):
+    with pytest.raises(torvib.ArgumentError, match="cluster of modes 20, 21 reaches"):
         sensitivity(modes, numbers=[20])
 
 

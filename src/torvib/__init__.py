@@ -40,7 +40,7 @@ from .analysis import (
     resonance,
     separation_margin,
 )
-from .errors import ModelError, ModelWarning
+from .errors import ArgumentError, ModelError, ModelWarning
 from .fe import Element, Kinematics, System, assemble, coefficients, kinematics
 from .model import (
     GROUND,
@@ -95,6 +95,7 @@ except PackageNotFoundError:  # running from a source tree that was never instal
 
 __all__ = [
     "GROUND",
+    "ArgumentError",
     "Change",
     "Cluster",
     "Crossing",

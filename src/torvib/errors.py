@@ -1,4 +1,15 @@
-"""The one exception type for problems in a model (file or Python-built)."""
+"""The error model of torvib.
+
+- :class:`ModelError`: a problem in a model (file or Python-built), with the key path of the
+  offending value (``shafts.input.sections.1.length``), the file and line where known;
+- :class:`ArgumentError` (a :class:`ValueError`): a bad argument to a library call
+  (``modal(system, solver="fast")``, a mode number that does not exist, a negative speed) or
+  to the command line;
+- :class:`ModelWarning`: a model that can be analysed but looks wrong.
+
+The command line turns a ModelError or an ArgumentError into one line on stderr and exit
+status 2; any other exception is a bug in torvib and keeps its traceback.
+"""
 
 from __future__ import annotations
 
@@ -49,6 +60,14 @@ class ModelError(ValueError):
             where.append(f"key '{self.path}'")
         prefix = ", ".join(where)
         return f"{prefix}: {self.message}" if prefix else self.message
+
+
+class ArgumentError(ValueError):
+    """A bad argument to a library call or to the command line (not a problem of the model).
+
+    A :class:`ValueError`, so ``except ValueError`` catches it too; the message names the
+    argument and what was wrong.
+    """
 
 
 class ModelWarning(UserWarning):

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
 
@@ -122,7 +122,8 @@ class Excitations:
         for line in self.lines:
             if line.name == name:
                 return line
-        raise KeyError(name)
+        raise ArgumentError(f"no excitation line is called {name!r} (lines: "
+                            f"{', '.join(self.names)})")
 
 
 def _same(a: float, b: float) -> bool:
@@ -246,10 +247,10 @@ def _frequency_lines(system: System) -> list[ExcitationLine]:
 
 def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     if speed_rpm is not None and speed_range_rpm is not None:
-        raise ValueError("give speed_rpm or speed_range_rpm, not both")
+        raise ArgumentError("give speed_rpm or speed_range_rpm, not both")
     if speed_rpm is not None:
         if not speed_rpm > 0:
-            raise ModelError(f"the speed must be positive, got {speed_rpm:g} rpm")
+            raise ArgumentError(f"the speed must be positive, got {speed_rpm:g} rpm")
         return float(speed_rpm), float(speed_rpm)
     if speed_range_rpm is None:
         speed_range_rpm = kin.speed_range_rpm
@@ -257,7 +258,7 @@ def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
         return kin.driver_rpm, kin.driver_rpm
     low, high = (float(s) for s in speed_range_rpm)
     if not 0 <= low < high:
-        raise ModelError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
+        raise ArgumentError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
     return low, high
 
 
@@ -287,6 +288,8 @@ def excitations(system: System, *, speed_rpm: float | None = None,
     ModelError
         No ``operation`` section, a locked train, or an order of a node the driver does not
         turn.
+    ArgumentError
+        A speed that is not positive, a range with min >= max, or both a speed and a range.
     """
     kin = kinematics(system)
     speeds = _speeds(kin, speed_rpm, speed_range_rpm)

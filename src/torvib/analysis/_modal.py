@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg
 from scipy.sparse.linalg import eigsh
 
+from ..errors import ArgumentError
 from ..fe._assembly import System
 
 DENSE_LIMIT = 1500
@@ -145,9 +146,9 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     """
     n = system.n_dof
     if solver not in ("auto", "dense", "sparse"):
-        raise ValueError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
+        raise ArgumentError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
     if n_modes is not None and not 1 <= n_modes:
-        raise ValueError(f"n_modes must be 1 or more, not {n_modes}")
+        raise ArgumentError(f"n_modes must be 1 or more, not {n_modes}")
     if solver == "auto":
         # All modes of a small model: dense. A few lowest modes: shift-invert Lanczos pays
         # off from a few hundred DOF on (a 1,000-DOF chain: 5 ms against 70 ms dense).

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
 from ..model._types import Model
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
@@ -220,13 +220,19 @@ def _settings(model: Model, excitations: Excitations, margin, max_frequency_hz):
     spec = model.resonance
     separation = spec.separation_margin if margin is None else margin
     if not 0 <= separation < 1:
-        raise ModelError(f"the separation margin must lie in [0 %, 100 %), got "
-                         f"{separation:g} (a fraction: 0.1 for 10 %)")
+        message = (f"the separation margin must lie in [0 %, 100 %), got {separation:g} (a "
+                   f"fraction: 0.1 for 10 %)")
+        if margin is None:
+            raise ModelError(message, path="resonance.separation_margin")
+        raise ArgumentError(message)
     cutoff = spec.max_frequency_hz if max_frequency_hz is None else max_frequency_hz
     if cutoff is None:
         return float(separation), default_max_frequency_hz(excitations, separation), True
     if not cutoff > 0:
-        raise ModelError(f"the cut-off frequency must be positive, got {cutoff:g} Hz")
+        message = f"the cut-off frequency must be positive, got {cutoff:g} Hz"
+        if max_frequency_hz is None:
+            raise ModelError(message, path="resonance.max_frequency")
+        raise ArgumentError(message)
     return float(separation), float(cutoff), False
 
 
@@ -343,7 +349,9 @@ def resonance(model: Model, *, margin: float | None = None,
     Raises
     ------
     ModelError
-        No ``operation`` section, a bad margin, too many ranges, or an invalid corner model.
+        No ``operation`` section, too many ranges, or an invalid corner model.
+    ArgumentError
+        A margin outside [0, 1), a cut-off or a speed that is not positive.
     """
     system = assemble(model)
     exc = excitations(system, speed_rpm=speed_rpm, speed_range_rpm=speed_range_rpm)

@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelWarning
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -33,14 +33,14 @@ def write_json(data: dict, target: str) -> None:
     try:
         Path(target).write_text(text + "\n", encoding="utf-8")
     except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+        raise ArgumentError(f"cannot write '{target}': {exc.strerror}") from None
 
 
 def save_figure(figure, target: str) -> None:
     try:
         figure.savefig(target, dpi=120, bbox_inches="tight")
     except (OSError, ValueError) as exc:
-        raise ModelError(f"cannot write the plot '{target}': {exc}") from None
+        raise ArgumentError(f"cannot write the plot '{target}': {exc}") from None
 
 
 def out(text: str, args) -> None:

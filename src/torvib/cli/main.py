@@ -1,7 +1,9 @@
 """Argument parsing, dispatch, and the exit status of the ``torvib`` command.
 
-Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (model file or
-arguments), with one message on stderr and no traceback.
+Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (a
+:class:`~torvib.errors.ModelError` in the model file or an
+:class:`~torvib.errors.ArgumentError` in the arguments), with one message on stderr and no
+traceback. Any other exception is a bug and keeps its traceback.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ import argparse
 import sys
 import warnings
 
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelError, ModelWarning
 from . import common
 from . import modal as modal_command
 from . import resonance as resonance_command
@@ -52,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
                         print(f"torvib: warning: {w.message}", file=sys.stderr)
                     else:  # not the model's fault: pass it on as Python would
                         warnings.showwarning(w.message, w.category, w.filename, w.lineno)
-    except ModelError as exc:
+    except (ModelError, ArgumentError) as exc:  # bad input; anything else is a bug
         print(f"torvib: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into `head` and the like

@@ -32,22 +32,22 @@ def add_parsers(subparsers) -> None:
 
 
 def _option(text: str, kind, flag: str) -> float:
-    from ..errors import ModelError
+    from ..errors import ArgumentError, ModelError
     from ..model import _units as units
 
     try:
         return units.parse(text, kind, path=flag)
     except ModelError as exc:
-        raise ModelError(f"{flag} {text}: {exc.message}") from None
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
 
 
 def _speed_range(text: str) -> tuple[float, float]:
-    from ..errors import ModelError
+    from ..errors import ArgumentError
     from ..model import _units as units
 
     low, sep, high = text.partition(":")
     if not sep or not low.strip() or not high.strip():
-        raise ModelError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
+        raise ArgumentError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
     return (_option(low, units.SPEED, "--speed-range"),
             _option(high, units.SPEED, "--speed-range"))
 

@@ -303,12 +303,12 @@ def run_sensitivity(args) -> int:
 
 def _study(result, args):
     """The step study for the first chosen flexible mode and its first (or largest) parameter."""
-    from ..errors import ModelError
+    from ..errors import ArgumentError
     from ..sensitivities._analytic import step_study
 
     flexible = [int(n) for i, n in enumerate(result.numbers) if not result.rigid[i]]
     if not flexible:
-        raise ModelError("--step-study needs a flexible mode (the chosen ones are rigid)")
+        raise ArgumentError("--step-study needs a flexible mode (the chosen ones are rigid)")
     number = flexible[0]
     j = 0 if args.parameters else int(result.ranked(number, top=1)[0])
     return step_study(result.modes, number=number, parameter=result.names[j],

@@ -36,28 +36,38 @@ def add_parsers(subparsers) -> None:
 
 
 def _vary(model, items: list[str], weights: list[str]):
-    from ..errors import ModelError
+    from ..errors import ArgumentError, ModelError
     from ..model._parameters import resolve
     from ..model._types import Variable
     from ..model._units import parse
 
+    def parameter_of(flag: str, item: str, name: str):
+        try:
+            return resolve(model, name.strip())
+        except ArgumentError as exc:
+            raise ArgumentError(f"{flag} {item}: {exc}") from None
+
     weight_of = {}
     for item in weights:
         name, sep, text = item.partition("=")
+        parameter = parameter_of("--weight", item, name)
         try:
-            weight_of[resolve(model, name.strip(), path="--weight").path] = float(text)
+            weight_of[parameter.path] = float(text)
         except ValueError:
-            raise ModelError(f"--weight {item}: expected P=NUMBER") from None
+            raise ArgumentError(f"--weight {item}: expected P=NUMBER") from None
     vary = {}
     for item in items:
         name, sep, bounds = item.partition("=")
         parts = bounds.split(":")
         if not sep or len(parts) not in (2, 3) or not all(p.strip() for p in parts):
-            raise ModelError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
-                             f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
-        parameter = resolve(model, name.strip(), path="--vary")
-        low, high, *step = (parse(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
-                            for x in parts)
+            raise ArgumentError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
+                                f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
+        parameter = parameter_of("--vary", item, name)
+        try:
+            low, high, *step = (parse(x.strip(), parameter.kind, path="--vary")
+                                for x in parts)
+        except ModelError as exc:
+            raise ArgumentError(f"--vary {item}: {exc.message}") from None
         vary[parameter.path] = Variable(low=low, high=high, step=step[0] if step else None,
                                         weight=weight_of.get(parameter.path, 1.0))
     if not vary:
@@ -67,14 +77,14 @@ def _vary(model, items: list[str], weights: list[str]):
 
 
 def _modes(text: str | None):
-    from ..errors import ModelError
+    from ..errors import ArgumentError
 
     if text is None:
         return None
     try:
         return [int(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        raise ModelError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
+        raise ArgumentError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
 
 
 def _value(value: float, kind) -> str:

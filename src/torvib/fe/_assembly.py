@@ -239,7 +239,10 @@ def assemble(model: Model, *, check: bool = True) -> System:
                                minlength=nodes.n_dof)
         if np.any(diagonal <= 0):
             label = nodes.labels[int(np.argmin(diagonal))]
-            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
+            shaft = label.partition(".")[0]
+            path = f"shafts.{shaft}" if shaft in model.shafts else f"disks.{label}"
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular",
+                             path=path)
     return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
                   rigid_shapes=_rigid_shapes(model, layout))
 

@@ -88,8 +88,10 @@ def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics
     ratio = by_body[system.body]
     gear_ratio, mesh_teeth = {}, {}
     for name, mesh in model.gear_meshes.items():
-        p = None if mesh.pinion.ground else system.nodes.resolve(mesh.pinion.at, path=name)
-        w = None if mesh.wheel.ground else system.nodes.resolve(mesh.wheel.at, path=name)
+        p = None if mesh.pinion.ground else system.nodes.resolve(
+            mesh.pinion.at, path=f"gear_meshes.{name}.pinion.at")
+        w = None if mesh.wheel.ground else system.nodes.resolve(
+            mesh.wheel.at, path=f"gear_meshes.{name}.wheel.at")
         across = -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
         r_p = ratio[p] if p is not None else ratio[w] / across
         r_w = ratio[w] if w is not None else ratio[p] * across

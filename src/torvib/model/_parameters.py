@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from . import _units as units
 from ._types import Model
 
@@ -91,10 +91,15 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
 def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
     """The parameter a full or short path names.
 
+    ``path`` is the key path where the model file names the parameter
+    (``resonance.ranges.NAME``); without it, ``name`` is an argument of a library call.
+
     Raises
     ------
     ModelError
-        No parameter or several match ``name``.
+        No parameter or several match ``name``, which the model names at ``path``.
+    ArgumentError
+        The same, for a ``name`` given as an argument (no ``path``).
     """
     catalogue = parameters(model)
     exact = [p for p in catalogue if p.path == name]
@@ -104,10 +109,11 @@ def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
     if len(matches) == 1:
         return matches[0]
     if matches:
-        raise ModelError(f"'{name}' is ambiguous: it may be "
-                         + ", ".join(p.path for p in matches), path=path)
-    raise ModelError(f"'{name}' is not a design parameter of this model (see "
-                     f"'torvib sensitivity MODEL --list')", path=path)
+        message = f"'{name}' is ambiguous: it may be " + ", ".join(p.path for p in matches)
+    else:
+        message = (f"'{name}' is not a design parameter of this model (see "
+                   f"'torvib sensitivity MODEL --list')")
+    raise ModelError(message, path=path) if path is not None else ArgumentError(message)
 
 
 class ParameterColumns:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from ..errors import ModelError
+from ..errors import ArgumentError
 from . import _files as files
 from . import _units as units
 from ._parameters import FIELD_KINDS
@@ -53,7 +53,7 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
         import tomli_w
 
         return comment + tomli_w.dumps(_no_nulls(data))
-    raise ModelError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or .json")
+    raise ArgumentError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or .json")
 
 
 def _no_nulls(data):
@@ -72,4 +72,4 @@ def write_model(source: str | Path, values: dict[str, float], target: str | Path
     try:
         target.write_text(text, encoding="utf-8")
     except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+        raise ArgumentError(f"cannot write '{target}': {exc.strerror}") from None

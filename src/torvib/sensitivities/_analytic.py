@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis._modal import Modes
-from ..errors import ModelError
+from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
 from . import _numerical as numerical
 from ._clusters import (
@@ -127,7 +127,8 @@ class Sensitivity(ParameterColumns):
         """Row index of mode ``number`` (1-based)."""
         hits = np.flatnonzero(self.numbers == number)
         if not len(hits):
-            raise KeyError(f"mode {number} is not in this result")
+            raise ArgumentError(f"mode {number} is not in this result (modes: "
+                                f"{', '.join(map(str, self.numbers.tolist()))})")
         return int(hits[0])
 
     def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
@@ -142,7 +143,7 @@ class Sensitivity(ParameterColumns):
         """
         cluster = self.cluster_of(number)
         if cluster is None or cluster.rotations is None:
-            raise ValueError(f"mode {number} has no rotated shapes: it is not in a cluster, "
+            raise ArgumentError(f"mode {number} has no rotated shapes: it is not in a cluster, "
                              f"or the method is not analytic")
         shapes = self.modes.shapes[:, np.array(cluster.numbers) - 1]
         return shapes @ cluster.rotations[parameter]
@@ -153,7 +154,7 @@ def choose_parameters(model, names: Sequence[str] | None) -> tuple[Parameter, ..
 
     Raises
     ------
-    ModelError
+    ArgumentError
         A name that is no parameter of the model, or an ambiguous short name.
     """
     if names is None:
@@ -171,7 +172,7 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
 
     Raises
     ------
-    ModelError
+    ArgumentError
         A mode number outside 1..n, or the highest mode of a partial solution.
     """
     n = len(modes.eigenvalues)
@@ -181,9 +182,9 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
     index = []
     for number in numbers:
         if not 1 <= int(number) <= n:
-            raise ModelError(f"mode {number} does not exist: the modes are numbered 1..{n}")
+            raise ArgumentError(f"mode {number} does not exist: the modes are numbered 1..{n}")
         if partial and int(number) == n:
-            raise ModelError(f"mode {n} is the highest of the {n} modes computed: whether it "
+            raise ArgumentError(f"mode {n} is the highest of the {n} modes computed: whether it "
                              f"has a close neighbour is unknown; compute more modes")
         if int(number) - 1 not in index:
             index.append(int(number) - 1)
@@ -204,7 +205,7 @@ def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     top = len(modes.eigenvalues) - 1
     for g in groups:
         if top in g and top < modes.system.n_dof - 1:
-            raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
+            raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
     needed = np.unique(np.concatenate([index, *groups])).astype(np.intp)
@@ -264,12 +265,13 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
 
     Raises
     ------
-    ModelError
-        An unknown or ambiguous parameter, a mode number that does not exist, or a cluster
-        that reaches the highest mode of a partial solution.
+    ArgumentError
+        An unknown or ambiguous parameter, a mode number that does not exist, a cluster
+        that reaches the highest mode of a partial solution, an unknown method or a step
+        that is not positive.
     """
     if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+        raise ArgumentError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     chosen = choose_parameters(modes.system.model, parameters)
     index = choose_modes(modes, numbers)
     plan = _plan(modes, index, cluster_tol)
@@ -280,7 +282,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
     else:
         step = DEFAULT_STEP[method] if step is None else float(step)
         if not step > 0:
-            raise ValueError(f"the step must be positive, not {step}")
+            raise ArgumentError(f"the step must be positive, not {step}")
         if method == "complex-step":
             df = numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step)
         else:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis._modal import Modes
+from ..errors import ArgumentError
 
 CLUSTER_TOL = 1e-3
 """Default relative frequency gap below which neighbouring modes form a cluster."""
@@ -41,7 +42,7 @@ def find_clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[np.ndarray
     groups chain. Rigid-body modes are left out (their derivative is 0 in any case).
     """
     if tol < 0:
-        raise ValueError(f"the cluster tolerance must be 0 or more, not {tol}")
+        raise ArgumentError(f"the cluster tolerance must be 0 or more, not {tol}")
     flexible = np.flatnonzero(~modes.rigid)
     f = modes.frequencies_hz[flexible]
     edges = np.concatenate([[0], np.flatnonzero(np.diff(f) > tol * f[1:]) + 1, [len(f)]])

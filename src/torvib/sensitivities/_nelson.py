@@ -21,6 +21,7 @@ import scipy.linalg
 from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
+from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
 from ._clusters import CLUSTER_TOL, find_clusters
@@ -99,18 +100,16 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
 
     Raises
     ------
-    ModelError
-        Unknown parameter or mode number.
-    ValueError
-        A rigid-body mode or a mode in a cluster.
+    ArgumentError
+        Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
     """
     index = int(choose_modes(modes, [number])[0])
     if modes.rigid[index]:
-        raise ValueError(f"mode {number} is a rigid-body mode: its shape follows the gear "
+        raise ArgumentError(f"mode {number} is a rigid-body mode: its shape follows the gear "
                          f"ratios, not Nelson's method")
     for group in find_clusters(modes, tol=cluster_tol):
         if index in group:
-            raise ValueError(
+            raise ArgumentError(
                 f"mode {number} is in a cluster with modes "
                 f"{', '.join(str(i + 1) for i in group if i != index)} (relative gap within "
                 f"{cluster_tol:g}): its shape is not defined on its own")

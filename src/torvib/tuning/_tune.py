@@ -26,14 +26,14 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..model._parameters import resolve, with_values
 from ..model._types import Model, Variable
 from ._problem import Gaps, Problem, exclusion_gaps
@@ -142,23 +142,31 @@ class Tuning:
         return self.after.check_of(int(self.pairing[mode - 1]) + 1)
 
 
-def _variables(model: Model, vary: dict[str, Variable] | None):
+def _variables(model: Model, vary: Mapping[str, Variable] | None):
+    """(Parameter, Variable) pairs of the ``vary`` argument, else of the model's
+    ``tuning.vary`` (a bad entry of the model is a ModelError at its key path, a bad
+    argument an ArgumentError)."""
+    from_model = vary is None
     spec = model.tuning.vary if vary is None else vary
+
+    def fault(message: str, name: str) -> Exception:
+        if from_model:
+            return ModelError(message, path=f"tuning.vary.{name}")
+        return ArgumentError(f"vary {name}: {message}")
+
     if not spec:
-        raise ModelError("nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' "
-                         "section", path="tuning.vary")
+        message = "nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' section"
+        raise ModelError(message, path="tuning.vary") if from_model else ArgumentError(message)
     out = []
     for name, v in spec.items():
-        parameter = resolve(model, name, path=f"tuning.vary.{name}")
+        parameter = resolve(model, name, path=f"tuning.vary.{name}" if from_model else None)
         if not 0 < v.low < v.high:
-            raise ModelError(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}",
-                             path=f"tuning.vary.{name}")
+            raise fault(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}", name)
         if not v.weight > 0 or (v.step is not None and not v.step > 0):
-            raise ModelError(f"weight and step must be positive, got weight {v.weight:g}"
-                             + (f", step {v.step:g}" if v.step is not None else ""),
-                             path=f"tuning.vary.{name}")
+            raise fault(f"weight and step must be positive, got weight {v.weight:g}"
+                        + (f", step {v.step:g}" if v.step is not None else ""), name)
         if parameter.value == 0:
-            raise ModelError("a parameter at 0 has no relative change", path=name)
+            raise fault("a parameter at 0 has no relative change", name)
         out.append((parameter, v))
     return out
 
@@ -317,10 +325,12 @@ def tune(model: Model, *, vary: dict[str, Variable] | None = None,
                     [c.mode for c in before.violations])
     for number in targets:
         if number not in checked:
-            raise ModelError(f"mode {number} is not checked by the resonance analysis (a "
-                             f"rigid-body mode, above the cut-off {before.max_frequency_hz:.1f}"
-                             f" Hz, or no such mode); checked modes: "
-                             f"{', '.join(map(str, sorted(checked)))}", path="tuning.modes")
+            message = (f"mode {number} is not checked by the resonance analysis (a rigid-body "
+                       f"mode, above the cut-off {before.max_frequency_hz:.1f} Hz, or no such "
+                       f"mode); checked modes: {', '.join(map(str, sorted(checked)))}")
+            if modes is None:
+                raise ModelError(message, path="tuning.modes")
+            raise ArgumentError(message)
     # Modes pushed just above the default cut-off stay in the tuned model's table (there is
     # no band above it, so this cannot add violations); a cut-off the user set is kept.
     cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
