@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..fe._assembly import assemble
+from ..model._frozen import FrozenDict, freeze_fields
 from ..model._parameters import resolve, with_values
 from ._modal import Modes, modal
 from ._pairing import paired_mac
@@ -57,10 +58,14 @@ class FrequencyBands:
     nominal_hz: np.ndarray
     low_hz: np.ndarray
     high_hz: np.ndarray
-    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    ranges: dict[str, tuple[float, float]] = field(default_factory=FrozenDict)
     corners: tuple[dict[str, float], ...] = ()
     corner_hz: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     min_mac: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "ranges", "corners")
+        object.__setattr__(self, "corners", tuple(FrozenDict(c) for c in self.corners))
 
     @property
     def n_analyses(self) -> int:

@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
+from ..model._frozen import freeze_fields
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -87,6 +88,9 @@ class Excitations:
     lines: tuple[ExcitationLine, ...]
     driver: str
     speed_range_rpm: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "lines", "speed_range_rpm")
 
     def __len__(self) -> int:
         return len(self.lines)

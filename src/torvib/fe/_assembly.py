@@ -11,7 +11,7 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -23,7 +23,7 @@ from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Structure, node_positions, structure
+from ._layout import Pattern, Structure, node_positions, structure
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +96,6 @@ class System:
     k_values: np.ndarray
     m_values: np.ndarray
     rigid_shapes: np.ndarray
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def nodes(self) -> Nodes:
@@ -153,16 +152,20 @@ class System:
         return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(K, M) as dense arrays (for small models)."""
-        if "dense" not in self._cache:
-            n = self.n_dof
-            self._cache["dense"] = tuple(
-                np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
-                if np.isrealobj(v) else
-                (np.bincount(t.flat, weights=v.real, minlength=n * n)
-                 + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
-                for t, v in ((self.layout.k, self.k_values), (self.layout.m, self.m_values)))
-        return self._cache["dense"]
+        """(K, M) as dense arrays (for small models), computed once."""
+        return self._dense
+
+    @cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_dof
+
+        def accumulate(t: Pattern, v: np.ndarray) -> np.ndarray:
+            if np.isrealobj(v):
+                return np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
+            return (np.bincount(t.flat, weights=v.real, minlength=n * n)
+                    + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
+
+        return accumulate(self.layout.k, self.k_values), accumulate(self.layout.m, self.m_values)
 
     @cached_property
     def elements(self) -> tuple[Element, ...]:

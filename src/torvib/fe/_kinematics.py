@@ -12,15 +12,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model._frozen import freeze_fields
 from ..model._types import SpeedRange
 from ._assembly import System
 from ._elements import mesh_sign
 from ._graph import propagate
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Kinematics:
     """Speeds as ratios to the driver's speed, and the driver's speed.
+
+    Compares by identity (it holds an array); the mappings are read-only.
 
     Attributes
     ----------
@@ -46,6 +49,9 @@ class Kinematics:
     ratio: np.ndarray
     gear_ratio: dict[str, float]
     mesh_teeth: dict[str, int]
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "gear_ratio", "mesh_teeth")
 
     def speed_rpm(self, driver_rpm: float | None = None) -> np.ndarray:
         """Signed speed [rpm] of every DOF at a driver speed (default: the operating one)."""

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model._frozen import freeze_fields
 from ..model._nodes import Nodes, layout_key
 from ..model._types import GROUND, Model
 from ._graph import bodies
@@ -56,6 +57,9 @@ class Structure:
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
     free_starts: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "mesh_dofs")
 
 
 class _Builder:

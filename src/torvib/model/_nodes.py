@@ -9,17 +9,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import ModelError
+from ._frozen import freeze_fields
 from ._types import GROUND, Model
 
 
 @dataclass(frozen=True)
 class Nodes:
-    """DOF labels and the map from node references to DOF indices."""
+    """DOF labels and the map from node references to DOF indices (read-only mappings)."""
 
     labels: tuple[str, ...]
     index: dict[str, int]
     shaft_offsets: dict[str, int]
     stations: dict[str, int]
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "labels", "index", "shaft_offsets", "stations")
 
     @property
     def n_dof(self) -> int:

@@ -7,11 +7,18 @@ addressed by reference strings:
 - ``"shaft.station"``: a named station of a shaft;
 - ``"name"``: a rigid body, i.e. a disk given without ``at``;
 - ``"ground"`` (springs only): the rigid frame.
+
+Frozen means frozen: the mappings inside are :class:`~torvib.model._frozen.FrozenDict` and the
+sequences tuples (plain dicts and lists given to a constructor are converted), so models
+compare by value, are hashable and cannot be changed in place; a changed model is a new one
+(:func:`torvib.with_values`, :func:`dataclasses.replace`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
+from ._frozen import FrozenDict, freeze_fields
 
 GROUND = "ground"
 
@@ -40,7 +47,10 @@ class Shaft:
 
     material: str
     sections: tuple[Section, ...]
-    stations: dict[str, int] = field(default_factory=dict)
+    stations: dict[str, int] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "sections", "stations")
 
     @property
     def n_elements(self) -> int:
@@ -58,6 +68,9 @@ class Disk:
     inertia: float
     at: tuple[str, ...] | None = None
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "at")
+
 
 @dataclass(frozen=True)
 class Spring:
@@ -65,6 +78,9 @@ class Spring:
 
     between: tuple[str, str]
     stiffness: float
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "between")
 
 
 @dataclass(frozen=True)
@@ -146,10 +162,16 @@ class ResonanceSpec:
     mesh_harmonics: int = 3
     separation_margin: float = 0.10
     running_orders: tuple[float, ...] = (1.0, 2.0)
-    frequencies: dict[str, Excitation] = field(default_factory=dict)
-    orders: dict[str, Order] = field(default_factory=dict)
+    frequencies: dict[str, Excitation] = field(default_factory=FrozenDict)
+    orders: dict[str, Order] = field(default_factory=FrozenDict)
     max_frequency_hz: float | None = None
-    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    ranges: dict[str, tuple[float, float]] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.ranges, FrozenDict):
+            object.__setattr__(self, "ranges", FrozenDict(
+                (k, tuple(v)) for k, v in self.ranges.items()))
+        freeze_fields(self, "running_orders", "frequencies", "orders")
 
 
 @dataclass(frozen=True)
@@ -175,21 +197,30 @@ class TuningSpec:
     fraction (None: the resonance section's).
     """
 
-    vary: dict[str, Variable] = field(default_factory=dict)
+    vary: dict[str, Variable] = field(default_factory=FrozenDict)
     modes: tuple[int, ...] | None = None
     margin: float | None = None
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "vary", "modes")
 
 
 @dataclass(frozen=True)
 class Model:
-    """A whole drivetrain. Element names are unique across all element kinds."""
+    """A whole drivetrain. Element names are unique across all element kinds.
+
+    Compares by value and is hashable; the mappings are read-only (module docstring).
+    """
 
     name: str
-    materials: dict[str, Material] = field(default_factory=dict)
-    shafts: dict[str, Shaft] = field(default_factory=dict)
-    disks: dict[str, Disk] = field(default_factory=dict)
-    springs: dict[str, Spring] = field(default_factory=dict)
-    gear_meshes: dict[str, GearMesh] = field(default_factory=dict)
+    materials: dict[str, Material] = field(default_factory=FrozenDict)
+    shafts: dict[str, Shaft] = field(default_factory=FrozenDict)
+    disks: dict[str, Disk] = field(default_factory=FrozenDict)
+    springs: dict[str, Spring] = field(default_factory=FrozenDict)
+    gear_meshes: dict[str, GearMesh] = field(default_factory=FrozenDict)
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes")

@@ -191,7 +191,7 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
     return np.array(index, dtype=np.intp)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Plan:
     """Which modes a computation needs: the rows plus the clusters they belong to."""
 

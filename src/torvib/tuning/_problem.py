@@ -28,9 +28,12 @@ ABOVE_CUTOFF = 3
 """Modes just above the cut-off that are kept above it (they must not fall into a band)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Gaps:
-    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz]."""
+    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz].
+
+    Compares by identity (it holds an array).
+    """
 
     intervals: np.ndarray
 

@@ -171,7 +171,7 @@ def _variables(model: Model, vary: Mapping[str, Variable] | None):
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Candidate:
     values: np.ndarray
     objective: float
