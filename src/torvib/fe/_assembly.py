@@ -168,6 +168,11 @@ class System:
         return accumulate(self.layout.k, self.k_values), accumulate(self.layout.m, self.m_values)
 
     @cached_property
+    def element_coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k, m): the element coefficients before their patterns (computed once)."""
+        return coefficients(self.model, self.layout)
+
+    @cached_property
     def elements(self) -> tuple[Element, ...]:
         """Every element with its own K and M triplets."""
         out = []
