@@ -186,8 +186,11 @@ def _speed_line(name, kind, sources, harmonic, hz_per_rpm, speeds) -> Excitation
 
 def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]:
     # Mesh frequency per driver rpm: z_p |n_p / n_driver| / 60.
+    # A mesh the driver does not turn (NaN ratio) has no mesh frequency: no line (the
+    # model's loading warned about the loose part).
     per_rpm = [(name, teeth * abs(kin.gear_ratio[f"{name}.pinion"]) / 60.0)
-               for name, teeth in kin.mesh_teeth.items()]
+               for name, teeth in kin.mesh_teeth.items()
+               if np.isfinite(kin.gear_ratio[f"{name}.pinion"])]
     lines = []
     for names, slope in _groups(per_rpm):
         for h in range(1, harmonics + 1):

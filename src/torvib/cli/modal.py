@@ -121,7 +121,8 @@ def check_summary(system, speeds) -> str:
             lines.append(f"    speed of {body}: {value}")
         for name, f in speeds.mesh_frequency_hz().items():
             wheel = speeds.gear_speed_rpm(f"{name}.wheel")
-            lines.append(f"    mesh {name}: {f:.4g} Hz (wheel {wheel:+.4g} rpm)")
+            lines.append(f"    mesh {name}: not driven" if not np.isfinite(f) else
+                         f"    mesh {name}: {f:.4g} Hz (wheel {wheel:+.4g} rpm)")
     return "\n".join(lines)
 
 

@@ -37,7 +37,7 @@ def add_parsers(subparsers) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ModelError
-    from ..model._parameters import resolve
+    from ..model._parameters import check_start, resolve
     from ..model._types import Variable
     from ..model._units import parse
 
@@ -58,6 +58,7 @@ def _vary(model, items: list[str], weights: list[str]):
         parameter = resolve(model, name.strip(), path="--vary")
         low, high, *step = (parse(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
                             for x in parts)
+        check_start(parameter, low, high, path=f"--vary {parameter.path}")
         vary[parameter.path] = Variable(low=low, high=high, step=step[0] if step else None,
                                         weight=weight_of.get(parameter.path, 1.0))
     if not vary:
@@ -90,6 +91,7 @@ def _pct(x: float) -> str:
 
 def tune_text(result, model_name: str) -> str:
     from ..model._parameters import FIELD_KINDS
+    from ..tuning._tune import MAC_CLEARED
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
@@ -111,14 +113,17 @@ def tune_text(result, model_name: str) -> str:
         f_after = float(result.after.modes.frequencies_hz[after_index])
         margin = after.margin if after is not None else float("inf")
         ok = after is None or after.ok
-        status = ("cleared" if ok and not check.ok else "still violates" if not ok and not
+        ambiguous = result.pairing_mac[check.mode - 1] < MAC_CLEARED
+        status = ("ambiguous pairing" if ok and not check.ok and ambiguous else
+                  "cleared" if ok and not check.ok else "still violates" if not ok and not
                   check.ok else "ok" if ok else "NEW VIOLATION")
         target = "*" if check.mode in result.targets else " "
         lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
                      f"{_pct(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
                      f"{_pct(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
                      f"{(after.nearest_excitation if after else '-'):<25} {status}")
-    lines.append("(* a mode to clear)")
+    lines.append(f"(* a mode to clear; a mode counts as cleared only where the MAC of its pair "
+                 f"is {MAC_CLEARED:g} or more)")
     lines.append("")
     if result.feasible:
         lines.append("FEASIBLE: every chosen mode clears the margin in the exact re-analysis "

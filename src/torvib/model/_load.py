@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
-from ..errors import ModelError
+from ..errors import ModelError, ModelWarning
 from . import _files as files
+from . import _units as units
+from ._connectivity import layout_warnings
 from ._parameters import convert_ranges, convert_tuning
-from ._parse import model_from_dict
+from ._parse import explicit_units, model_from_dict
 from ._types import Model
 from ._validate import validate
 
@@ -24,12 +27,27 @@ def _line(data: dict, dotted_path: str | None) -> int | None:
 
 
 def from_data(data: dict, *, source: str | None = None) -> Model:
-    """A validated model from plain data (as read from a model file)."""
-    try:
-        model = convert_tuning(convert_ranges(model_from_dict(data)))
-        validate(model)
-    except ModelError as exc:
-        raise exc.located(source=source, line=_line(data, exc.path)) from None
+    """A validated model from plain data (as read from a model file).
+
+    Warnings (implausible values, loose parts) are issued as located
+    :class:`~torvib.errors.ModelWarning`: with the file and line of their key.
+    """
+    with warnings.catch_warnings(record=True) as recorded:
+        warnings.simplefilter("always", ModelWarning)
+        try:
+            with units.explicit(explicit_units(data)):
+                model = convert_tuning(convert_ranges(model_from_dict(data)))
+            nodes = validate(model)
+            layout_warnings(model, nodes)
+        except ModelError as exc:
+            raise exc.located(source=source, line=_line(data, exc.path)) from None
+    for w in recorded:
+        message = w.message
+        if isinstance(message, ModelWarning):
+            message = message.located(source=source, line=_line(data, message.path))
+            warnings.warn(message, stacklevel=3)
+        else:
+            warnings.warn_explicit(message, w.category, w.filename, w.lineno)
     return model
 
 

@@ -6,6 +6,7 @@ order the shafts are listed, then one node per rigid body (a disk without ``at``
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 
 from ..errors import ModelError
@@ -39,6 +40,10 @@ class Nodes:
             return self.stations[ref]
         if ref == GROUND:
             raise ModelError("'ground' is not a node here", path=path)
+        if ref.strip().lower() in ("frame", "earth") or difflib.get_close_matches(
+                ref.strip().lower(), [GROUND], cutoff=0.7):
+            raise ModelError(f"'{ref}' is no node; the rigid frame is written 'ground' "
+                             f"(lower case, in a spring's 'between')", path=path)
         shaft, _, node = ref.rpartition(".")
         if shaft in self.shaft_offsets:
             n_nodes = sum(1 for label in self.labels if label.startswith(shaft + "."))
@@ -56,8 +61,9 @@ class Nodes:
             )
         rigid = [label for label in self.labels if "." not in label]
         raise ModelError(
-            f"'{ref}' is no node: write 'shaft.NUMBER', 'shaft.STATION' or the name of a "
-            f"disk without 'at' (shafts: {', '.join(self.shaft_offsets) or 'none'}; "
+            f"'{ref}' is no node: write 'shaft.NUMBER', 'shaft.STATION', the name of a "
+            f"disk (without 'at', or at one node), or in a spring 'ground' "
+            f"(shafts: {', '.join(self.shaft_offsets) or 'none'}; "
             f"rigid bodies: {', '.join(rigid) or 'none'})",
             path=path,
         )
@@ -77,8 +83,16 @@ def number_nodes(model: Model) -> Nodes:
     for name, disk in model.disks.items():
         if disk.at is None:
             labels.append(name)
-    return Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
-                 shaft_offsets=offsets, stations=stations)
+    nodes = Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
+                  shaft_offsets=offsets, stations=stations)
+    # A disk placed at a single node may be named as that node (``between: [propeller, ...]``).
+    for name, disk in model.disks.items():
+        if disk.at is not None and len(disk.at) == 1 and name not in nodes.index:
+            try:
+                stations[name] = nodes.resolve(disk.at[0], path="")
+            except ModelError:
+                pass  # reported where the disk's 'at' is checked
+    return nodes
 
 
 def layout_key(model: Model) -> tuple:

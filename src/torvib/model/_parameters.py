@@ -158,6 +158,26 @@ def convert_ranges(model: Model) -> Model:
                                                                     ranges=ranges))
 
 
+def check_start(parameter: Parameter, low: float, high: float, *, path: str) -> None:
+    """Tuning starts from the model's value: bounds [SI] must contain it.
+
+    Raises
+    ------
+    ModelError
+        The bounds miss the start value (with the unit that would fit, where one does).
+    """
+    if low <= parameter.value <= high or not low < high:
+        return  # bounds out of order are reported by the checks of the tuning section
+    shown, unit = units.in_display_unit(parameter.value, parameter.kind)
+    lo, _ = units.in_display_unit(low, parameter.kind)
+    hi, _ = units.in_display_unit(high, parameter.kind)
+    raise ModelError(
+        f"the bounds {lo:.6g} .. {hi:.6g} {unit} do not contain the start value "
+        f"{shown:.6g} {unit} of '{parameter.path}'"
+        + units.bounds_hint(low, high, parameter.value, parameter.kind, key=parameter.field),
+        path=path)
+
+
 def convert_tuning(model: Model) -> Model:
     """Resolve ``tuning.vary``: full parameter paths, bounds and steps converted to SI."""
     vary = {}
@@ -169,6 +189,7 @@ def convert_tuning(model: Model) -> Model:
         si = {key: None if value is None else units.parse(value, parameter.kind,
                                                           path=f"{where}.{key}")
               for key, value in (("low", v.low), ("high", v.high), ("step", v.step))}
+        check_start(parameter, si["low"], si["high"], path=where)
         vary[parameter.path] = dataclasses.replace(v, **si)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
 

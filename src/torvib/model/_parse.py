@@ -7,6 +7,8 @@ afterwards by :func:`torvib.validate.validate`, the same for file and Python-bui
 
 from __future__ import annotations
 
+import re
+import warnings
 from collections.abc import Callable
 
 from ..errors import ModelError
@@ -52,6 +54,12 @@ def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ())
     allowed = set(required) | set(optional)
     for key in data:
         if key not in allowed:
+            if isinstance(key, str | int | float) and re.match(r"\d", str(key)):
+                # YAML's flow mapping {inertia: 1,4 kg*m^2} splits at the comma
+                raise ModelError(
+                    f"unknown key '{key}': this looks like the end of a number written with "
+                    f"a decimal comma (e.g. '1,4 kg*m^2' read as 1 and '4 kg*m^2'); write a "
+                    f"decimal point", path=dotted((*path, key)))
             raise ModelError(
                 f"unknown key '{key}'; allowed here: {', '.join(sorted(allowed))}",
                 path=dotted((*path, key)),
@@ -64,7 +72,12 @@ def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ())
 def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     if key not in data:
         return default
-    return units.parse(data[key], kind, path=dotted((*path, key)))
+    where = dotted((*path, key))
+    value = units.parse(data[key], kind, path=where)
+    warning = units.plausibility(data[key], value, kind, key=key, path=where)
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
+    return value
 
 
 def _integer(data: dict, key: str, path: Path, default=None) -> int | None:
@@ -239,7 +252,12 @@ def _excitation(data, path: Path) -> Excitation:
         _keys(data, path, required=("frequency",), optional=("harmonics",))
         return Excitation(frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
                           harmonics=_integer(data, "harmonics", path, 1))
-    return Excitation(frequency_hz=units.parse(data, units.FREQUENCY, path=dotted(path)))
+    value = units.parse(data, units.FREQUENCY, path=dotted(path))
+    warning = units.plausibility(data, value, units.FREQUENCY, key="frequency",
+                                 path=dotted(path))
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
+    return Excitation(frequency_hz=value)
 
 
 def _order(data, path: Path) -> Order:
@@ -317,7 +335,20 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning")
+             "resonance", "tuning", "units")
+
+
+def explicit_units(data: object) -> bool:
+    """True where a model file says ``units: explicit`` (every dimensioned value needs its
+    unit); the default ``units: si`` reads plain numbers in SI (speeds in rpm)."""
+    if not isinstance(data, dict) or "units" not in data:
+        return False
+    value = data["units"]
+    if value not in ("explicit", "si"):
+        raise ModelError(f"units must be 'explicit' (every value with its unit) or 'si' "
+                         f"(plain numbers in SI units, the default), got {_describe(value)}",
+                         path="units")
+    return value == "explicit"
 
 
 def model_from_dict(data: dict) -> Model:
@@ -328,6 +359,11 @@ def model_from_dict(data: dict) -> Model:
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)
+    with units.explicit(explicit_units(data)):
+        return _model(data)
+
+
+def _model(data: dict) -> Model:
     name = data["name"]
     if not isinstance(name, str) or not name.strip():
         raise ModelError(f"expected the model's name as text, got {_describe(name)}",

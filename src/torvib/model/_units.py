@@ -12,11 +12,14 @@ cycles per second.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
-from ..errors import ModelError
+from ..errors import ModelError, ModelWarning
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,21 @@ FRACTION = Kind("fraction", "", "1", "10 %")
 FREQUENCY = Kind("frequency", "1 / [time]", "Hz", "50 Hz")
 SPEED = Kind("speed", "1 / [time]", "rpm", "990 rpm")
 
+_EXPLICIT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_units_explicit",
+                                                                default=False)
+
+
+@contextlib.contextmanager
+def explicit(flag: bool = True):
+    """Within the block, a plain number for a dimensioned value is an error
+    (the model file's ``units: explicit``)."""
+    token = _EXPLICIT.set(bool(flag))
+    try:
+        yield
+    finally:
+        _EXPLICIT.reset(token)
+
+
 _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecond", "gradian"}
 
 
@@ -70,13 +88,87 @@ def _has_angle(quantity) -> bool:
     return "radian" in base.units._units  # noqa: SLF001 - pint keeps no public view of this
 
 
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_STRICT = re.compile(rf"\s*({_NUMBER})\s*(.*?)\s*$")
+_UNIT_START = re.compile(r"[^\W\d_]|%|°|\(|1\s*/")
+
+
+def _strict_split(value: str, kind: Kind, path: str) -> tuple[float, str]:
+    """``"190 mm"`` -> (190.0, "mm"): one number, then a unit, nothing else.
+
+    pint alone reads far more than that, silently: ``"190,5 mm"`` as 1905 mm, ``"1..2 mm"``
+    as 0.2 mm, a bare ``"mm"`` as 1 mm and ``"2*3 mm"`` as 6 mm.
+    """
+    text = value.strip()
+    if re.search(r"\d,\d", text):
+        fixed = re.sub(r"(\d),(\d)", r"\1.\2", text)
+        raise ModelError(f"{value!r} has a decimal comma: write a decimal point, e.g. "
+                         f"'{fixed}' (a comma is read as a thousands separator or a list)",
+                         path=path)
+    if ".." in text:
+        raise ModelError(f"{value!r} is not a number: it holds '..'", path=path)
+    match = _STRICT.fullmatch(text)
+    if not match:
+        if not text:
+            raise ModelError(f"cannot read {value!r} as a {kind.name}: it is empty (e.g. "
+                             f"'{kind.example}')", path=path)
+        if _UNIT_START.match(text):
+            raise ModelError(f"{value!r} has no number: write the value before its unit, e.g. "
+                             f"'{kind.example}'", path=path)
+        raise ModelError(f"cannot read {value!r} as a {kind.name}: expected a number and a "
+                         f"unit, e.g. '{kind.example}'", path=path)
+    number, unit = match.groups()
+    if unit and not _UNIT_START.match(unit):
+        raise ModelError(f"cannot read {value!r} as a {kind.name}: after the number "
+                         f"{number} comes {unit!r}, which is no unit (write one number and a "
+                         f"unit, e.g. '{kind.example}')", path=path)
+    if "%" in unit and kind is not FRACTION:
+        raise ModelError(f"{value!r}: '%' is a fraction, not {_a(kind.name)} (e.g. "
+                         f"'{kind.example}')", path=path)
+    return float(number), unit
+
+
+def _a(noun: str) -> str:
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
+def _unit_fix(unit: str, kind: Kind) -> str | None:
+    """A likely fix of a unit typo: a missing ``*`` between two units (``MNm`` -> ``MN*m``)."""
+    ureg = registry()
+    target = kind.dimensionality or "[]"
+    for match in re.finditer(r"[^\W\d_]{2,}", unit):
+        word = match.group()
+        for cut in range(1, len(word)):
+            candidate = unit[:match.start() + cut] + "*" + unit[match.start() + cut:]
+            try:
+                ureg.parse_units(word[:cut])
+                ureg.parse_units(word[cut:])
+                if ureg.Quantity(1.0, candidate).check(target):
+                    return candidate
+            except Exception:  # noqa: S112 - a split that is no unit: try the next
+                continue
+    return None
+
+
+def _unit_error(value: str, unit: str, kind: Kind, path: str, problem: str) -> ModelError:
+    fix = _unit_fix(unit, kind)
+    if fix is not None:
+        number = value.strip()[: len(value.strip()) - len(unit)].strip()
+        hint = f"; did you mean '{number} {fix}'?"
+    else:
+        hint = f" (e.g. '{kind.example}')"
+    return ModelError(f"{problem}{hint}", path=path)
+
+
 def parse(value: object, kind: Kind, *, path: str) -> float:
     """Convert one input value to an SI float (``SPEED`` to rpm).
 
     Parameters
     ----------
     value
-        A number (taken as SI; rpm for a speed) or a string with a unit.
+        A number (taken as SI; rpm for a speed) or a string: one number and a unit
+        (``"190 mm"``). A decimal comma, a bare unit, ``".."``, arithmetic or a ``%`` for
+        anything but a fraction is refused.
     kind
         What the value must be.
     path
@@ -85,7 +177,8 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
     Raises
     ------
     ModelError
-        Unknown unit, malformed string, or a unit of the wrong dimension.
+        Unknown unit (with the likely fix of a typo), malformed string, a unit of the wrong
+        dimension, or a plain number where ``units: explicit`` asks for a unit.
     """
     if isinstance(value, bool):
         raise ModelError(f"expected a {kind.name} (e.g. '{kind.example}'), got {value!r}",
@@ -94,6 +187,9 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
         number = float(value)
         if not math.isfinite(number):
             raise ModelError(f"expected a finite {kind.name}, got {value!r}", path=path)
+        if _EXPLICIT.get() and kind is not FRACTION:
+            raise ModelError(f"a plain number {value!r} is not allowed with 'units: explicit': "
+                             f"give the unit, e.g. '{kind.example}'", path=path)
         return number
     if not isinstance(value, str):
         raise ModelError(
@@ -101,24 +197,20 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
             f"(e.g. '{kind.example}'), got {type(value).__name__} {value!r}",
             path=path,
         )
-    try:
-        return parse(float(value), kind, path=path)
-    except ValueError:
-        pass
+    number, unit = _strict_split(value, kind, path)
+    if not unit:
+        return parse(number, kind, path=path)
     ureg = registry()
     try:
-        quantity = ureg.Quantity(value.strip())
+        quantity = ureg.Quantity(number, unit)
     except Exception as exc:  # pint raises several types for a bad string
-        raise ModelError(
-            f"cannot read {value!r} as a {kind.name} (e.g. '{kind.example}'): {exc}", path=path
-        ) from None
+        raise _unit_error(value, unit, kind, path,
+                          f"cannot read {value!r} as a {kind.name}: {exc}") from None
     if not quantity.check(kind.dimensionality or "[]"):
-        raise ModelError(
+        raise _unit_error(
+            value, unit, kind, path,
             f"{value!r} is not a {kind.name}: its unit '{quantity.units:~}' has dimension "
-            f"{quantity.dimensionality}; expected a unit like {kind.si_unit} "
-            f"(e.g. '{kind.example}')",
-            path=path,
-        )
+            f"{quantity.dimensionality}; expected a unit like {kind.si_unit}")
     if kind is SPEED:
         if not _has_angle(quantity):
             raise ModelError(
@@ -133,6 +225,117 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
     if not math.isfinite(magnitude):
         raise ModelError(f"expected a finite {kind.name}, got {value!r}", path=path)
     return magnitude
+
+
+@dataclass(frozen=True)
+class Plausible:
+    """The range [SI] of a value that drivetrains use, and the units a plain number outside
+    it was likely meant in."""
+
+    low: float
+    high: float
+    text: str
+    alternatives: tuple[str, ...]
+
+
+_DEG = math.pi / 180
+#: Plausible ranges by key (the last key of the value's path; ``speed`` for every speed and
+#: ``frequency`` for every frequency). Values outside get a ModelWarning, never an error.
+PLAUSIBLE: dict[str, Plausible] = {
+    "normal_module": Plausible(0.3e-3, 60e-3, "0.3 mm .. 60 mm", ("mm",)),
+    "outer_diameter": Plausible(3e-3, 6.0, "3 mm .. 6 m", ("mm", "cm")),
+    "inner_diameter": Plausible(1e-3, 6.0, "1 mm .. 6 m", ("mm", "cm")),
+    "length": Plausible(1e-3, 100.0, "1 mm .. 100 m", ("mm", "cm")),
+    "face_width": Plausible(1e-3, 3.0, "1 mm .. 3 m", ("mm", "cm")),
+    "radius": Plausible(1.5e-3, 10.0, "1.5 mm .. 10 m", ("mm", "cm")),
+    "stiffness_per_width": Plausible(3e9, 40e9, "3 .. 40 N/(mm*um)", ("N/(mm*um)",)),
+    "mesh_stiffness": Plausible(1e6, 1e12, "1 N/um .. 1000 GN/m", ("N/um", "GN/m")),
+    "stiffness": Plausible(10.0, 1e12, "10 N*m/rad .. 1e6 MN*m/rad",
+                           ("kN*m/rad", "MN*m/rad")),
+    "inertia": Plausible(1e-7, 1e9, "1e-7 .. 1e9 kg*m^2", ("kg*cm^2", "t*m^2")),
+    "shear_modulus": Plausible(1e9, 250e9, "1 GPa .. 250 GPa", ("GPa", "MPa")),
+    "density": Plausible(500.0, 25e3, "500 .. 25000 kg/m^3", ("g/cm^3",)),
+    "pressure_angle": Plausible(10 * _DEG, 35 * _DEG, "10 deg .. 35 deg", ("deg",)),
+    "helix_angle": Plausible(0.0, 45 * _DEG, "0 deg .. 45 deg", ("deg",)),
+    "speed": Plausible(0.1, 2e5, "0.1 rpm .. 200000 rpm", ()),
+    "frequency": Plausible(1e-3, 1e6, "0.001 Hz .. 1 MHz", ()),
+}
+
+
+def _field(key: str, kind: Kind) -> str:
+    return "speed" if kind is SPEED else "frequency" if kind is FREQUENCY else key
+
+
+def _written_unit(value: str) -> tuple[str, str]:
+    match = _STRICT.fullmatch(value.strip())
+    return (match.group(1), match.group(2)) if match else (value, "")
+
+
+def _candidates(unit: str, alternatives: tuple[str, ...]) -> list[str]:
+    """Units a written one may have been meant as: the alternatives, and the unit with its
+    prefix's case swapped (``Mm`` -> ``mm``), most similar first."""
+    import difflib
+
+    options = list(alternatives)
+    if unit and unit[0].isalpha():
+        options.append(unit[0].swapcase() + unit[1:])
+    options = [o for o in dict.fromkeys(options) if o != unit]
+    return sorted(options, key=lambda o: -difflib.SequenceMatcher(None, unit, o).ratio())
+
+
+def plausibility(value: object, si: float, kind: Kind, *, key: str,
+                 path: str) -> ModelWarning | None:
+    """A warning where ``si`` (the parsed ``value``) lies outside the range drivetrains use
+    for ``key``, with the reading that would be plausible; None where it is plausible.
+
+    Zero and negative values are left to the checks of the model's values.
+    """
+    field = _field(key, kind)
+    limits = PLAUSIBLE.get(field)
+    if limits is None or not si > 0:
+        return None
+    magnitude = abs(si)
+    if limits.low <= magnitude <= limits.high:
+        return None
+    ureg = registry()
+
+    def fits(number: float, unit: str) -> bool:
+        try:
+            quantity = ureg.Quantity(number, unit)
+            if not quantity.check(kind.dimensionality or "[]"):
+                return False
+            return limits.low <= abs(float(quantity.to(kind.si_unit).magnitude)) <= limits.high
+        except Exception:  # an alternative that does not parse: not a candidate
+            return False
+
+    if isinstance(value, str):
+        number, unit = _written_unit(value)
+        shown = f"{value.strip()!r} is {si:.4g} {kind.si_unit}"
+        options = [f"'{number} {u}'" for u in _candidates(unit, limits.alternatives)
+                   if fits(float(number), u)]
+    else:
+        number = f"{value:g}"
+        shown = f"{number} is {number} {kind.si_unit}"
+        options = [f"{number} {u}" for u in limits.alternatives if fits(float(value), u)]
+    hint = (f"; did you mean {options[0]}?" if options
+            else "; check the value and its unit")
+    return ModelWarning(f"{field}: {shown} (drivetrains use {limits.text}){hint}", path=path)
+
+
+def bounds_hint(low: float, high: float, value: float, kind: Kind, *, key: str) -> str:
+    """Why bounds [SI] that miss ``value`` may be in the wrong unit: the unit in which the
+    same numbers would contain it (``" (a plain number is in m: did you mean 150mm:320mm?)"``),
+    or an empty string."""
+    limits = PLAUSIBLE.get(_field(key, kind))
+    if limits is None or kind is SPEED:
+        return ""
+    ureg = registry()
+    for unit in limits.alternatives:
+        factor = float(ureg.Quantity(1.0, unit).to(kind.si_unit).magnitude)
+        if low * factor <= value <= high * factor:
+            return (f" (a plain number is in {kind.si_unit}: did you mean "
+                    f"{low:g}{unit}:{high:g}{unit}?)")
+    return ""
 
 
 def in_display_unit(value: float, kind: Kind) -> tuple[float, str]:

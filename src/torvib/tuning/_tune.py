@@ -34,7 +34,7 @@ import numpy as np
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
 from ..errors import ModelError
-from ..model._parameters import resolve, with_values
+from ..model._parameters import check_start, resolve, with_values
 from ..model._types import Model, Variable
 from ._problem import Gaps, Problem, exclusion_gaps
 
@@ -159,8 +159,14 @@ def _variables(model: Model, vary: dict[str, Variable] | None):
                              path=f"tuning.vary.{name}")
         if parameter.value == 0:
             raise ModelError("a parameter at 0 has no relative change", path=name)
+        check_start(parameter, v.low, v.high, path=f"tuning.vary.{name}")
         out.append((parameter, v))
     return out
+
+
+MAC_CLEARED = 0.8
+"""The least MAC between a chosen mode and its tuned counterpart for the mode to count as
+cleared: below it the pairing is ambiguous (the mode may have become another one)."""
 
 
 @dataclass(frozen=True)
@@ -193,7 +199,9 @@ def _judge(before: Resonance, result: Resonance, targets, separation: float, val
         check = result.check_of(int(pairing[number - 1]) + 1)
         margin = check.margin if check is not None else math.inf
         margins.append(abs(margin) - separation)
-        if check is not None and not check.ok:
+        # A mode counts as cleared only where its tuned counterpart is certain: MAC of the
+        # pair at least MAC_CLEARED (above 0.5 no other mode can pair as well).
+        if (check is not None and not check.ok) or pairing_mac[number - 1] < MAC_CLEARED:
             fails.append(number)
     inverse = {int(after): i for i, after in enumerate(pairing)}
     new = []
@@ -256,6 +264,16 @@ def _explain(problem: Problem, number: int, variables, separation: float) -> str
                 f"bounds that limit it: " + "; ".join(limiting))
     return ("it can leave its band only by pushing another checked mode into one (or its "
             "neighbour holds it: modes veer rather than cross)")
+
+
+def _ambiguous(candidate: _Candidate, number: int) -> str:
+    """The reason a mode is not cleared where its pairing is ambiguous (else '')."""
+    value = float(candidate.pairing_mac[number - 1])
+    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
+    if value >= MAC_CLEARED or (check is not None and not check.ok):
+        return ""
+    return (f"its tuned counterpart is ambiguous: the best pairing by shape has MAC "
+            f"{value:.2f}, below {MAC_CLEARED:g}, so it may have turned into another mode")
 
 
 def _solve_all(problem: Problem, choices, model, before, targets, separation, cutoff,
@@ -368,7 +386,7 @@ def tune(model: Model, *, vary: dict[str, Variable] | None = None,
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
                   best.result.check_of(int(best.pairing[number - 1]) + 1).margin,
-                  _explain(problem, number, variables, separation))
+                  _ambiguous(best, number) or _explain(problem, number, variables, separation))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     report("feasible" if feasible else "not feasible: best compromise kept")
