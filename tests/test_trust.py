@@ -10,8 +10,16 @@ import numpy as np
 import pytest
 
 import torvib
-from torvib import Disk, Excitation, Model, ModelError, ModelWarning, Operation, ResonanceSpec
-from torvib import Spring
+from torvib import (
+    Disk,
+    Excitation,
+    Model,
+    ModelError,
+    ModelWarning,
+    Operation,
+    ResonanceSpec,
+    Spring,
+)
 from torvib.cli import main
 from torvib.model import _units as units
 from torvib.model._types import Variable
