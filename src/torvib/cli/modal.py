@@ -16,11 +16,17 @@ def add_parsers(subparsers) -> None:
                    "large one)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png", help="draw the mode shapes along each shaft")
+    p.add_argument("--convergence", action="store_true",
+                   help="estimate each mode's discretisation error (re-solve with every shaft "
+                   "element halved, Richardson extrapolation)")
     p.set_defaults(run=run_modal)
 
     c = subparsers.add_parser("check", help="validate a model file and summarise it",
-                              description="Check a model file and print its summary.")
+                              description="Check a model file and print its summary: nodes, "
+                              "speeds, mesh frequencies, the discretisation error of the "
+                              "checked modes, and every warning.")
     c.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
+    c.add_argument("--json", metavar="FILE", help="write the summary as JSON ('-': stdout)")
     c.set_defaults(run=run_check)
 
 
@@ -72,20 +78,65 @@ def modal_json(modes) -> dict:
     }
 
 
+def convergence_table(conv) -> str:
+    """The discretisation estimate, one line per mode."""
+    lines = [f"discretisation error (every shaft element halved, Richardson extrapolation; "
+             f"tolerance {100 * conv.tolerance:g} %):",
+             f"{'mode':>4}  {'f [Hz]':>10}  {'halved [Hz]':>11}  {'converged [Hz]':>14}  "
+             f"{'error':>8}  sections that hold it"]
+    for k, n in enumerate(conv.modes):
+        flag = "  (above the tolerance)" if abs(conv.relative_error[k]) > conv.tolerance else ""
+        sections = ", ".join(s.removeprefix("shafts.") for s in conv.sections[k])
+        lines.append(f"{n:>4}  {conv.frequencies_hz[k]:>10.3f}  {conv.refined_hz[k]:>11.3f}  "
+                     f"{conv.extrapolated_hz[k]:>14.3f}  {100 * conv.relative_error[k]:>+7.3f}%"
+                     f"  {sections}{flag}")
+    return "\n".join(lines)
+
+
+def convergence_json(conv) -> list[dict]:
+    return [{"mode": n, "frequency_hz": float(conv.frequencies_hz[k]),
+             "halved_hz": float(conv.refined_hz[k]),
+             "extrapolated_hz": float(conv.extrapolated_hz[k]),
+             "relative_error": float(conv.relative_error[k]),
+             "sections": list(conv.sections[k])} for k, n in enumerate(conv.modes)]
+
+
 def run_modal(args) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
     modes = modal(system, n_modes=args.modes)
+    conv = None
+    if args.convergence:
+        from ..analysis._convergence import convergence, convergence_warnings
+
+        conv = convergence(modes)
+        convergence_warnings(conv, source=args.model)
     if args.json:
-        write_json(modal_json(modes), args.json)
+        data = modal_json(modes)
+        if conv is not None:
+            data["convergence"] = convergence_json(conv)
+        write_json(data, args.json)
     if args.json != "-":
         out(modal_table(modes), args)
+        if conv is not None:
+            out("\n" + convergence_table(conv), args)
     if args.plot:
         from ..plot import mode_shapes
 
         save_figure(mode_shapes(modes), args.plot)
     return 0
+
+
+def body_speeds(system, speeds) -> dict[str, float | None]:
+    """Speed [rpm] of each shaft and rigid body (None: the driver does not turn it)."""
+    rpm = speeds.speed_rpm()
+    out: dict[str, float | None] = {}
+    for i, label in enumerate(system.dof_labels):
+        body = label.split(".")[0]
+        if body not in out:
+            out[body] = None if np.isnan(rpm[i]) else float(rpm[i])
+    return out
 
 
 def check_summary(system, speeds) -> str:
@@ -110,15 +161,9 @@ def check_summary(system, speeds) -> str:
         lines.append(f"  operation: driver {speeds.driver} at {speeds.driver_rpm:g} rpm"
                      + (f" (range {speeds.speed_range_rpm[0]:g}..{speeds.speed_range_rpm[1]:g}"
                         f" rpm)" if speeds.speed_range_rpm else ""))
-        rpm = speeds.speed_rpm()
-        seen = set()
-        for i, label in enumerate(system.dof_labels):
-            body = label.split(".")[0]
-            if body in seen:
-                continue
-            seen.add(body)
-            value = "not driven" if np.isnan(rpm[i]) else f"{rpm[i]:+.4g} rpm"
-            lines.append(f"    speed of {body}: {value}")
+        for body, value in body_speeds(system, speeds).items():
+            text = "not driven" if value is None else f"{value:+.4g} rpm"
+            lines.append(f"    speed of {body}: {text}")
         for name, f in speeds.mesh_frequency_hz().items():
             wheel = speeds.gear_speed_rpm(f"{name}.wheel")
             lines.append(f"    mesh {name}: not driven" if not np.isfinite(f) else
@@ -126,11 +171,64 @@ def check_summary(system, speeds) -> str:
     return "\n".join(lines)
 
 
+def _finite(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def check_json(system, speeds, conv) -> dict:
+    """``torvib check --json``: nodes, speeds, mesh frequencies (None: not driven)."""
+    rpm = speeds.speed_rpm() if speeds is not None else None
+    data = {
+        "model": system.model.name,
+        "valid": True,
+        "dof": system.n_dof,
+        "rigid_modes": system.n_rigid,
+        "nodes": [{"label": label, "speed_rpm": None if rpm is None else _finite(rpm[i])}
+                  for i, label in enumerate(system.dof_labels)],
+        "driver": speeds.driver if speeds is not None else None,
+        "speed_rpm": speeds.driver_rpm if speeds is not None else None,
+        "speed_range_rpm": list(speeds.speed_range_rpm)
+        if speeds is not None and speeds.speed_range_rpm else None,
+        "speeds_rpm": {} if speeds is None else body_speeds(system, speeds),
+        "mesh_frequencies_hz": {} if speeds is None else
+        {name: _finite(f) for name, f in speeds.mesh_frequency_hz().items()},
+        "convergence": convergence_json(conv),
+    }
+    return data
+
+
 def run_check(args) -> int:
+    import warnings
+
     from .. import assemble, kinematics, load
+    from ..analysis._convergence import convergence, convergence_warnings
+    from ..errors import ModelWarning
 
     model = load(args.model)
     system = assemble(model)
-    speeds = kinematics(system) if model.operation is not None else None
-    out(check_summary(system, speeds), args)
+    speeds = None
+    if model.operation is None:
+        warnings.warn(ModelWarning("the model has no 'operation' section (driver and speed): "
+                                   "modal works, but resonance, sensitivity of a check and "
+                                   "tune need one", path="operation", source=args.model),
+                      stacklevel=1)
+        from .. import modal
+
+        modes = modal(system)
+        numbers = None
+        result = None
+    else:
+        from ..analysis._resonance import resonance
+
+        speeds = kinematics(system)
+        result = resonance(model)
+        modes = result.modes
+        numbers = [c.mode for c in result.checks]
+    conv = convergence(modes, numbers=numbers)
+    convergence_warnings(conv, resonance=result, source=args.model)
+    if args.json:
+        write_json(check_json(system, speeds, conv), args.json)
+    if args.json != "-":
+        what = "checked modes" if numbers is not None else "flexible modes"
+        out(check_summary(system, speeds) + f"\n\n{what}: " + convergence_table(conv), args)
     return 0

@@ -235,10 +235,18 @@ def resonance_json(result) -> dict:
 
 def run_resonance(args) -> int:
     from .. import load
+    from ..analysis._convergence import convergence, convergence_warnings
     from ..analysis._resonance import resonance
+    from ..errors import ModelError
 
     kwargs = options(args)
-    result = resonance(load(args.model), **kwargs)
+    model = load(args.model)
+    if model.operation is None:
+        raise ModelError("the model has no 'operation' section (driver and speed), which the "
+                         "resonance check needs", path="operation", source=args.model)
+    result = resonance(model, **kwargs)
+    convergence_warnings(convergence(result.modes, numbers=[c.mode for c in result.checks]),
+                         resonance=result, source=args.model)
     if args.json:
         write_json(resonance_json(result), args.json)
     if args.json != "-":

@@ -1,0 +1,84 @@
+"""Discretisation error of the eigenfrequencies: Richardson estimate (issue 12, item 3)."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import pytest
+
+import torvib
+from torvib.analysis._convergence import convergence
+from torvib.cli import main
+from torvib.model._types import Material, Model, Section, Shaft
+
+from .conftest import MILL
+
+G, RHO, L = 80e9, 7850.0, 1.0
+
+
+def uniform_shaft(n_elements: int) -> Model:
+    return Model(name="uniform", materials={"steel": Material(G, RHO)},
+                 shafts={"s": Shaft("steel", (Section(L, 0.1, 0.0, n_elements),))})
+
+
+@pytest.mark.parametrize("n_elements", [8, 16])
+def test_estimate_against_the_continuum_solution_of_a_uniform_shaft(n_elements):
+    # Free-free uniform shaft: exact f_k = k c / (2 L), c = sqrt(G / rho) (mode k + 1; mode 1
+    # is the rigid rotation). The estimate of the error of the FE frequency must match the
+    # true error, and the extrapolated frequency must be far closer than the FE one.
+    c = math.sqrt(G / RHO)
+    modes = torvib.modal(torvib.assemble(uniform_shaft(n_elements)))
+    conv = convergence(modes, numbers=[2, 3, 4])
+    for k, number in enumerate(conv.modes):
+        exact = (number - 1) * c / (2 * L)
+        true_error = (conv.frequencies_hz[k] - exact) / exact
+        assert true_error > 0  # consistent mass: from above
+        assert conv.relative_error[k] == pytest.approx(true_error, rel=2e-3)
+        assert abs(conv.extrapolated_hz[k] / exact - 1) < 0.01 * true_error
+    # O(h^2): doubling the elements quarters the error of mode 2
+    assert conv.relative_error[0] == pytest.approx(
+        (1 + (math.pi / n_elements) ** 2 / 24) - 1, rel=0.01)  # (kappa h)^2 / 24
+    assert conv.sections == (("shafts.s.sections.0",),) * 3
+
+
+def test_case6_default_single_elements_warn_and_name_the_sections(tmp_path, capsys):
+    # The mill with the default 'elements: 1' everywhere: its high checked modes move by
+    # percent when the elements are halved; resonance must say so and name sections.
+    text = re.sub(r", elements: \d+", "", MILL.read_text())
+    path = tmp_path / "coarse.yaml"
+    path.write_text(text.replace("stations: {coupling: 0, pinion: 8, aux_coupling: 13}",
+                                 "stations: {coupling: 0, pinion: 2, aux_coupling: 3}")
+                    .replace("stations: {wheel: 3, pinion: 9}", "stations: {wheel: 1, pinion: 2}")
+                    .replace("stations: {wheel: 2, gear_coupling: 10}",
+                             "stations: {wheel: 1, gear_coupling: 3}")
+                    .replace("[input.0, input.1]", "[input.0]")
+                    .replace("[input.13, input.14]", "[input.3, input.4]"))
+    target = tmp_path / "r.json"
+    assert main(["resonance", str(path), "--json", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert re.search(r"torvib: warning: .*coarse.yaml, key 'shafts\.\w+\.sections\.\d\."
+                     r"elements': mode \d+ \([\d.]+ Hz\) is not converged", err)
+    assert json.loads(target.read_text())["warnings"]
+
+
+def test_bundled_examples_are_converged(capsys):
+    from .conftest import EXAMPLES
+
+    for path in sorted(EXAMPLES.iterdir()):
+        assert main(["check", str(path)]) == 0
+        assert "warning" not in capsys.readouterr().err, path
+
+
+def test_check_and_modal_json_carry_the_estimate(tmp_path):
+    target = tmp_path / "c.json"
+    assert main(["check", str(MILL), "--json", str(target)]) == 0
+    data = json.loads(target.read_text())
+    assert data["warnings"] == [] and data["dof"] == 54
+    assert data["mesh_frequencies_hz"]["stage_1"] == pytest.approx(27 * 990 / 60)  # z n / 60
+    assert data["speeds_rpm"]["input"] == data["nodes"][0]["speed_rpm"] == 990
+    assert [c["mode"] for c in data["convergence"]] == list(range(1, 14))
+    assert main(["modal", str(MILL), "--convergence", "--json", str(target)]) == 0
+    modal = json.loads(target.read_text())
+    assert len(modal["convergence"]) == 54
