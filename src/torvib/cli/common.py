@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
-from pathlib import Path
 
 from ..errors import ModelError, ModelWarning
+from ._files import approved, write_atomic
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -22,25 +23,51 @@ def percent(share: float) -> str:
     return f"{100 * share:.0f}%"
 
 
+def finite_json(data):
+    """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
+
+    JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
+    is written as null rather than making the whole file fail.
+    """
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    return data
+
+
 def write_json(data: dict, target: str) -> None:
-    """Write ``data`` as JSON to a file, or to stdout for ``-``, with the model warnings."""
+    """Write ``data`` as JSON to a file, or to stdout for ``-``, with the model warnings.
+
+    The file is written atomically (a temporary file, then a rename) to a target checked
+    before the command's work (:func:`torvib.cli._files.check_outputs`).
+    """
     if "warnings" not in data:
         data = {**data, "warnings": model_warnings()}
-    text = json.dumps(data, indent=2, allow_nan=False)
-    if target == "-":
-        sys.stdout.write(text + "\n")
+    text = json.dumps(finite_json(data), indent=2, allow_nan=False) + "\n"
+    output = approved(target)
+    if output.path is None:
+        sys.stdout.write(text)
         return
-    try:
-        Path(target).write_text(text + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+    write_atomic(output.path, text)
 
 
 def save_figure(figure, target: str) -> None:
+    """Save a figure atomically to a checked target (format from the suffix)."""
+    output = approved(target)
+    fmt = output.path.suffix.lower().lstrip(".")
     try:
-        figure.savefig(target, dpi=120, bbox_inches="tight")
-    except (OSError, ValueError) as exc:
+        write_atomic(output.path, lambda stream: figure.savefig(stream, format=fmt, dpi=120,
+                                                                bbox_inches="tight"),
+                     binary=True)
+    except ValueError as exc:
         raise ModelError(f"cannot write the plot '{target}': {exc}") from None
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(figure)
 
 
 def out(text: str, args) -> None:

@@ -1,23 +1,31 @@
 """Argument parsing, dispatch, and the exit status of the ``torvib`` command.
 
-Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (model file or
-arguments), with one message on stderr and no traceback.
+Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (model file, arguments,
+an output file that cannot be written, a solver that does not converge on the model), with
+one message on stderr and no traceback; 130 interrupted (Ctrl-C). Any other exception is a
+bug of torvib and keeps its traceback.
+
+Every output file is checked before the command's work starts (:mod:`torvib.cli._files`).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 
 from ..errors import ModelError, ModelWarning
-from . import common
+from . import _files, common
 from . import modal as modal_command
 from . import resonance as resonance_command
 from . import sensitivity as sensitivity_command
 from . import tune as tune_command
 
 COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
+
+MAX_MESSAGE = 2000
+"""Longest message printed [characters]; the middle of a longer one is cut out."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,28 +40,119 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for command in COMMANDS:
         command.add_parsers(subparsers)
+    for sub in subparsers.choices.values():
+        _add_force(sub)
     return parser
+
+
+def _add_force(parser: argparse.ArgumentParser) -> None:
+    """``--force`` on every command that writes a file (has --json, --plot or -o)."""
+    dests = {action.dest for action in parser._actions}  # noqa: SLF001
+    if dests & set(_files.OUTPUT_OPTIONS) and "force" not in dests:
+        parser.add_argument("--force", action="store_true",
+                            help="replace output files that exist (never the input model)")
+
+
+def shorten(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` with its middle cut out where it is longer than ``limit`` characters."""
+    if len(text) <= limit:
+        return text
+    keep = (limit - 20) // 2
+    return f"{text[:keep]} [... {len(text) - 2 * keep} characters ...] {text[-keep:]}"
+
+
+def expected_errors() -> tuple[type[BaseException], ...]:
+    """Exceptions that are the input's fault, not torvib's: one line and exit 2.
+
+    Model errors; argument errors of the library (ValueError); files that cannot be read or
+    written (OSError); a solver that fails on the model (numpy's LinAlgError, ARPACK's
+    ArpackNoConvergence, imported only where the solver module is already loaded).
+    """
+    import numpy as np
+
+    kinds: list[type[BaseException]] = [ModelError, ValueError, OSError, np.linalg.LinAlgError]
+    arpack = sys.modules.get("scipy.sparse.linalg")
+    if arpack is not None:
+        kinds += [arpack.ArpackNoConvergence, arpack.ArpackError]
+    return tuple(kinds)
+
+
+def _describe_error(exc: BaseException) -> str:
+    if isinstance(exc, ModelError):
+        return str(exc)
+    name = type(exc).__name__
+    if name in ("LinAlgError", "ArpackNoConvergence", "ArpackError"):
+        return (f"the eigen-solver failed on this model ({name}: {exc}); the model is "
+                f"numerically singular or too ill-conditioned (see any warning above)")
+    if isinstance(exc, OSError):
+        if exc.filename:
+            return f"cannot read or write '{exc.filename}': {exc.strerror or exc}"
+        return f"cannot write the output: {exc.strerror or exc}"
+    return str(exc) or name
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that Python's final flush does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _print_warnings(recorded) -> None:
+    for w in recorded:
+        if issubclass(w.category, ModelWarning):
+            print(f"torvib: warning: {shorten(str(w.message))}", file=sys.stderr)
+        else:  # not the model's fault: pass it on as Python would
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+
+
+def run(args) -> int:
+    """Check the outputs, run the command, print its warnings; exceptions propagate.
+
+    The unguarded core of :func:`main` (the fuzz tests call it to tell expected errors from
+    bugs).
+    """
+    with warnings.catch_warnings(record=True) as recorded:
+        warnings.simplefilter("always", ModelWarning)
+        common.RECORDED_WARNINGS = recorded
+        try:
+            _files.check_outputs(args)
+            status = int(args.run(args) or 0)
+            try:
+                sys.stdout.flush()
+            except BrokenPipeError:
+                raise
+            except OSError as exc:
+                _silence_stdout()
+                raise ModelError(f"cannot write the output to stdout: {exc.strerror}") from None
+            return status
+        finally:
+            common.RECORDED_WARNINGS = []
+            _print_warnings(recorded)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status (also used by the console script)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
     try:
-        with warnings.catch_warnings(record=True) as recorded:
-            warnings.simplefilter("always", ModelWarning)
-            common.RECORDED_WARNINGS = recorded
-            try:
-                return int(args.run(args) or 0)
-            finally:
-                common.RECORDED_WARNINGS = []
-                for w in recorded:
-                    if issubclass(w.category, ModelWarning):
-                        print(f"torvib: warning: {w.message}", file=sys.stderr)
-                    else:  # not the model's fault: pass it on as Python would
-                        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
-    except ModelError as exc:
-        print(f"torvib: error: {exc}", file=sys.stderr)
-        return 2
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        return run(args)
+    except KeyboardInterrupt:
+        print("torvib: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # output piped into `head` and the like
+        _silence_stdout()
         return 0
+    except Exception as exc:  # noqa: BLE001 - sorted below: expected ones, then bugs
+        if not isinstance(exc, expected_errors()):
+            raise
+        if isinstance(exc, OSError) and not isinstance(exc, ModelError):
+            _silence_stdout()  # e.g. stdout on a full disk: `torvib check > /dev/full`
+        try:
+            print(f"torvib: error: {shorten(_describe_error(exc))}", file=sys.stderr)
+        except OSError:
+            pass
+        return 2

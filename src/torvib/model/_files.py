@@ -12,6 +12,7 @@ from pathlib import Path
 import yaml
 
 from ..errors import ModelError
+from ._safe_io import read_model_text
 
 
 class Mapping(dict):
@@ -81,14 +82,9 @@ def read(path: str | Path) -> dict:
         empty file or a file whose top level is not a mapping.
     """
     path = Path(path)
-    source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot read the file: {exc.strerror}", source=source) from None
-    except UnicodeDecodeError:
-        raise ModelError("the file is not UTF-8 text", source=source) from None
-    return parse_text(text, path.suffix.lower(), source=source)
+    # suffix, kind (regular file) and size are checked before a byte is read
+    text = read_model_text(path)
+    return parse_text(text, path.suffix.lower(), source=str(path))
 
 
 def parse_text(text: str, suffix: str, *, source: str) -> dict:

@@ -17,6 +17,7 @@ from ..errors import ModelError
 from . import _files as files
 from . import _units as units
 from ._parameters import FIELD_KINDS
+from ._safe_io import write_atomic
 
 
 def _plain(data):
@@ -69,7 +70,4 @@ def write_model(source: str | Path, values: dict[str, float], target: str | Path
     """Write ``source`` with changed parameter values to ``target`` (format by suffix)."""
     target = Path(target)
     text = model_text(source, values, suffix=target.suffix.lower(), header=header)
-    try:
-        target.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+    write_atomic(target, text)  # a temporary file beside it, then a rename
