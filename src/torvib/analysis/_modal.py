@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg
 from scipy.sparse.linalg import eigsh
 
+from ..errors import ModelError
 from ..fe._assembly import System
 
 DENSE_LIMIT = 1500
@@ -25,6 +26,23 @@ SPARSE_FROM = 300
 
 SPARSE_DEFAULT_MODES = 20
 """Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
+
+DENSE_MAX = 4000
+"""Largest model [DOF] ever solved densely: K and M take 128 MB each, and eigh minutes."""
+
+SPARSE_MEMORY = 1e9
+"""Memory [bytes] the Lanczos vectors of a sparse solution may take (n_dof x (2k + 1))."""
+
+
+def max_modes(n_dof: int) -> int:
+    """Most modes :func:`modal` computes for a model of ``n_dof`` DOF, within its limits.
+
+    All modes up to :data:`DENSE_MAX` DOF; above, as many as the Lanczos vectors of the
+    sparse solver hold in :data:`SPARSE_MEMORY` (with fewer than n - 1 modes).
+    """
+    if n_dof <= DENSE_MAX:
+        return n_dof
+    return max(1, min(n_dof - 2, int((SPARSE_MEMORY / (8.0 * n_dof) - 1) // 2)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -161,6 +179,12 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     n_modes = min(n_modes, n)
     if solver == "sparse" and n_modes >= n - 1:
         solver = "dense"
+    if solver == "dense" and n > DENSE_MAX and n_modes <= max_modes(n):
+        solver = "sparse"  # too large for a dense solution, and few enough modes for Lanczos
+    if n_modes > max_modes(n) or (solver == "dense" and n > DENSE_MAX):
+        raise ModelError(f"{n_modes} modes of a model of {n} DOF would take more memory "
+                         f"than torvib allows: at most {max_modes(n)} modes of it are "
+                         f"computed (dense solutions up to {DENSE_MAX} DOF)")
     values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
     n_rigid = min(system.n_rigid, n_modes)
     values = np.array(values, dtype=float)

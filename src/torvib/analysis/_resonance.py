@@ -33,7 +33,7 @@ from ..fe._assembly import System, assemble
 from ..model._types import Model
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
-from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, modal
+from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, max_modes, modal
 
 MARGIN_DEFINITION = (
     "margin = (f_n - f_e) / f_e, signed (negative: the mode lies below the excitation), f_e "
@@ -304,9 +304,10 @@ def _modes_up_to(system: System, cutoff_hz: float, n_modes: int | None) -> Modes
     if n_modes is not None or system.n_dof <= DENSE_LIMIT:
         return modal(system, n_modes=n_modes)
     count = SPARSE_DEFAULT_MODES
+    most = max_modes(system.n_dof)  # beyond: incomplete, and the result says so
     while True:
-        modes = modal(system, n_modes=count)
-        if modes.frequencies_hz[-1] > cutoff_hz or count >= system.n_dof:
+        modes = modal(system, n_modes=min(count, most))
+        if modes.frequencies_hz[-1] > cutoff_hz or count >= min(system.n_dof, most):
             return modes
         count *= 2
 

@@ -6,12 +6,14 @@ Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :clas
 from __future__ import annotations
 
 import json
+import re
 import tomllib
 from pathlib import Path
 
 import yaml
 
 from ..errors import ModelError
+from ._limits import MAX_DEPTH, check_data, short_text
 from ._safe_io import read_model_text
 
 
@@ -27,7 +29,7 @@ class Sequence(list):
     lines: list
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml: 4x faster
     """SafeLoader that records lines and refuses duplicate keys (anchors and ``<<`` work)."""
 
 
@@ -36,6 +38,10 @@ def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
     for key_node, _ in node.value:
         if key_node.tag == "tag:yaml.org,2002:merge":
             continue
+        if not isinstance(key_node, yaml.ScalarNode):  # a complex key (`? [a, b]`)
+            raise ModelError(f"a key must be a name, not a "
+                             f"{'list' if isinstance(key_node, yaml.SequenceNode) else 'mapping'}",
+                             line=key_node.start_mark.line + 1)
         key = loader.construct_object(key_node)
         if key in seen:
             raise ModelError(
@@ -103,9 +109,16 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
     except ModelError as exc:
         raise exc.located(source=source, line=None) from None
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"malformed TOML: {exc}", source=source) from None
+        raise ModelError(f"malformed TOML: {short_text(str(exc), 200)}", source=source) from None
     except json.JSONDecodeError as exc:
         raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
+    except RecursionError:
+        # the parsers recurse per level; a file this deep is no model (limit: MAX_DEPTH)
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels",
+                         source=source) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ModelError(f"cannot read the file: {short_text(str(exc), 200)}",
+                         source=source) from None
     if data is None or data == {}:
         raise ModelError("the file is empty: a model needs at least a name and shafts or disks",
                          source=source)
@@ -115,10 +128,29 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
             f"{type(data).__name__}",
             source=source,
         )
+    check_data(data, source=source)  # depth, expanded size, lengths: before any other work
     return data
 
 
+_BRACKETS = re.compile(r"[\[\]{}]")
+_FLOW_DEPTH = 256
+"""Bracket depth from which a YAML text is refused unparsed (PyYAML's scanner is quadratic
+in the depth of flow collections). Far above MAX_DEPTH, so a bracket inside a quoted text
+never trips it; the depth check of the parsed data applies MAX_DEPTH itself."""
+
+
+def _flow_depth_exceeds(text: str, limit: int) -> bool:
+    depth = 0
+    for match in _BRACKETS.finditer(text):
+        depth += 1 if match.group() in "[{" else -1
+        if depth > limit:
+            return True
+    return False
+
+
 def _read_yaml(text: str):
+    if _flow_depth_exceeds(text, _FLOW_DEPTH):
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels")
     try:
         return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
     except yaml.MarkedYAMLError as exc:

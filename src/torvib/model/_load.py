@@ -15,7 +15,8 @@ from ._validate import validate
 def _line(data: dict, dotted_path: str | None) -> int | None:
     if not dotted_path:
         return None
-    path = tuple(int(p) if p.isdigit() else p for p in dotted_path.split("."))
+    # only ASCII digits are list indices ("²".isdigit() holds, but int("²") fails)
+    path = tuple(int(p) if p.isascii() and p.isdigit() else p for p in dotted_path.split("."))
     # Keys that are numbers in the file (sequence items) are ints; mapping keys stay strings.
     line = files.line_of(data, path)
     if line is None:

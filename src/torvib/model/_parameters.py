@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from . import _limits as limits
 from . import _units as units
 from ._types import Model
 
@@ -153,7 +154,7 @@ def convert_ranges(model: Model) -> Model:
         where = f"resonance.ranges.{name}"
         parameter = resolve(model, name, path=where)
         ranges[parameter.path] = tuple(
-            units.parse(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
+            limits.quantity(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
     return dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
                                                                     ranges=ranges))
 
@@ -166,8 +167,8 @@ def convert_tuning(model: Model) -> Model:
         parameter = resolve(model, name, path=where)
         if parameter.path in vary:
             raise ModelError(f"'{parameter.path}' is listed twice", path=where)
-        si = {key: None if value is None else units.parse(value, parameter.kind,
-                                                          path=f"{where}.{key}")
+        si = {key: None if value is None else limits.quantity(value, parameter.kind,
+                                                              path=f"{where}.{key}")
               for key, value in (("low", v.low), ("high", v.high), ("step", v.step))}
         vary[parameter.path] = dataclasses.replace(v, **si)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ..errors import ModelError
+from . import _limits as limits
 from . import _units as units
 from ._types import (
     Disk,
@@ -45,7 +46,7 @@ def _mapping(data: object, path: Path, *, what: str = "a mapping of keys") -> di
 def _describe(value: object) -> str:
     if value is None:
         return "nothing (an empty value)"
-    return f"{type(value).__name__} {value!r}"
+    return f"{type(value).__name__} {limits.short(value)}"  # bounded: aliases, long texts
 
 
 def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ()) -> None:
@@ -53,7 +54,8 @@ def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ())
     for key in data:
         if key not in allowed:
             raise ModelError(
-                f"unknown key '{key}'; allowed here: {', '.join(sorted(allowed))}",
+                f"unknown key '{limits.short_text(key)}'; allowed here: "
+                f"{', '.join(sorted(allowed))}",
                 path=dotted((*path, key)),
             )
     for key in required:
@@ -64,17 +66,26 @@ def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ())
 def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     if key not in data:
         return default
-    return units.parse(data[key], kind, path=dotted((*path, key)))
+    return limits.quantity(data[key], kind, path=dotted((*path, key)))
 
 
-def _integer(data: dict, key: str, path: Path, default=None) -> int | None:
+def _integer(data: dict, key: str, path: Path, default=None, *, field: str | None = None
+             ) -> int | None:
+    """A whole number, finite and within its range (:data:`limits.WHOLE_RANGES`)."""
     if key not in data:
         return default
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value):
-        raise ModelError(f"expected a whole number, got {_describe(value)}",
-                         path=dotted((*path, key)))
-    return int(value)
+    return limits.whole(data[key], field or key, path=dotted((*path, key)))
+
+
+def _name(key: object, path: Path) -> str:
+    """A mapping key as a name (text, or a number written as a key)."""
+    if isinstance(key, bool) or not isinstance(key, str | int | float):
+        raise ModelError(f"expected a name as the key, got {_describe(key)}",
+                         path=dotted(path))
+    if isinstance(key, int) and abs(key) > 10**40:
+        raise ModelError(f"expected a name as the key, got the number {limits.short(key)}",
+                         path=dotted(path))
+    return str(key)
 
 
 def _string(data: dict, key: str, path: Path, default=None) -> str | None:
@@ -83,7 +94,7 @@ def _string(data: dict, key: str, path: Path, default=None) -> str | None:
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
-    return str(value)
+    return _name(value, (*path, key))
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -93,7 +104,7 @@ def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
     section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
     out = {}
     for name, item in section.items():
-        out[str(name)] = build(item, (*path, key, name))
+        out[_name(name, (*path, key))] = build(item, (*path, key, name))
     return out
 
 
@@ -130,7 +141,8 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[str(name)] = _integer(raw, name, (*path, "stations"))
+            stations[_name(name, (*path, "stations"))] = _integer(
+                raw, name, (*path, "stations"), field="stations")
     return Shaft(
         material=_string(data, "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
@@ -239,17 +251,14 @@ def _excitation(data, path: Path) -> Excitation:
         _keys(data, path, required=("frequency",), optional=("harmonics",))
         return Excitation(frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
                           harmonics=_integer(data, "harmonics", path, 1))
-    return Excitation(frequency_hz=units.parse(data, units.FREQUENCY, path=dotted(path)))
+    return Excitation(frequency_hz=limits.quantity(data, units.FREQUENCY, path=dotted(path)))
 
 
 def _order(data, path: Path) -> Order:
     data = _mapping(data, path, what="a mapping {of: NODE, order: NUMBER}")
     _keys(data, path, required=("of", "order"))
-    order = data["order"]
-    if isinstance(order, bool) or not isinstance(order, int | float):
-        raise ModelError(f"expected a number, got {_describe(order)}",
-                         path=dotted((*path, "order")))
-    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=float(order))
+    order = limits.plain(data["order"], "order", path=dotted((*path, "order")))
+    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=order)
 
 
 def _resonance(data, path: Path) -> ResonanceSpec:
@@ -262,6 +271,11 @@ def _resonance(data, path: Path) -> ResonanceSpec:
     ):
         raise ModelError(f"expected a list of numbers, got {_describe(orders)}",
                          path=dotted((*path, "running_orders")))
+    if len(orders) > limits.MAX_RUNNING_ORDERS:
+        raise ModelError(f"{len(orders)} running orders; at most {limits.MAX_RUNNING_ORDERS}",
+                         path=dotted((*path, "running_orders")))
+    orders = [limits.plain(o, "running_orders", path=dotted((*path, "running_orders", i)))
+              for i, o in enumerate(orders)]
     ranges = {}
     if data.get("ranges") is not None:
         raw = _mapping(data["ranges"], (*path, "ranges"),
@@ -271,12 +285,12 @@ def _resonance(data, path: Path) -> ResonanceSpec:
             if not isinstance(bounds, list) or len(bounds) != 2:
                 raise ModelError(f"expected [low, high], got {_describe(bounds)}",
                                  path=dotted(where))
-            ranges[str(name)] = tuple(bounds)  # converted once the parameter is known
+            ranges[_name(name, where)] = tuple(bounds)  # converted once the parameter is known
     return ResonanceSpec(
         mesh_harmonics=_integer(data, "mesh_harmonics", path, ResonanceSpec.mesh_harmonics),
         separation_margin=_value(data, "separation_margin", units.FRACTION, path,
                                  ResonanceSpec.separation_margin),
-        running_orders=tuple(float(o) for o in orders),
+        running_orders=tuple(orders),
         frequencies=_named(data, "frequencies", path, _excitation),
         orders=_named(data, "orders", path, _order),
         max_frequency_hz=_value(data, "max_frequency", units.FREQUENCY, path),
@@ -293,12 +307,8 @@ def _variable(data, path: Path) -> Variable:
         return Variable(low=data[0], high=data[1])
     data = _mapping(data, path, what="[low, high] or {low, high, step, weight}")
     _keys(data, path, required=("low", "high"), optional=("step", "weight"))
-    weight = data.get("weight", 1.0)
-    if isinstance(weight, bool) or not isinstance(weight, int | float):
-        raise ModelError(f"expected a number, got {_describe(weight)}",
-                         path=dotted((*path, "weight")))
-    return Variable(low=data["low"], high=data["high"], step=data.get("step"),
-                    weight=float(weight))
+    weight = limits.plain(data.get("weight", 1.0), "weight", path=dotted((*path, "weight")))
+    return Variable(low=data["low"], high=data["high"], step=data.get("step"), weight=weight)
 
 
 def _tuning(data, path: Path) -> TuningSpec:
@@ -311,7 +321,8 @@ def _tuning(data, path: Path) -> TuningSpec:
         ):
             raise ModelError(f"expected a list of mode numbers, got {_describe(modes)}",
                              path=dotted((*path, "modes")))
-        modes = tuple(modes)
+        modes = tuple(limits.whole(m, "modes", path=dotted((*path, "modes", i)))
+                      for i, m in enumerate(modes))
     return TuningSpec(vary=_named(data, "vary", path, _variable), modes=modes,
                       margin=_value(data, "margin", units.FRACTION, path))
 

@@ -19,9 +19,9 @@ from ..errors import ModelError
 
 MODEL_SUFFIXES = (".yaml", ".yml", ".toml", ".json")
 
-MAX_FILE_BYTES = 1_000_000
-"""Largest model file read [bytes]. The bundled examples are 2-4 kB; a drivetrain of a
-hundred shafts stays far below 100 kB."""
+MAX_FILE_BYTES = 256_000
+"""Largest model file read [bytes]. The bundled examples are 2-4 kB; a drivetrain of fifty
+shafts stays below 50 kB. Reading 256 kB of YAML takes about a second."""
 
 
 def read_model_text(path: str | Path) -> str:

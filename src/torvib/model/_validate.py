@@ -7,6 +7,13 @@ from collections import OrderedDict
 
 from ..errors import ModelError
 from ._geometry import gear_radii
+from ._limits import (
+    MAX_DOF,
+    MAX_EXCITATION_LINES,
+    MAX_HARMONICS,
+    MAX_SECTION_ELEMENTS,
+    short,
+)
 from ._nodes import Nodes, layout_key, number_nodes
 from ._types import GROUND, Model, SpeedRange
 
@@ -16,8 +23,9 @@ _RATIO_TOLERANCE = 0.01
 def _positive(value, path: str, what: str, *, allow_zero: bool = False) -> None:
     if value is None:
         return
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ModelError(f"{what} must be a finite number, got {value!r}", path=path)
+    if (isinstance(value, bool) or not isinstance(value, int | float)
+            or (isinstance(value, int) and abs(value) > 1e300) or not math.isfinite(value)):
+        raise ModelError(f"{what} must be a finite number, got {short(value)}", path=path)
     if value < 0 or (value == 0 and not allow_zero):
         bound = "zero or more" if allow_zero else "positive"
         raise ModelError(f"{what} must be {bound}, got {value:g}", path=path)
@@ -51,7 +59,10 @@ def _shaft_layout(model: Model) -> None:
         for i, s in enumerate(shaft.sections):
             if isinstance(s.elements, bool) or not isinstance(s.elements, int) or s.elements < 1:
                 raise ModelError(f"elements must be a whole number of 1 or more, got "
-                                 f"{s.elements!r}", path=f"{path}.sections.{i}.elements")
+                                 f"{short(s.elements)}", path=f"{path}.sections.{i}.elements")
+            if s.elements > MAX_SECTION_ELEMENTS:
+                raise ModelError(f"elements must be at most {MAX_SECTION_ELEMENTS}, got "
+                                 f"{short(s.elements)}", path=f"{path}.sections.{i}.elements")
         for station, k in shaft.stations.items():
             sp = f"{path}.stations.{station}"
             if station.isdigit() or "." in station or not station:
@@ -77,6 +88,31 @@ def _shaft_values(model: Model) -> None:
                 raise ModelError(
                     f"inner diameter {s.inner_diameter * 1e3:g} mm must be smaller than the "
                     f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
+
+
+def _size(model: Model) -> None:
+    """Degrees of freedom counted from the model, before the nodes are numbered."""
+    n_dof = (sum(shaft.n_elements + 1 for shaft in model.shafts.values())
+             + sum(1 for disk in model.disks.values() if disk.at is None))
+    if n_dof > MAX_DOF:
+        largest = max(model.shafts, key=lambda name: model.shafts[name].n_elements)
+        raise ModelError(f"the model would have {n_dof} degrees of freedom; at most {MAX_DOF} "
+                         f"are analysed (shaft '{largest}' alone has "
+                         f"{model.shafts[largest].n_elements} elements)",
+                         path=f"shafts.{largest}.sections")
+
+
+def _excitation_count(model: Model) -> None:
+    """Excitation lines counted (an upper bound) before any is built."""
+    spec = model.resonance
+    bodies = len(model.shafts) + sum(1 for d in model.disks.values() if d.at is None)
+    count = (len(model.gear_meshes) * spec.mesh_harmonics
+             + bodies * len(spec.running_orders) + len(spec.orders)
+             + sum(exc.harmonics for exc in spec.frequencies.values()))
+    if count > MAX_EXCITATION_LINES:
+        raise ModelError(f"the resonance check would have up to {count} excitation lines; at "
+                         f"most {MAX_EXCITATION_LINES} are checked (fewer harmonics or orders)",
+                         path="resonance")
 
 
 def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | None]:
@@ -204,9 +240,10 @@ def _references(model: Model, nodes: Nodes) -> None:
 
 def _resonance(model: Model) -> None:
     spec = model.resonance
-    if isinstance(spec.mesh_harmonics, bool) or spec.mesh_harmonics < 1:
-        raise ModelError(f"mesh_harmonics must be 1 or more, got {spec.mesh_harmonics!r}",
-                         path="resonance.mesh_harmonics")
+    if (isinstance(spec.mesh_harmonics, bool) or not isinstance(spec.mesh_harmonics, int)
+            or not 1 <= spec.mesh_harmonics <= MAX_HARMONICS):
+        raise ModelError(f"mesh_harmonics must be a whole number from 1 to {MAX_HARMONICS}, "
+                         f"got {short(spec.mesh_harmonics)}", path="resonance.mesh_harmonics")
     if not 0 <= spec.separation_margin < 1:
         raise ModelError(f"separation margin must lie in [0 %, 100 %), got "
                          f"{spec.separation_margin:g} (a plain number is a fraction: write "
@@ -216,8 +253,10 @@ def _resonance(model: Model) -> None:
     for name, exc in spec.frequencies.items():
         path = f"resonance.frequencies.{name}"
         _positive(exc.frequency_hz, path, "frequency")
-        if exc.harmonics < 1:
-            raise ModelError("harmonics must be 1 or more", path=f"{path}.harmonics")
+        if (isinstance(exc.harmonics, bool) or not isinstance(exc.harmonics, int)
+                or not 1 <= exc.harmonics <= MAX_HARMONICS):
+            raise ModelError(f"harmonics must be a whole number from 1 to {MAX_HARMONICS}",
+                             path=f"{path}.harmonics")
     if len(set(spec.running_orders)) != len(spec.running_orders):
         raise ModelError(f"a running order is listed twice: {list(spec.running_orders)}",
                          path="resonance.running_orders")
@@ -228,6 +267,7 @@ def _resonance(model: Model) -> None:
                              f"needs a name of its own", path=path)
         _positive(order.order, f"{path}.order", "order")
     _positive(spec.max_frequency_hz, "resonance.max_frequency", "maximum frequency")
+    _excitation_count(model)
     for name, (low, high) in spec.ranges.items():
         path = f"resonance.ranges.{name}"
         _positive(low, path, "range low bound")
@@ -291,6 +331,7 @@ def _layout(model: Model) -> Nodes:
     """Names, materials, stations and node references: what depends on the layout only."""
     _names(model)
     _shaft_layout(model)
+    _size(model)
     nodes = number_nodes(model)
     if nodes.n_dof == 0:
         raise ModelError("the model has no degrees of freedom: add shafts or disks",
