@@ -1,0 +1,294 @@
+"""Structured mutations of the bundled examples, and an in-process runner that classifies
+every outcome of a command (shared by tests/test_fuzz.py and benchmarks/fuzz.py).
+
+A mutant is an example's data with one to three mutations: keys deleted or renamed, values
+of wrong types, NaN, +-inf, 0, negatives, 1e+-300, huge integers, wrong and garbage units,
+decimal commas, Unicode, huge lists, dangling references, a floating part, a locked loop,
+near-massless disks and extreme stiffnesses. Outcomes: ``ok`` (exit 0 or 1 with finite
+numbers in the output), ``error`` (a ModelError: one line, exit 2), ``usage`` (argparse),
+and the bugs: ``traceback`` (any other exception), ``non-finite`` (nan or inf printed),
+``multi-line`` (an error message of several lines), ``timeout``, ``memory``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import importlib
+import io
+import json
+import math
+import random
+import re
+import signal
+import time
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted((ROOT / "examples").glob("*.*"))
+
+NUMBERS = [0, -1, -1e-3, float("nan"), float("inf"), float("-inf"), 1e300, -1e300, 1e-300,
+           10**400, 1e20, 1e7, 1e-18, 2.5, 1e15, 1e-15]
+UNIT_TEXTS = ["1,5 m", "190,5 mm", "mm", "rpm", "1..2 mm", "10 %", "190 Mm",
+              "10 ** 400 kg*m^2", "10 ** 400 mm", "1e999 mm", "1e-999 mm", "NaN mm", "inf mm",
+              "-5 mm", "5 kg", "5 Hz", "5 rpm", "20 deg", "0.5 MNm/rad", "3 m/s", "1e999rpm",
+              "１２ mm", "² mm", "1e-300 mm", "1e300 mm", "0 mm", "", " ", "abc", "1 / 0 mm",
+              "2.5 MN*m/rad", "80 GPa", "7850 kg/m^3", "20 N/(mm*um)", "50 Hz", "990 rpm",
+              "(10)**400 mm", "10^10^10 mm", "1e-18 kg*m^2", "1e20 N*m/rad"]
+WHOLE = [0, -1, 2.5, 1e20, 1e7, 10_000, 3000, 1e300, float("nan"), float("inf"), 10**400,
+         1_000_000, 1, 2, 17]
+NAMES = ["", " ", "ground", "Ground", "nonexistent", "nonexistent.3", "a.b.c", "ü", "²",
+         123, "x" * 2000, "input.999", "input.-1", "motor", "pinion_a", "intermediate.pinion"]
+OTHER = [None, True, "abc", [], {}, [1, 2], {"a": 1}, [None], [[[]]]]
+WHOLE_KEYS = {"elements", "teeth", "mesh_harmonics", "harmonics"}
+
+
+def load_example(path: Path) -> dict:
+    text = path.read_text(encoding="utf-8")
+    if path.suffix == ".toml":
+        return tomllib.loads(text)
+    return json.loads(json.dumps(yaml.safe_load(text)))  # aliases become copies
+
+
+def _paths(data, prefix=()):
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield (*prefix, key), value
+            yield from _paths(value, (*prefix, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield (*prefix, i), value
+            yield from _paths(value, (*prefix, i))
+
+
+def _parent(data, path):
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    return node
+
+
+def _replacement(rng: random.Random, key, value):
+    if isinstance(key, str) and key in WHOLE_KEYS or key == "stations":
+        pool = WHOLE + OTHER[:3]
+    elif isinstance(value, bool):
+        pool = [False, True, "yes", 1, None]
+    elif isinstance(value, int | float):
+        pool = NUMBERS + [value * f for f in (1e6, 1e-6, -1)] + OTHER[:3] + UNIT_TEXTS[:8]
+    elif isinstance(value, str) and re.match(r"\s*[-+\d.]", value):
+        number = float(re.match(r"\s*([-+\d.eE]+)", value).group(1) or 1)
+        unit = value.split()[-1] if " " in value else ""
+        pool = (UNIT_TEXTS + NUMBERS[:10]
+                + [f"{number * f:g} {unit}" for f in (1e6, 1e-6, 1e12, 1e-12, -1)])
+    elif isinstance(value, str):
+        pool = NAMES + [value + ".99", value.upper(), value + "x"] + OTHER[:2]
+    elif isinstance(value, list):
+        pool = [[], value * 2, value[:1], [None], value + value[:1], OTHER[0], {},
+                [1.0] * 20_000, list(range(200))]
+    else:
+        pool = OTHER + [{}]
+    return copy.deepcopy(rng.choice(pool))
+
+
+def _structural(rng: random.Random, data: dict) -> str:
+    """Mutations of the train's structure: loose parts, locked loops, extreme elements."""
+    choice = rng.randrange(7)
+    springs = data.get("springs") or {}
+    disks = data.get("disks") or {}
+    meshes = data.get("gear_meshes") or {}
+    if choice == 0 and springs:
+        name = rng.choice(sorted(springs))
+        del springs[name]
+        return f"delete spring {name}"
+    if choice == 1 and meshes:  # a second mesh between two geared nodes: a locked loop
+        name, mesh = rng.choice(sorted(meshes.items()))
+        other = copy.deepcopy(mesh)
+        if isinstance(other, dict) and isinstance(other.get("wheel"), dict):
+            other["wheel"]["teeth"] = (other["wheel"].get("teeth") or 50) + 7
+            meshes[name + "_loop"] = other
+            return f"locked loop at {name}"
+    if choice == 2 and disks:
+        name = rng.choice(sorted(disks))
+        if isinstance(disks[name], dict):
+            disks[name]["inertia"] = rng.choice([1e-18, 1e-12, "1e-18 kg*m^2", 1e-30])
+            return f"near-massless disk {name}"
+    if choice == 3 and springs:
+        name = rng.choice(sorted(springs))
+        if isinstance(springs[name], dict):
+            springs[name]["stiffness"] = rng.choice([1e15, 1e17, 1e20, "1e20 N*m/rad", 1e24])
+            return f"stiff spring {name}"
+    if choice == 4 and springs:
+        name = rng.choice(sorted(springs))
+        if isinstance(springs[name], dict):
+            springs[name]["rigid"] = rng.choice([True, False, "yes", 1])
+            if rng.random() < 0.5:
+                springs[name].pop("stiffness", None)
+            return f"rigid spring {name}"
+    if choice == 5:
+        data.setdefault("resonance", {})
+        if isinstance(data["resonance"], dict):
+            data["resonance"]["ranges"] = {rng.choice(["stiffness", "face_width", "length",
+                                                       "inner_diameter", "nonexistent"]):
+                                           rng.choice([["1 mm", "900 mm"], [1, 2], [0, 1e300],
+                                                       ["1e20 N*m/rad", "1e21 N*m/rad"]])}
+            return "resonance range"
+    data[rng.choice(["name", "shafts", "disks", "operation", "resonance"])] = rng.choice(
+        OTHER + NAMES[:4])
+    return "top-level value"
+
+
+def mutate(data: dict, rng: random.Random, count: int | None = None) -> tuple[dict, list]:
+    """A mutated deep copy of ``data`` and the list of mutations made."""
+    data = copy.deepcopy(data)
+    done = []
+    for _ in range(count or rng.choice([1, 1, 2, 3])):
+        paths = list(_paths(data))
+        kind = rng.random()
+        if not paths or kind < 0.15:
+            done.append(_structural(rng, data))
+            continue
+        path, value = rng.choice(paths)
+        parent = _parent(data, path)
+        key = path[-1]
+        where = ".".join(map(str, path))
+        if kind < 0.25 and isinstance(parent, dict):
+            del parent[key]
+            done.append(f"delete {where}")
+        elif kind < 0.33 and isinstance(parent, dict):
+            new = rng.choice([str(key) + "x", str(key).upper(), "²", str(key)[:-1] or "k",
+                              "colour"])
+            parent[new] = parent.pop(key)
+            done.append(f"rename {where} -> {new}")
+        else:
+            parent[key] = _replacement(rng, key, value)
+            done.append(f"set {where} = {_short(parent[key])}")
+    return data, done
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) < 60 else text[:57] + "..."
+
+
+def dump(data: dict, suffix: str) -> tuple[str, str]:
+    """(text, suffix) of a mutant; TOML falls back to YAML where tomli_w cannot write it."""
+    if suffix == ".toml":
+        try:
+            import tomli_w
+
+            return tomli_w.dumps(data), ".toml"
+        except Exception:  # None or mixed values TOML has no syntax for
+            suffix = ".yaml"
+    if suffix == ".json":
+        return json.dumps(data, allow_nan=True), ".json"
+    return yaml.safe_dump(data, allow_unicode=True, sort_keys=False, width=10_000), ".yaml"
+
+
+def mutants(n: int, seed: int = 0):
+    """``n`` mutants as (name, text, suffix, mutations), cycling over the examples and the
+    three file formats."""
+    rng = random.Random(seed)
+    bases = [(p, load_example(p)) for p in EXAMPLES]
+    formats = [None, None, ".json"]  # mostly the example's own format
+    for i in range(n):
+        path, data = bases[i % len(bases)]
+        mutated, done = mutate(data, rng)
+        fmt = formats[(i // len(bases)) % len(formats)] or path.suffix
+        text, suffix = dump(mutated, fmt)
+        yield f"{i:05d}-{path.stem}", text, suffix, done
+
+
+@dataclass
+class Outcome:
+    kind: str
+    detail: str
+    seconds: float
+    status: int | None = None
+
+
+class Timeout(BaseException):
+    """Raised by the alarm when a run takes too long (a BaseException: nothing catches it)."""
+
+
+def _alarm(signum, frame):
+    raise Timeout
+
+
+_NON_FINITE = re.compile(r"(?<![A-Za-z_'])(nan|inf|-inf)(?![A-Za-z_'])", re.IGNORECASE)
+
+
+def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
+    """Run ``torvib argv`` in-process through the unguarded core; classify what happens."""
+    import numpy as np
+
+    from torvib import ModelError
+    cli = importlib.import_module("torvib.cli.main")
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    start = time.perf_counter()
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, timeout)
+    try:
+        with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+            try:
+                args = cli.build_parser().parse_args(argv)
+            except SystemExit as exc:
+                return Outcome("usage", "", time.perf_counter() - start, int(exc.code or 0))
+            status = cli.run(args)
+        text = stdout.getvalue()
+        found = _NON_FINITE.search(text)
+        if found:
+            line = next(x for x in text.splitlines() if _NON_FINITE.search(x))
+            return Outcome("non-finite", line.strip()[:200], time.perf_counter() - start,
+                           status)
+        return Outcome("ok", "", time.perf_counter() - start, status)
+    except Timeout:
+        return Outcome("timeout", "", time.perf_counter() - start)
+    except MemoryError:
+        return Outcome("memory", "", time.perf_counter() - start)
+    except ModelError as exc:
+        message = str(exc)
+        kind = "multi-line" if "\n" in message or len(message) > 2000 else "error"
+        return Outcome(kind, message[:300], time.perf_counter() - start, 2)
+    except np.linalg.LinAlgError as exc:
+        return Outcome("solver", f"LinAlgError: {exc}"[:300], time.perf_counter() - start, 2)
+    except Exception as exc:  # noqa: BLE001 - every other exception is a bug
+        import traceback
+
+        frames = traceback.extract_tb(exc.__traceback__)
+        where = f"{Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else "?"
+        return Outcome("traceback", f"{type(exc).__name__} at {where}: {exc}"[:300],
+                       time.perf_counter() - start)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+COMMANDS = {
+    "check": ["check", "{m}"],
+    "modal": ["modal", "{m}", "--json", "{j}", "--force"],
+    "resonance": ["resonance", "{m}", "--json", "{j}", "--force"],
+    "sensitivity": ["sensitivity", "{m}"],
+}
+
+BUGS = ("traceback", "non-finite", "multi-line", "timeout", "memory")
+
+
+def run_mutant(folder: Path, name: str, text: str, suffix: str, *, timeout: float = 20.0,
+               commands=COMMANDS) -> dict[str, Outcome]:
+    """Write a mutant into ``folder`` and run it through every command."""
+    model = folder / f"{name}{suffix}"
+    model.write_text(text, encoding="utf-8")
+    out = {}
+    for command, argv in commands.items():
+        args = [a.format(m=model, j=folder / f"{name}.out.json") for a in argv]
+        out[command] = run_command(args, timeout=timeout)
+    return out
+
+
+def finite(value) -> bool:
+    return not isinstance(value, float) or math.isfinite(value)
