@@ -79,6 +79,6 @@ def test_check_and_modal_json_carry_the_estimate(tmp_path):
     assert data["mesh_frequencies_hz"]["stage_1"] == pytest.approx(27 * 990 / 60)  # z n / 60
     assert data["speeds_rpm"]["input"] == data["nodes"][0]["speed_rpm"] == 990
     assert [c["mode"] for c in data["convergence"]] == list(range(1, 14))
-    assert main(["modal", str(MILL), "--convergence", "--json", str(target)]) == 0
+    assert main(["modal", str(MILL), "--convergence", "--json", str(target), "--force"]) == 0
     modal = json.loads(target.read_text())
     assert len(modal["convergence"]) == 54

@@ -61,7 +61,7 @@ def test_case2_tuning_bounds_must_hold_the_start_value(tmp_path, capsys):
     assert "do not contain the start value 190 mm" in err
     assert "did you mean 150mm:320mm?" in err
     model = torvib.load(MILL)
-    with pytest.raises(ModelError, match="do not contain the start value"):
+    with pytest.raises(torvib.ArgumentError, match="do not contain the start value"):
         torvib.tune(model, vary={"stage_1.face_width": Variable(150.0, 320.0)})
 
 
@@ -172,8 +172,12 @@ def test_strict_unit_strings(value, kind, message):
 
 
 def test_implausible_prefix_warns_with_the_likely_prefix(tmp_path):
-    with pytest.warns(ModelWarning, match=r"'190 Mm' is 1.9e\+08 m .*did you mean '190 mm'\?"):
+    # 190 Mm (1.9e8 m) lies beyond the magnitudes torvib reads at all: refused outright.
+    with pytest.raises(ModelError, match="'190 Mm' is too large to be physical"):
         _mill(tmp_path, "outer_diameter: 190 mm", "outer_diameter: 190 Mm")
+    # 0.19 km (190 m) is within them but no shaft diameter: a warning
+    with pytest.warns(ModelWarning, match=r"'0.19 km' is 190 m \(drivetrains use 3 mm"):
+        _mill(tmp_path, "outer_diameter: 190 mm", "outer_diameter: 0.19 km")
 
 
 def test_decimal_comma_in_a_flow_mapping_is_named(tmp_path):

@@ -87,15 +87,19 @@ def number_nodes(model: Model) -> Nodes:
     for name, disk in model.disks.items():
         if disk.at is None:
             labels.append(name)
-    nodes = Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
-                  shaft_offsets=offsets, stations=stations)
+    index = {label: i for i, label in enumerate(labels)}
+    shafts_only = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                        stations=stations)
     # A disk placed at a single node may be named as that node (``between: [propeller, ...]``).
+    aliases = {}
     for name, disk in model.disks.items():
-        if disk.at is not None and len(disk.at) == 1 and name not in nodes.index:
+        if disk.at is not None and len(disk.at) == 1 and name not in index:
             try:
-                stations[name] = nodes.resolve(disk.at[0], path="")
+                aliases[name] = shafts_only.resolve(disk.at[0], path="")
             except ModelError:
                 pass  # reported where the disk's 'at' is checked
+    nodes = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                  stations={**stations, **aliases})
     return nodes
 
 

@@ -306,6 +306,9 @@ def plausibility(value: object, si: float, kind: Kind, *, key: str,
     if limits.low <= magnitude <= limits.high:
         return None
     ureg = registry()
+    if limits.alternatives and not ureg.Quantity(1.0, limits.alternatives[0]).check(
+            kind.dimensionality or "[]"):
+        return None  # a key of the same name with another meaning (rayleigh.stiffness in s)
 
     def fits(number: float, unit: str) -> bool:
         try:
