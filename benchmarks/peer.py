@@ -1,0 +1,158 @@
+"""Benchmark: the whole-process race against openTorsion on one free-free chain.
+
+Run:  python benchmarks/peer.py [--sizes 200 1000 3000] [--repeat N] [--peer-python PATH]
+
+The chain: a uniform steel shaft (diameter 200 mm, 10 m long) of n - 1 finite elements
+(consistent mass, the same element matrices in both programs) with a 400 kg m^2 disk on its
+first node and a 50 kg m^2 disk on its last; free-free, n DOF. torvib runs as a user runs it,
+``torvib modal chain.yaml`` (a model file in plain SI numbers; the default solution: every
+mode of a model up to 1,500 DOF, the lowest 20 above), and openTorsion as a script that
+builds the same ``Assembly`` and calls ``modal_analysis()`` (its usual undamped modal entry,
+every mode). Both are whole processes with one BLAS thread (OMP/OPENBLAS/MKL_NUM_THREADS=1);
+times are the best of N interleaved rounds (openTorsion at 3,000 DOF once: it takes
+minutes), peak memory is each process's maximum resident set. The lowest flexible
+eigenfrequency of each is printed as a check that both solve the same model.
+
+openTorsion lives in its own environment: ``python3 -m venv /tmp/ot && /tmp/ot/bin/pip
+install opentorsion`` (``--peer-python`` names its interpreter). Where it cannot be run, the
+script says so and prints torvib's times alone.
+
+Goals (issue 14): torvib at least 25x faster at 1,000 DOF and 250x at 3,000 DOF.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+GOALS = {1000: 25.0, 3000: 250.0}
+SHEAR_MODULUS, DENSITY, DIAMETER, LENGTH = 80.8e9, 7850.0, 0.2, 10.0
+ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                     "MKL_NUM_THREADS", "BLIS_NUM_THREADS",
+                                     "VECLIB_MAXIMUM_THREADS")}
+
+PEER_SCRIPT = f"""\
+import sys
+import numpy as np
+import opentorsion as ot
+n = int(sys.argv[1])
+length_mm = 1e3 * {LENGTH!r} / (n - 1)
+shafts = [ot.Shaft(i, i + 1, L=length_mm, odl=1e3 * {DIAMETER!r}, G={SHEAR_MODULUS!r},
+                   rho={DENSITY!r}) for i in range(n - 1)]
+disks = [ot.Disk(0, I=400.0), ot.Disk(n - 1, I=50.0)]
+assembly = ot.Assembly(shafts, disk_elements=disks)
+with np.errstate(all="ignore"):
+    wn, wd, zeta = assembly.modal_analysis()
+f = np.sort(np.asarray(wn)) / (2 * np.pi)
+print(float(f[2]))  # each frequency comes twice (state space); the first pair is rigid
+"""
+
+
+def chain_yaml(n: int) -> str:
+    return (f"name: free-free chain {n} DOF\n"
+            f"materials:\n  steel: {{shear_modulus: {SHEAR_MODULUS!r}, density: {DENSITY!r}}}\n"
+            f"shafts:\n  s:\n    material: steel\n    sections:\n"
+            f"      - {{length: {LENGTH!r}, outer_diameter: {DIAMETER!r}, elements: {n - 1}}}\n"
+            f"disks:\n  motor: {{at: s.0, inertia: 400.0}}\n"
+            f"  load: {{at: s.{n - 1}, inertia: 50.0}}\n")
+
+
+def run_measured(command: list[str], env: dict) -> tuple[float, float, str]:
+    """(wall time [s], peak RSS [MB], stdout) of one whole process (Linux: os.wait4)."""
+    with tempfile.TemporaryFile(mode="w+") as out, tempfile.TemporaryFile(mode="w+") as err:
+        start = time.perf_counter()
+        process = subprocess.Popen(command, stdout=out, stderr=err, env=env)
+        _, status, usage = os.wait4(process.pid, 0)
+        elapsed = time.perf_counter() - start
+        process.returncode = code = os.waitstatus_to_exitcode(status)  # reaped: tell Popen
+        out.seek(0)
+        err.seek(0)
+        if code:
+            raise RuntimeError(f"{' '.join(command)} failed:\n{err.read()}")
+        return elapsed, usage.ru_maxrss / 1024, out.read()
+
+
+def torvib_command() -> list[str]:
+    script = Path(sys.executable).parent / "torvib"
+    return [str(script)] if script.exists() else [sys.executable, "-m", "torvib"]
+
+
+def torvib_f1(path: Path) -> float:
+    import torvib
+
+    modes = torvib.modal(torvib.assemble(torvib.load(path)))
+    return float(modes.frequencies_hz[~modes.rigid][0])
+
+
+def peer_available(python: str, env: dict) -> str | None:
+    """None if ``python`` imports opentorsion, else why not."""
+    try:
+        done = subprocess.run([python, "-c", "import opentorsion"], capture_output=True,
+                              text=True, env=env, timeout=120)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return str(exc)
+    return None if done.returncode == 0 else done.stderr.strip().splitlines()[-1]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[200, 1000, 3000])
+    parser.add_argument("--repeat", type=int, default=5, help="rounds (best counts)")
+    parser.add_argument("--peer-python", default="/tmp/ot/bin/python",
+                        help="interpreter with openTorsion installed")
+    parser.add_argument("--peer-once-from", type=int, default=2000,
+                        help="from this size on, run openTorsion once (it takes minutes)")
+    args = parser.parse_args()
+    env = {**os.environ, **ONE_THREAD}
+    why = peer_available(args.peer_python, env)
+    if why:
+        print(f"openTorsion is unavailable ({args.peer_python}: {why}); torvib's times only")
+    torvib = torvib_command()
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for n in args.sizes:
+            path = Path(folder) / f"chain-{n}.yaml"
+            path.write_text(chain_yaml(n), encoding="utf-8")
+            ours = [*torvib, "modal", str(path)]
+            peer = [args.peer_python, "-c", PEER_SCRIPT, str(n)]
+            run_measured(ours, env)  # warm-up
+            t_ours = t_peer = float("inf")
+            mb_ours = mb_peer = 0.0
+            f_peer = None
+            for round_ in range(args.repeat):
+                t, mb, _ = run_measured(ours, env)
+                t_ours, mb_ours = min(t_ours, t), max(mb_ours, mb)
+                if why is None and (round_ == 0 or n < args.peer_once_from):
+                    t, mb, text = run_measured(peer, env)
+                    t_peer, mb_peer = min(t_peer, t), max(mb_peer, mb)
+                    f_peer = float(text.strip().splitlines()[-1])
+            rows.append((n, t_ours, mb_ours, torvib_f1(path), t_peer, mb_peer, f_peer))
+            print(f"  done: {n} DOF", file=sys.stderr, flush=True)
+    print("whole processes, one BLAS thread, best of "
+          f"{args.repeat} interleaved rounds (openTorsion once from {args.peer_once_from} DOF)")
+    print(f"{'DOF':>6} {'torvib':>9} {'RSS':>7} {'openTorsion':>12} {'RSS':>8} {'speed-up':>9} "
+          f"{'goal':>6} {'f1 torvib [Hz]':>15} {'f1 openTorsion':>15}")
+    for n, t_ours, mb_ours, f_ours, t_peer, mb_peer, f_peer in rows:
+        if f_peer is None:
+            print(f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {'-':>12} {'-':>8} {'-':>9} "
+                  f"{'-':>6} {f_ours:>15.6g} {'-':>15}")
+            continue
+        ratio = t_peer / t_ours
+        goal = GOALS.get(n)
+        verdict = "" if goal is None else f"{goal:>4.0f}x " + ("met" if ratio >= goal else "NOT")
+        print(f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {t_peer:>11.2f}s {mb_peer:>6.0f}MB "
+              f"{ratio:>8.1f}x {verdict:>6} {f_ours:>15.6g} {f_peer:>15.6g}")
+    print()
+    print("goals: at least 25x at 1,000 DOF and 250x at 3,000 DOF")
+    print(json.dumps([{"dof": r[0], "torvib_s": r[1], "torvib_mb": r[2], "peer_s": r[4],
+                       "peer_mb": r[5]} for r in rows]))
+
+
+if __name__ == "__main__":
+    main()
