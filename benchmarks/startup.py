@@ -52,8 +52,8 @@ def run_once(command: list[str]) -> float:
 
 def imported(args: list[str]) -> list[str]:
     """The heavy modules that ``torvib ARGS`` leaves in sys.modules."""
-    code = ("import sys, json, torvib.cli.main as m\n"
-            "try:\n    m.main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+    code = ("import sys, json\nfrom torvib.cli import main\n"
+            "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
             f"print(json.dumps([n for n in {list(HEAVY)!r} if n in sys.modules]))")
     out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
                          check=True)

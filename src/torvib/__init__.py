@@ -15,9 +15,6 @@ The stages live in subpackages, each importing only those below it: :mod:`torvib
 then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .analysis import (
     Crossing,
     ExcitationLine,
@@ -88,10 +85,21 @@ from .sensitivities import (
 )
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-try:
-    __version__ = _version("torvib")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+
+
+def __getattr__(name: str):
+    """``__version__``, looked up on first use (importlib.metadata is slow to import)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'torvib' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        value = version("torvib")
+    except PackageNotFoundError:  # running from a source tree that was never installed
+        value = "0+unknown"
+    globals()["__version__"] = value
+    return value
+
 
 __all__ = [
     "GROUND",

@@ -13,7 +13,6 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import eigsh
 
 from ..fe._assembly import System
 
@@ -95,12 +94,13 @@ class Modes:
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
 
 
-def _rigid_basis(system: System) -> np.ndarray:
+def _rigid_basis(system: System, mass=None) -> np.ndarray:
     """M-orthonormal rigid-body shapes (disjoint parts are M-orthogonal already)."""
     shapes = system.rigid_shapes
     if shapes.shape[1] == 0:
         return shapes
-    norms = np.sqrt(np.einsum("ij,ij->j", shapes, system.mass @ shapes))
+    mass = system.mass if mass is None else mass
+    norms = np.sqrt(np.einsum("ij,ij->j", shapes, mass @ shapes))
     return shapes / norms
 
 
@@ -113,6 +113,8 @@ def _dense(system: System, n_modes: int):
 
 
 def _sparse(system: System, n_modes: int):
+    from scipy.sparse.linalg import eigsh
+
     # Shift slightly below zero: K - sigma M is then positive definite even where K is
     # singular (free parts); the shift is tiny against the lowest flexible eigenvalue of any
     # practical model, so shift-invert still converges fast.
@@ -167,13 +169,15 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     vectors = np.array(vectors, dtype=float)
     values[:n_rigid] = 0.0
     if n_rigid:
-        rigid_basis = _rigid_basis(system)
+        # the dense path keeps to the dense M it has (no scipy.sparse for a small model)
+        mass = system.dense()[1] if solver == "dense" else system.mass
+        rigid_basis = _rigid_basis(system, mass)
         vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
         # The solver's flexible modes carry round-off along the (exactly known) null space
         # of K; removing it keeps V^T M V = I to machine precision.
         flexible = vectors[:, n_rigid:]
-        flexible -= rigid_basis @ (rigid_basis.T @ (system.mass @ flexible))
-        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, system.mass @ flexible))
+        flexible -= rigid_basis @ (rigid_basis.T @ (mass @ flexible))
+        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, mass @ flexible))
     rigid = np.zeros(n_modes, dtype=bool)
     rigid[:n_rigid] = True
     # A sign convention makes shapes comparable across runs: largest entry positive.

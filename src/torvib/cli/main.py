@@ -20,15 +20,27 @@ from . import tune as tune_command
 COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from .. import __version__
+class _Version(argparse.Action):
+    """``--version``: the version looked up only when asked for (it costs an import)."""
 
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="show program's version number and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        from .. import __version__
+
+        print(f"torvib {__version__}")
+        parser.exit()
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
         "sensitivity and tuning.",
     )
-    parser.add_argument("--version", action="version", version=f"torvib {__version__}")
+    parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for command in COMMANDS:
         command.add_parsers(subparsers)

@@ -99,7 +99,7 @@ def check_summary(system, speeds) -> str:
              f"  shaft finite elements: {n_shaft_elements}   elements: "
              + ", ".join(f"{n} {k}" + ("" if n == 1 else "es" if k.endswith("h") else "s")
                          for k, n in kinds.items()),
-             f"  total inertia: {float(system.mass.sum()):.4g} kg*m^2 (not reflected through "
+             f"  total inertia: {float(system.m_values.sum()):.4g} kg*m^2 (not reflected through "
              f"the gears)"]
     for name, shaft in model.shafts.items():
         length = float(system.positions[name][-1])

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
@@ -24,6 +24,9 @@ from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
 from ._layout import Structure, structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,12 +145,16 @@ class System:
     @cached_property
     def stiffness(self) -> csr_matrix:
         """K [N m/rad], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.k
         return csr_matrix((self.k_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     @cached_property
     def mass(self) -> csr_matrix:
         """M [kg m^2], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.m
         return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 

@@ -11,10 +11,12 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
+
+SMALL_GRAPH = 20_000
+"""Most links grouped by a plain union-find; larger graphs go to scipy.sparse.csgraph (whose
+import a small model's dense path need not pay)."""
 
 
 @dataclass(frozen=True)
@@ -28,9 +30,38 @@ class Link:
 
 
 def bodies(n_dof: int, rows: np.ndarray, cols: np.ndarray) -> tuple[int, np.ndarray]:
-    """Group DOFs joined by unit-ratio links (i, j) into bodies: (count, body of each DOF)."""
-    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n_dof, n_dof))
-    return connected_components(graph, directed=False)
+    """Group DOFs joined by unit-ratio links (i, j) into bodies: (count, body of each DOF).
+
+    Bodies are numbered in the order of their lowest DOF (as ``connected_components`` does).
+    """
+    if len(rows) > SMALL_GRAPH:
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n_dof, n_dof))
+        count, labels = connected_components(graph, directed=False)
+        return int(count), labels
+    return _union_find(n_dof, rows, cols)
+
+
+def _union_find(n_dof: int, rows: np.ndarray, cols: np.ndarray) -> tuple[int, np.ndarray]:
+    """Connected components by union-find, each root the lowest DOF of its component."""
+    parent = list(range(n_dof))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in zip(np.asarray(rows).tolist(), np.asarray(cols).tolist(), strict=True):
+        a, b = root(i), root(j)
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    roots = np.array([root(i) for i in range(n_dof)], dtype=np.intp)
+    first = roots == np.arange(n_dof)  # a root is the lowest DOF of its component
+    labels = (np.cumsum(first) - 1)[roots].astype(np.int32)
+    return int(first.sum()), labels
 
 
 def propagate(n_bodies: int, links: list[Link], start: int, value: float = 1.0,

@@ -18,13 +18,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..fe._assembly import System
 from ..model._parameters import Parameter, parameters
 from ..model._types import GearMesh, Model
+
+if TYPE_CHECKING:  # scipy.sparse is imported on first use, not with torvib
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,6 +80,8 @@ class ParameterDerivatives:
 
     def matrices(self, j: int):
         """dK/dp_j and dM/dp_j as sparse ``n_dof x n_dof`` matrices (for checks and tests)."""
+        from scipy.sparse import csr_matrix
+
         shape = (self.n_dof, self.n_dof)
         k = self.stiffness[[j]].toarray().ravel()
         m = self.mass[[j]].toarray().ravel()
@@ -86,6 +91,8 @@ class ParameterDerivatives:
 
 def _times(derivative: csr_matrix, rows, cols, v, n_dof) -> np.ndarray:
     """Row j: sum over the triplets t of derivative[j, t] v[cols_t], gathered at rows_t."""
+    from scipy.sparse import csr_matrix
+
     scatter = csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)),
                          shape=(len(rows), n_dof))
     return (derivative.multiply(v[cols][None, :]).tocsr() @ scatter).toarray()
@@ -171,6 +178,8 @@ def _mesh_entries(model: Model, parameter: Parameter, triplets):
 def _expand(param, element, log_derivative, span, values, extra, n_params):
     """The sparse P x N matrix value_t * g over the triplets t of each (parameter, element),
     plus ``extra`` = (parameters, triplets, derivatives) given entry by entry."""
+    from scipy.sparse import csr_matrix
+
     spans = np.asarray(span, dtype=np.intp).reshape(-1, 2)[np.asarray(element, dtype=np.intp)]
     starts, n = spans[:, 0], spans[:, 1] - spans[:, 0]
     # pair i covers the triplets starts[i] .. starts[i] + n[i] - 1

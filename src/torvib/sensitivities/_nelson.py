@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
 from ..model._parameters import Parameter, ParameterColumns
@@ -77,6 +76,8 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
         a = (k - lam * m)[np.ix_(keep, keep)]
         return scipy.linalg.solve(a, rhs, assume_a="sym", check_finite=False)
     a = (system.stiffness - lam * system.mass).tocsr()[keep][:, keep].tocsc()
+    from scipy.sparse.linalg import splu
+
     return splu(a).solve(rhs)
 
 

@@ -22,8 +22,6 @@ M) v_b (as :func:`torvib.clusters.eigenspace_derivatives`).
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import bmat, csc_matrix
-from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..analysis._pairing import pair_modes
@@ -136,6 +134,9 @@ def _newton_dense(k, m, lam, shapes) -> np.ndarray:
 
 def _newton_sparse(k, m, lam, shapes) -> np.ndarray:
     """As :func:`_newton_dense`, mode by mode with a sparse LU of the bordered Jacobian."""
+    from scipy.sparse import bmat, csc_matrix
+    from scipy.sparse.linalg import splu
+
     out = np.empty(len(lam), dtype=complex)
     for i in range(len(lam)):
         v = shapes[:, i].astype(complex)
