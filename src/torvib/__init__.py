@@ -86,9 +86,8 @@ from .sensitivities import (
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
 
-
 def __getattr__(name: str):
-    """``__version__``, looked up on first use (importlib.metadata is slow to import)."""
+    """``__version__``, looked up on first use (the lookup scans the installed packages)."""
     if name != "__version__":
         raise AttributeError(f"module 'torvib' has no attribute {name!r}")
     from importlib.metadata import PackageNotFoundError, version

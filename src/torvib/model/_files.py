@@ -5,11 +5,10 @@ Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :clas
 
 from __future__ import annotations
 
+import functools
 import json
 import tomllib
 from pathlib import Path
-
-import yaml
 
 from ..errors import ModelError
 
@@ -26,11 +25,7 @@ class Sequence(list):
     lines: list
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that records lines and refuses duplicate keys (anchors and ``<<`` work)."""
-
-
-def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
+def _construct_mapping(loader, node) -> Mapping:
     seen: dict = {}
     for key_node, _ in node.value:
         if key_node.tag == "tag:yaml.org,2002:merge":
@@ -52,14 +47,29 @@ def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
     return data
 
 
-def _construct_sequence(loader: _Loader, node: yaml.SequenceNode) -> Sequence:
+def _construct_sequence(loader, node) -> Sequence:
     data = Sequence(loader.construct_object(item, deep=True) for item in node.value)
     data.lines = [item.start_mark.line + 1 for item in node.value]
     return data
 
 
-_Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
-_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
+@functools.cache
+def _loader(c_parser: bool = True):
+    """A safe YAML loader that records lines and refuses duplicate keys (anchors and ``<<``
+    work): on libyaml's C parser where PyYAML has it (several times faster), else on the
+    pure-Python one. Both give the nodes' ``start_mark``, so the lines are the same.
+    PyYAML is imported here, on the first YAML file (a TOML or JSON model never needs it).
+    """
+    import yaml
+
+    base = (getattr(yaml, "CSafeLoader", None) if c_parser else None) or yaml.SafeLoader
+
+    class Loader(base):  # type: ignore[valid-type, misc]
+        pass
+
+    Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
+    Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
+    return Loader
 
 
 def _no_duplicates(pairs: list) -> dict:
@@ -122,9 +132,12 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
     return data
 
 
-def _read_yaml(text: str):
+def _read_yaml(text: str, *, c_parser: bool = True):
+    loader = _loader(c_parser)
+    import yaml
+
     try:
-        return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+        return yaml.load(text, Loader=loader)  # noqa: S506 - a SafeLoader
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or "syntax error"

@@ -11,8 +11,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import yaml
-
 from ..errors import ModelError
 from . import _files as files
 from . import _units as units
@@ -45,6 +43,8 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
         _set(data, path, value)
     comment = "".join(f"# {line}\n" for line in header.splitlines())
     if suffix in (".yaml", ".yml"):
+        import yaml  # imported on use: a model that is only read never needs the dumper
+
         return comment + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100,
                                         default_flow_style=None)
     if suffix == ".json":
