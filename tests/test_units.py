@@ -61,3 +61,45 @@ def test_bad_unit_strings(value, kind, message):
     with pytest.raises(ModelError, match=message) as info:
         units.parse(value, kind, path="shafts.input.sections.0.length")
     assert info.value.path == "shafts.input.sections.0.length"
+
+
+KINDS_BY_NAME = {k.name: k for k in vars(units).values() if isinstance(k, units.Kind)}
+
+
+@pytest.mark.parametrize("kind_name", sorted(units.COMMON_UNITS))
+def test_common_units_read_without_pint_exactly_as_pint_reads_them(kind_name):
+    """The table of common spellings (read without importing pint) against pint itself:
+    the same float, to the bit, for magnitudes of every shape."""
+    kind = KINDS_BY_NAME[kind_name]
+    for unit, factor in units.COMMON_UNITS[kind_name].items():
+        one = units.registry().Quantity(1.0, unit)
+        assert one.check(kind.dimensionality or "[]"), unit
+        for magnitude in ("1", "190", "80.8", "2.5", "0.19", "7850", "1e-3", "12345.678",
+                          "-3.25", ".5", "6.02e+23"):
+            for text in (f"{magnitude} {unit}", f" {magnitude}{unit} ", f"{magnitude}  {unit}"):
+                fast = units.parse(text, kind, path="x")
+                assert fast == units._parse_with_pint(text, kind, path="x"), (text, factor)
+
+
+def test_common_units_need_no_pint():
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom torvib.model import _units as u\n"
+            "u.parse('190 mm', u.LENGTH, path='x'); u.parse('2.5 MN*m/rad', "
+            "u.TORSIONAL_STIFFNESS, path='x'); u.parse('990 rpm', u.SPEED, path='x')\n"
+            "print('pint' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    assert done.stdout.strip() == "False"
+
+
+def test_unlisted_spellings_and_bad_strings_still_go_to_pint():
+    # pint's answers: 1 inch = 25.4 mm exactly; a unit of the wrong dimension is refused
+    assert units.parse("2 inch", units.LENGTH, path="x") == pytest.approx(0.0508, rel=1e-15)
+    with pytest.raises(ModelError, match="is not a length"):
+        units.parse("190 kg", units.LENGTH, path="x")
+    with pytest.raises(ModelError, match="not a speed|ambiguous"):
+        units.parse("50 Hz", units.SPEED, path="x")
+    with pytest.raises(ModelError, match="finite"):
+        units.parse("1e308 GPa", units.MODULUS, path="x")

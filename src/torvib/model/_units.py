@@ -13,6 +13,7 @@ cycles per second.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -45,6 +46,30 @@ ANGLE = Kind("angle", "", "rad", "20 deg", display="deg")
 FRACTION = Kind("fraction", "", "1", "10 %")
 FREQUENCY = Kind("frequency", "1 / [time]", "Hz", "50 Hz")
 SPEED = Kind("speed", "1 / [time]", "rpm", "990 rpm")
+
+COMMON_UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "mm": 0.001, "cm": 0.01, "um": 1e-06, "km": 1000.0},
+    "shear modulus": {"Pa": 1.0, "kPa": 1000.0, "MPa": 1000000.0, "GPa": 1000000000.0,
+                      "N/mm^2": 1000000.0},
+    "density": {"kg/m^3": 1.0},
+    "moment of inertia": {"kg*m^2": 1.0, "kg m^2": 1.0, "kg*mm^2": 1e-06},
+    "torsional stiffness": {"N*m/rad": 1.0, "kN*m/rad": 1000.0, "MN*m/rad": 1000000.0,
+                            "GN*m/rad": 1000000000.0, "N*m/deg": 57.29577951308232},
+    "mesh stiffness": {"N/m": 1.0, "kN/m": 1000.0, "MN/m": 1000000.0, "GN/m": 1000000000.0,
+                       "N/um": 1000000.0, "kN/mm": 1000000.0, "N/mm": 1000.0},
+    "stiffness per face width": {"N/m^2": 1.0, "N/(mm*um)": 1000000000.0},
+    "angle": {"rad": 1.0, "deg": 0.017453292519943295},
+    "fraction": {"%": 0.01},
+    "frequency": {"Hz": 1.0},
+    "speed": {"rpm": 1.0, "rev/s": 60.0, "rad/s": 9.549296585513721},
+}
+"""The commonest unit spellings of each kind (by name) and pint's own factor to the unit
+:func:`parse` returns (SI; rpm for a speed), so that a model written in them is read without
+importing pint (which takes longer than the whole modal analysis of a small model). pint
+converts by one multiplication, magnitude * factor, so the result is the same to the bit;
+tests/test_units.py checks every entry against pint. Any other spelling goes to pint."""
+
+_NUMBER_AND_UNIT = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S.*?)\s*")
 
 _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecond", "gradian"}
 
@@ -105,6 +130,18 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
         return parse(float(value), kind, path=path)
     except ValueError:
         pass
+    match = _NUMBER_AND_UNIT.fullmatch(value)
+    if match:
+        factor = COMMON_UNITS.get(kind.name, {}).get(match.group(2))
+        if factor is not None:
+            number = float(match.group(1)) * factor
+            if math.isfinite(number):
+                return number
+    return _parse_with_pint(value, kind, path=path)
+
+
+def _parse_with_pint(value: str, kind: Kind, *, path: str) -> float:
+    """:func:`parse` of a string with a unit, by pint."""
     ureg = registry()
     try:
         quantity = ureg.Quantity(value.strip())
@@ -146,8 +183,6 @@ def in_display_unit(value: float, kind: Kind) -> tuple[float, str]:
 def in_unit_of(value: float, kind: Kind, written: str) -> str | None:
     """An SI value written in the unit of ``written`` (a value as the user gave it, e.g.
     ``"190 mm"``), with 12 significant digits; None where ``written`` holds no unit."""
-    import re
-
     match = re.match(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(.*\S)\s*$", written)
     if not match:
         return None
