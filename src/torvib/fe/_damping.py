@@ -16,13 +16,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..model._types import Model
 from ._assembly import System
 from ._layout import Structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported on use: the dense path never needs it
+    from scipy.sparse import csr_matrix
 
 
 def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
@@ -90,6 +93,8 @@ class DampingMatrices:
     def element_viscous(self) -> csr_matrix:
         """The elements' viscous damping matrix [N m s/rad] (without Rayleigh)."""
         t = self.system.layout.c
+        from scipy.sparse import csr_matrix
+
         return csr_matrix((self.c_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
 
     @cached_property
@@ -100,12 +105,16 @@ class DampingMatrices:
             c = c + self.rayleigh_mass * self.system.mass
         if self.rayleigh_stiffness:
             c = c + self.rayleigh_stiffness * self.system.stiffness
+        from scipy.sparse import csr_matrix
+
         return csr_matrix(c)
 
     @cached_property
     def hysteretic(self) -> csr_matrix:
         """H = sum eta_e K_e [N m/rad], sparse, symmetric."""
         t = self.system.layout.k
+        from scipy.sparse import csr_matrix
+
         return csr_matrix((self.h_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
@@ -181,6 +190,8 @@ def torque_rows(system: System, damping: DampingMatrices | None = None) -> Torqu
     k_coef = _k_coefficients(system)
     n_rows, n = layout.n_torques, system.n_dof
     tk, tc = layout.tk, layout.tc
+    from scipy.sparse import csr_matrix
+
     elastic = csr_matrix((k_coef[tk.coefficient] * tk.pattern, (tk.rows, tk.cols)),
                          shape=(n_rows, n))
     viscous = csr_matrix((damping.c_coefficients[tc.coefficient] * tc.pattern,
