@@ -20,20 +20,20 @@ shafts:
   lp_shaft:                              # coupling hub to the LP compressor rotor
     material: steel
     sections:
-      - {length: 300 mm, outer_diameter: 150 mm, elements: 2, stress_concentration: 1.6}
-      - {length: 900 mm, outer_diameter: 220 mm, elements: 4}
-    stations: {hub: 0, rotor: 6}
+      - {length: 300 mm, outer_diameter: 150 mm, elements: 8, stress_concentration: 1.6}
+      - {length: 900 mm, outer_diameter: 220 mm, elements: 16}
+    stations: {hub: 0, rotor: 24}
   gear_shaft:                            # LP compressor rotor to the bull gear
     material: steel
     sections:
-      - {length: 700 mm, outer_diameter: 180 mm, elements: 4, stress_concentration: 1.3}
-    stations: {rotor: 0, bull_gear: 4}
+      - {length: 700 mm, outer_diameter: 180 mm, elements: 16, stress_concentration: 1.3}
+    stations: {rotor: 0, bull_gear: 16}
   hp_shaft:                              # pinion to the HP compressor impellers
     material: steel
     sections:
-      - {length: 250 mm, outer_diameter: 110 mm, elements: 2}
-      - {length: 500 mm, outer_diameter: 125 mm, elements: 3, stress_concentration: 1.5}
-    stations: {pinion: 0, impeller: 5}
+      - {length: 250 mm, outer_diameter: 110 mm, elements: 8}
+      - {length: 500 mm, outer_diameter: 125 mm, elements: 12, stress_concentration: 1.5}
+    stations: {pinion: 0, impeller: 20}
 
 disks:
   motor: {inertia: 450 kg*m^2}           # rotor of the synchronous motor (a node of its own)
@@ -61,6 +61,10 @@ gear_meshes:
 
 damping:
   modal: 2 %
+
+resonance:                   # the mesh frequency (3.8 kHz) and the modes up to 5 kHz
+  mesh_harmonics: 1
+  max_frequency: 5 kHz
 
 operation:
   driver: motor

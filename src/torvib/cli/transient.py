@@ -175,20 +175,25 @@ def transient_json(result) -> dict:
 
 
 def write_history(result, target: str) -> None:
-    """Every element torque [N m] and node speed [rpm] against time, one row per sample."""
+    """Every element torque [N m] and node speed [rpm] against time, one row per sample
+    (written atomically to the target checked before the run)."""
+    from ._files import approved, write_atomic
+
     header = (["time_s", "driver_speed_rpm"]
               + [f"speed_rpm:{label}" for label in result.dof_labels]
               + [f"torque_Nm:{name}" for name in result.element_names])
-    try:
-        with open(target, "w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(header)
-            for i, t in enumerate(result.times):
-                writer.writerow([f"{t:.9g}", f"{result.driver_speed_rpm[i]:.9g}"]
-                                + [f"{x:.9g}" for x in result.node_speeds_rpm[i]]
-                                + [f"{x:.9g}" for x in result.element_torques[i]])
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+
+    def write(stream) -> None:
+        writer = csv.writer(stream, lineterminator="\n")
+        writer.writerow(header)
+        for i, t in enumerate(result.times):
+            writer.writerow([f"{t:.9g}", f"{result.driver_speed_rpm[i]:.9g}"]
+                            + [f"{x:.9g}" for x in result.node_speeds_rpm[i]]
+                            + [f"{x:.9g}" for x in result.element_torques[i]])
+
+    output = approved(target)
+    assert output.path is not None
+    write_atomic(output.path, write)
 
 
 def run_transient(args) -> int:

@@ -11,11 +11,11 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
@@ -23,7 +23,10 @@ from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Structure, structure
+from ._layout import Pattern, Structure, node_positions, structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +99,6 @@ class System:
     k_values: np.ndarray
     m_values: np.ndarray
     rigid_shapes: np.ndarray
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def nodes(self) -> Nodes:
@@ -118,10 +120,11 @@ class System:
     def element_names(self) -> tuple[str, ...]:
         return self.layout.names
 
-    @property
+    @cached_property
     def positions(self) -> dict[str, np.ndarray]:
-        """Axial coordinate [m] of each node of each shaft, for plots."""
-        return self.layout.positions
+        """Axial coordinate [m] of each node of each shaft, for plots (from this model's
+        section lengths; the shared layout holds no values)."""
+        return node_positions(self.model)
 
     @property
     def body(self) -> np.ndarray:
@@ -142,26 +145,39 @@ class System:
     @cached_property
     def stiffness(self) -> csr_matrix:
         """K [N m/rad], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.k
         return csr_matrix((self.k_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     @cached_property
     def mass(self) -> csr_matrix:
         """M [kg m^2], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.m
         return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(K, M) as dense arrays (for small models)."""
-        if "dense" not in self._cache:
-            n = self.n_dof
-            self._cache["dense"] = tuple(
-                np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
-                if np.isrealobj(v) else
-                (np.bincount(t.flat, weights=v.real, minlength=n * n)
-                 + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
-                for t, v in ((self.layout.k, self.k_values), (self.layout.m, self.m_values)))
-        return self._cache["dense"]
+        """(K, M) as dense arrays (for small models), computed once."""
+        return self._dense
+
+    @cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_dof
+
+        def accumulate(t: Pattern, v: np.ndarray) -> np.ndarray:
+            if np.isrealobj(v):
+                return np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
+            return (np.bincount(t.flat, weights=v.real, minlength=n * n)
+                    + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
+
+        return accumulate(self.layout.k, self.k_values), accumulate(self.layout.m, self.m_values)
+
+    @cached_property
+    def element_coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k, m): the element coefficients before their patterns (computed once)."""
+        return coefficients(self.model, self.layout)
 
     @cached_property
     def elements(self) -> tuple[Element, ...]:
@@ -238,7 +254,10 @@ def assemble(model: Model, *, check: bool = True) -> System:
                                minlength=nodes.n_dof)
         if np.any(diagonal <= 0):
             label = nodes.labels[int(np.argmin(diagonal))]
-            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
+            shaft = label.partition(".")[0]
+            path = f"shafts.{shaft}" if shaft in model.shafts else f"disks.{label}"
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular",
+                             path=path)
     return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
                   rigid_shapes=_rigid_shapes(model, layout))
 

@@ -2,7 +2,9 @@
 
 Two models that differ only in parameter values (diameters, stiffnesses, inertias...) share
 one :class:`Structure`; it is cached, so re-analysis in sweeps and tuning pays only for the
-values.
+values. The cache key is :func:`torvib.model._nodes.layout_key`, and a :class:`Structure`
+holds nothing that depends on anything else: node positions along the shafts depend on the
+section lengths and are computed per model (:func:`node_positions`).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model._frozen import freeze_fields
 from ..model._nodes import Nodes, layout_key
 from ..model._types import GROUND, Model
 from ._graph import bodies
@@ -60,7 +63,6 @@ class Structure:
     kinds: tuple[str, ...]
     k: Pattern
     m: Pattern
-    positions: dict[str, np.ndarray]
     body: np.ndarray
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
@@ -74,6 +76,9 @@ class Structure:
     @property
     def n_torques(self) -> int:
         return 0 if self.torque_element is None else len(self.torque_element)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "mesh_dofs")
 
 
 class _Builder:
@@ -158,10 +163,8 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     k, m, c = _Builder(), _Builder(), _Builder()
     torques = _Torques()
     names, kinds = [], []
-    positions = {}
     for name, shaft in model.shafts.items():
         first = nodes.shaft_offsets[name]
-        steps = []
         for index, section in enumerate(shaft.sections):
             n = section.elements
             i = np.arange(first, first + n, dtype=np.intp)
@@ -175,9 +178,7 @@ def _build(model: Model, nodes: Nodes) -> Structure:
                                                 np.repeat([-1.0, 1.0], n), 1))
             names.append(f"{name}.sections.{index}")
             kinds.append("shaft section")
-            steps.append(np.full(n, section.length / n))
             first += n
-        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
     for name, disk in model.disks.items():
         dofs = ([nodes.index[name]] if disk.at is None else
                 [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
@@ -251,12 +252,21 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
-                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
+                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof),
                      body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
                      free_starts=free_starts, c=c.build(nodes.n_dof),
                      tk=torques.tk.build(nodes.n_dof), tc=torques.tc.build(nodes.n_dof),
                      torque_element=np.array(torques.element, dtype=np.intp),
                      torque_rows=tuple(torques.spans))
+
+
+def node_positions(model: Model) -> dict[str, np.ndarray]:
+    """Axial coordinate [m] of every node of every shaft, from the section lengths."""
+    positions = {}
+    for name, shaft in model.shafts.items():
+        steps = [np.full(s.elements, s.length / s.elements) for s in shaft.sections]
+        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
+    return positions
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import ModelError
 from . import _units as units
+from ._frozen import freeze_fields
 from ._types import SpeedTorque
 
 TORQUE = units.TORQUE
@@ -156,6 +157,9 @@ class TransientSpec:
     fatigue_safety: float = 1.0
     loads: tuple[str, ...] | None = None
     cases: dict[str, TransientSpec] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "resisting", "events", "cases")
 
     def case(self, name: str | None) -> TransientSpec:
         """The run named ``name`` (None: the section's own run)."""

@@ -7,6 +7,11 @@ addressed by reference strings:
 - ``"shaft.station"``: a named station of a shaft;
 - ``"name"``: a rigid body, i.e. a disk given without ``at``;
 - ``"ground"`` (springs only): the rigid frame.
+
+Frozen means frozen: the mappings inside are :class:`~torvib.model._frozen.FrozenDict` and the
+sequences tuples (plain dicts and lists given to a constructor are converted), so models
+compare by value, are hashable and cannot be changed in place; a changed model is a new one
+(:func:`torvib.with_values`, :func:`dataclasses.replace`).
 """
 
 from __future__ import annotations
@@ -19,6 +24,8 @@ if TYPE_CHECKING:
     from ._transient import Fatigue, TransientSpec
 
 import numpy as np
+
+from ._frozen import FrozenDict, freeze_fields
 
 GROUND = "ground"
 
@@ -60,7 +67,10 @@ class Shaft:
 
     material: str
     sections: tuple[Section, ...]
-    stations: dict[str, int] = field(default_factory=dict)
+    stations: dict[str, int] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "sections", "stations")
 
     @property
     def n_elements(self) -> int:
@@ -79,6 +89,9 @@ class Disk:
     inertia: float
     at: tuple[str, ...] | None = None
     damping: float = 0.0
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "at")
 
 
 @dataclass(frozen=True)
@@ -109,6 +122,9 @@ class Spring:
             return self.relative_damping / (2.0 * math.pi)
         return 0.0
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "between")
+
 
 @dataclass(frozen=True)
 class Damper:
@@ -116,6 +132,9 @@ class Damper:
 
     between: tuple[str, str]
     coefficient: float
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "between")
 
 
 @dataclass(frozen=True)
@@ -169,7 +188,10 @@ class Operation:
     driver: str
     speed_rpm: float | SpeedRange
     power: float | None = None
-    absorbed: dict[str, float] = field(default_factory=dict)
+    absorbed: dict[str, float] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "absorbed")
 
     @property
     def nominal_rpm(self) -> float:
@@ -205,10 +227,16 @@ class ResonanceSpec:
     mesh_harmonics: int = 3
     separation_margin: float = 0.10
     running_orders: tuple[float, ...] = (1.0, 2.0)
-    frequencies: dict[str, Excitation] = field(default_factory=dict)
-    orders: dict[str, Order] = field(default_factory=dict)
+    frequencies: dict[str, Excitation] = field(default_factory=FrozenDict)
+    orders: dict[str, Order] = field(default_factory=FrozenDict)
     max_frequency_hz: float | None = None
-    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    ranges: dict[str, tuple[float, float]] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.ranges, FrozenDict):
+            object.__setattr__(self, "ranges", FrozenDict(
+                (k, tuple(v)) for k, v in self.ranges.items()))
+        freeze_fields(self, "running_orders", "frequencies", "orders")
 
 
 @dataclass(frozen=True)
@@ -234,9 +262,12 @@ class TuningSpec:
     fraction (None: the resonance section's).
     """
 
-    vary: dict[str, Variable] = field(default_factory=dict)
+    vary: dict[str, Variable] = field(default_factory=FrozenDict)
     modes: tuple[int, ...] | None = None
     margin: float | None = None
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "vary", "modes")
 
 
 @dataclass(frozen=True)
@@ -250,9 +281,12 @@ class Damping:
     """
 
     modal: float | None = None
-    modal_modes: dict[int, float] = field(default_factory=dict)
+    modal_modes: dict[int, float] = field(default_factory=FrozenDict)
     rayleigh_mass: float = 0.0
     rayleigh_stiffness: float = 0.0
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "modal_modes")
 
     @property
     def has_modal(self) -> bool:
@@ -317,18 +351,25 @@ class TransmissionError:
 
 @dataclass(frozen=True)
 class Model:
-    """A whole drivetrain. Element names are unique across all element kinds."""
+    """A whole drivetrain. Element names are unique across all element kinds.
+
+    Compares by value and is hashable; the mappings are read-only (module docstring).
+    """
 
     name: str
-    materials: dict[str, Material] = field(default_factory=dict)
-    shafts: dict[str, Shaft] = field(default_factory=dict)
-    disks: dict[str, Disk] = field(default_factory=dict)
-    springs: dict[str, Spring] = field(default_factory=dict)
-    gear_meshes: dict[str, GearMesh] = field(default_factory=dict)
+    materials: dict[str, Material] = field(default_factory=FrozenDict)
+    shafts: dict[str, Shaft] = field(default_factory=FrozenDict)
+    disks: dict[str, Disk] = field(default_factory=FrozenDict)
+    springs: dict[str, Spring] = field(default_factory=FrozenDict)
+    gear_meshes: dict[str, GearMesh] = field(default_factory=FrozenDict)
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
-    dampers: dict[str, Damper] = field(default_factory=dict)
+    dampers: dict[str, Damper] = field(default_factory=FrozenDict)
     damping: Damping = field(default_factory=Damping)
-    loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=dict)
+    loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
     transient: TransientSpec | None = None
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",
+                      "dampers", "loads")

@@ -11,12 +11,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import yaml
-
-from ..errors import ModelError
+from ..errors import ArgumentError
 from . import _files as files
 from . import _units as units
 from ._parameters import FIELD_KINDS
+from ._safe_io import write_atomic
 
 
 def _plain(data):
@@ -45,6 +44,8 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
         _set(data, path, value)
     comment = "".join(f"# {line}\n" for line in header.splitlines())
     if suffix in (".yaml", ".yml"):
+        import yaml  # imported on use: a model that is only read never needs the dumper
+
         return comment + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100,
                                         default_flow_style=None)
     if suffix == ".json":
@@ -53,7 +54,7 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
         import tomli_w
 
         return comment + tomli_w.dumps(_no_nulls(data))
-    raise ModelError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or .json")
+    raise ArgumentError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or .json")
 
 
 def _no_nulls(data):
@@ -69,7 +70,4 @@ def write_model(source: str | Path, values: dict[str, float], target: str | Path
     """Write ``source`` with changed parameter values to ``target`` (format by suffix)."""
     target = Path(target)
     text = model_text(source, values, suffix=target.suffix.lower(), header=header)
-    try:
-        target.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+    write_atomic(target, text)  # a temporary file beside it, then a rename

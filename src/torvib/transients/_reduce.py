@@ -21,7 +21,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..fe._assembly import System, assemble
@@ -169,9 +168,11 @@ def dominant_omega(modes: Modes) -> np.ndarray:
     return out
 
 
-def equivalent_viscous(system: System, h_values: np.ndarray, omega_e: np.ndarray) -> csr_matrix:
+def equivalent_viscous(system: System, h_values: np.ndarray, omega_e: np.ndarray):
     """sum_e (eta_e / omega_e) K_e: the equivalent viscous form of the hysteretic triplets
     ``h_values`` (eta K on the K pattern), each element at its own frequency ``omega_e``."""
+    from scipy.sparse import csr_matrix
+
     t = system.layout.k
     scale = np.zeros(len(h_values))
     for e, (start, stop) in enumerate(t.span):

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model._frozen import freeze_fields
 from ..model._types import Model
 
 
@@ -121,6 +122,9 @@ class Transient:
     energy: dict
     rtol: float
     loads: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "energy")
 
     @property
     def ok(self) -> bool:

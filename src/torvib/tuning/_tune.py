@@ -26,15 +26,15 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
-from ..errors import ModelError
-from ..model._parameters import resolve, with_values
+from ..errors import ArgumentError, ModelError
+from ..model._parameters import check_start, resolve, with_values
 from ..model._types import Model, Variable
 from ._problem import Gaps, Problem, exclusion_gaps
 
@@ -142,28 +142,47 @@ class Tuning:
         return self.after.check_of(int(self.pairing[mode - 1]) + 1)
 
 
-def _variables(model: Model, vary: dict[str, Variable] | None):
+def _variables(model: Model, vary: Mapping[str, Variable] | None):
+    """(Parameter, Variable) pairs of the ``vary`` argument, else of the model's
+    ``tuning.vary`` (a bad entry of the model is a ModelError at its key path, a bad
+    argument an ArgumentError)."""
+    from_model = vary is None
     spec = model.tuning.vary if vary is None else vary
+
+    def fault(message: str, name: str) -> Exception:
+        if from_model:
+            return ModelError(message, path=f"tuning.vary.{name}")
+        return ArgumentError(f"vary {name}: {message}")
+
     if not spec:
-        raise ModelError("nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' "
-                         "section", path="tuning.vary")
+        message = "nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' section"
+        raise ModelError(message, path="tuning.vary") if from_model else ArgumentError(message)
     out = []
     for name, v in spec.items():
-        parameter = resolve(model, name, path=f"tuning.vary.{name}")
+        parameter = resolve(model, name, path=f"tuning.vary.{name}" if from_model else None)
         if not 0 < v.low < v.high:
-            raise ModelError(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}",
-                             path=f"tuning.vary.{name}")
+            raise fault(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}", name)
         if not v.weight > 0 or (v.step is not None and not v.step > 0):
-            raise ModelError(f"weight and step must be positive, got weight {v.weight:g}"
-                             + (f", step {v.step:g}" if v.step is not None else ""),
-                             path=f"tuning.vary.{name}")
+            raise fault(f"weight and step must be positive, got weight {v.weight:g}"
+                        + (f", step {v.step:g}" if v.step is not None else ""), name)
         if parameter.value == 0:
-            raise ModelError("a parameter at 0 has no relative change", path=name)
+            raise fault("a parameter at 0 has no relative change", name)
+        try:
+            check_start(parameter, v.low, v.high, path=f"tuning.vary.{name}")
+        except ModelError as exc:
+            if from_model:
+                raise
+            raise fault(exc.message, name) from None
         out.append((parameter, v))
     return out
 
 
-@dataclass(frozen=True)
+MAC_CLEARED = 0.8
+"""The least MAC between a chosen mode and its tuned counterpart for the mode to count as
+cleared: below it the pairing is ambiguous (the mode may have become another one)."""
+
+
+@dataclass(frozen=True, eq=False)
 class _Candidate:
     values: np.ndarray
     objective: float
@@ -193,7 +212,9 @@ def _judge(before: Resonance, result: Resonance, targets, separation: float, val
         check = result.check_of(int(pairing[number - 1]) + 1)
         margin = check.margin if check is not None else math.inf
         margins.append(abs(margin) - separation)
-        if check is not None and not check.ok:
+        # A mode counts as cleared only where its tuned counterpart is certain: MAC of the
+        # pair at least MAC_CLEARED (above 0.5 no other mode can pair as well).
+        if (check is not None and not check.ok) or pairing_mac[number - 1] < MAC_CLEARED:
             fails.append(number)
     inverse = {int(after): i for i, after in enumerate(pairing)}
     new = []
@@ -258,6 +279,16 @@ def _explain(problem: Problem, number: int, variables, separation: float) -> str
             "neighbour holds it: modes veer rather than cross)")
 
 
+def _ambiguous(candidate: _Candidate, number: int) -> str:
+    """The reason a mode is not cleared where its pairing is ambiguous (else '')."""
+    value = float(candidate.pairing_mac[number - 1])
+    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
+    if value >= MAC_CLEARED or (check is not None and not check.ok):
+        return ""
+    return (f"its tuned counterpart is ambiguous: the best pairing by shape has MAC "
+            f"{value:.2f}, below {MAC_CLEARED:g}, so it may have turned into another mode")
+
+
 def _solve_all(problem: Problem, choices, model, before, targets, separation, cutoff,
                variables, report, tag: str) -> list[_Candidate]:
     out = []
@@ -317,10 +348,12 @@ def tune(model: Model, *, vary: dict[str, Variable] | None = None,
                     [c.mode for c in before.violations])
     for number in targets:
         if number not in checked:
-            raise ModelError(f"mode {number} is not checked by the resonance analysis (a "
-                             f"rigid-body mode, above the cut-off {before.max_frequency_hz:.1f}"
-                             f" Hz, or no such mode); checked modes: "
-                             f"{', '.join(map(str, sorted(checked)))}", path="tuning.modes")
+            message = (f"mode {number} is not checked by the resonance analysis (a rigid-body "
+                       f"mode, above the cut-off {before.max_frequency_hz:.1f} Hz, or no such "
+                       f"mode); checked modes: {', '.join(map(str, sorted(checked)))}")
+            if modes is None:
+                raise ModelError(message, path="tuning.modes")
+            raise ArgumentError(message)
     # Modes pushed just above the default cut-off stay in the tuned model's table (there is
     # no band above it, so this cannot add violations); a cut-off the user set is kept.
     cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
@@ -368,7 +401,7 @@ def tune(model: Model, *, vary: dict[str, Variable] | None = None,
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
                   best.result.check_of(int(best.pairing[number - 1]) + 1).margin,
-                  _explain(problem, number, variables, separation))
+                  _ambiguous(best, number) or _explain(problem, number, variables, separation))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     report("feasible" if feasible else "not feasible: best compromise kept")
