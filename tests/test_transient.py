@@ -397,3 +397,24 @@ transient:
 """)
     with pytest.warns(torvib.ModelWarning, match="past its synchronous speed"):
         torvib.transient(model)
+
+
+def test_transient_results_and_specs_are_frozen():
+    import dataclasses
+
+    from torvib.model._frozen import FrozenDict
+
+    model = torvib.load(Path(__file__).resolve().parents[1] / "examples" /
+                        "synchronous-compressor.yaml")
+    hash(model)  # the transient section and its cases hash by value
+    assert isinstance(model.transient.cases, FrozenDict)
+    run = torvib.transient(model, case="load_step", duration=0.05)
+    for obj in (run, run.elements[0], run.checks[0], model.transient):
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(obj, dataclasses.fields(obj)[0].name, None)
+        assert obj == obj
+        hash(obj)
+        for f in dataclasses.fields(obj):
+            value = getattr(obj, f.name)
+            assert not isinstance(value, list | set)
+            assert not isinstance(value, dict) or isinstance(value, FrozenDict)
