@@ -418,3 +418,46 @@ def test_transient_results_and_specs_are_frozen():
             value = getattr(obj, f.name)
             assert not isinstance(value, list | set)
             assert not isinstance(value, dict) or isinstance(value, FrozenDict)
+
+
+def test_turning_ground_gears_equal_a_wheel_on_a_rigid_body():
+    # 'ground_gears' puts the gears on the ground onto one rigid node of the given inertia:
+    # the same run as a model whose wheel sits on such a disk in the first place.
+    common = """
+disks:
+  motor: {inertia: 2.0}
+  pinion: {inertia: 0.1}
+springs:
+  shaft: {between: [motor, pinion], stiffness: 2.0e5}
+operation: {driver: motor, speed: 1000 rpm}
+"""
+    mesh = """
+gear_meshes:
+  girth:
+    pinion: {at: pinion, teeth: 20}
+    wheel: {WHEEL, teeth: 200}
+    normal_module: 10 mm
+    mesh_stiffness: 2 GN/m
+"""
+    run = """
+transient:
+  duration: 0.3 s
+  GROUND
+  motor: {kind: table, time: [0 s, 1 s], torque: [300 N*m, 300 N*m]}
+  resisting:
+    mill: {at: mill, torque: {value: 1 kN*m, at_speed: 100 rpm, exponent: 2}}
+"""
+    turning = torvib.loads("name: turning" + common
+                           + mesh.replace("WHEEL", "ground: true")
+                           + run.replace("GROUND", "ground_gears: {name: mill, inertia: 400}"))
+    wheel = torvib.loads("name: wheel" + common.replace(
+        "  pinion: {inertia: 0.1}", "  pinion: {inertia: 0.1}\n  mill: {inertia: 400}")
+        + mesh.replace("WHEEL", "at: mill") + run.replace("  GROUND\n", ""))
+    a, b = torvib.transient(turning), torvib.transient(wheel)
+    assert a.dof_labels == b.dof_labels
+    for x, y in zip(a.elements, b.elements, strict=True):
+        assert x.name == y.name
+        assert x.max_torque == pytest.approx(y.max_torque, rel=1e-9)
+    assert_allclose(a.node_speeds_rpm, b.node_speeds_rpm, rtol=1e-9, atol=1e-9)
+    # the modal model of the first keeps its girth gear on the frame
+    assert torvib.assemble(turning).n_rigid == 0
