@@ -461,3 +461,18 @@ transient:
     assert_allclose(a.node_speeds_rpm, b.node_speeds_rpm, rtol=1e-9, atol=1e-9)
     # the modal model of the first keeps its girth gear on the frame
     assert torvib.assemble(turning).n_rigid == 0
+
+
+def test_the_implicit_integrator_agrees():
+    # Radau IIA (implicit) for a stiff reduced model: the same closed-form step peak.
+    model = two_inertias("""
+  duration: 0.05 s
+  output_step: 0.2 ms
+  integrator: Radau
+  modes_up_to: 10 kHz
+  events:
+    step: {at: a, start: 0 s, torque: 100 N*m}
+""")
+    run = torvib.transient(model)
+    assert "Radau" in run.method
+    assert run.element("s").max_torque == pytest.approx(2 * 100 * 3 / 5, rel=1e-4)

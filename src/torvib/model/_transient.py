@@ -140,7 +140,9 @@ class TransientSpec:
     highest eigenfrequency integrated dynamically (None: automatic); ``events_required``
     the number of such events the shafts must survive (``--strict``); ``fatigue_safety``
     divides the allowable number of events; ``loads`` names the torque loads of the model's
-    ``loads`` section applied in the run (None: all of them).
+    ``loads`` section applied in the run (None: all of them); ``integrator`` ``"DOP853"``
+    (explicit, the default) or ``"Radau"`` (implicit, for a stiff reduced model: a high
+    ``modes_up_to``).
     """
 
     start: str = "rest"
@@ -156,6 +158,7 @@ class TransientSpec:
     events_required: float | None = None
     fatigue_safety: float = 1.0
     loads: tuple[str, ...] | None = None
+    integrator: str = "DOP853"
     cases: dict[str, TransientSpec] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -338,7 +341,7 @@ def _named(data: dict, key: str, path, build) -> dict:
 
 TRANSIENT_KEYS = ("start", "duration", "until", "motor", "resisting", "events", "output_step",
                   "rtol", "modes_up_to", "ground_gears", "events_required", "fatigue_safety",
-                  "loads", "cases")
+                  "loads", "integrator", "cases")
 
 
 def transient(data, path=("transient",)) -> TransientSpec:
@@ -394,7 +397,12 @@ def _single(data: dict, path) -> TransientSpec:
             raise ModelError(f"expected a list of load names (of the 'loads' section), got "
                              f"{_describe(raw)}", path=_dotted((*path, "loads")))
         loads = tuple(raw)
+    integrator = data.get("integrator", "DOP853")
+    if integrator not in ("DOP853", "Radau"):
+        raise ModelError(f"integrator must be 'DOP853' (explicit) or 'Radau' (implicit), got "
+                         f"{_describe(integrator)}", path=_dotted((*path, "integrator")))
     return TransientSpec(
+        integrator=integrator,
         loads=loads,
         start=start,
         duration=_value(data, "duration", TIME, path, TransientSpec.duration),

@@ -116,6 +116,9 @@ class _Integrator:
         self.gather[:nf, :r] = phi_f
         self.gather[nf:, r:] = phi_f
         self.values = values
+        self.method = "DOP853"
+        self.jacobian = np.zeros((2 * r + 2, 2 * r + 2))
+        self.jacobian[:2 * r, :2 * r] = self.linear  # the torques' own derivatives left out
         self.progress = None
         self.calls = 0
         self.drift = np.zeros(r)
@@ -175,8 +178,10 @@ class _Integrator:
         for a, b in zip(edges[:-1], edges[1:], strict=True):
             inside = samples[(samples > a) & (samples < b)]
             at_end = np.any(np.abs(samples - b) <= 1e-9 * max(abs(b), 1e-12))
-            sol = solve_ivp(self.rhs, (a, b), z, method="DOP853", t_eval=np.append(inside, b),
-                            rtol=self.rtol, atol=self.atol, events=events)
+            options = {"jac": self.jacobian} if self.method == "Radau" else {}
+            sol = solve_ivp(self.rhs, (a, b), z, method=self.method,
+                            t_eval=np.append(inside, b), rtol=self.rtol, atol=self.atol,
+                            events=events, **options)
             if sol.status == -1:
                 raise ModelError(f"the integration failed after t = {a:g} s: {sol.message}",
                                  path="transient")
@@ -355,6 +360,7 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     step = spec.output_step or _nice_step(min(1e-3, 1.0 / (25.0 * max(forcing_hz, 50.0))))
     samples = _samples(spec.duration, step)
     integrator = _Integrator(sources, phi_f, c_r, lam, rtol, atol)
+    integrator.method = spec.integrator
     if spec.start == "running":
         integrator.set_drift(np.where(red.rigid, z0[r:2 * r], 0.0))
     until = None
@@ -433,7 +439,10 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         stopped_by=stopped, time_to_until_s=t_stop, reference_rpm=float(reference_rpm),
         method=(f"modal reduction: {r} of {system.n_dof} modes integrated (rigid-body modes "
                 f"and flexible modes up to {cutoff:g} Hz), the rest quasi-static (static "
-                f"correction); explicit Runge-Kutta DOP853 (order 8), rtol {rtol:g}"),
+                f"correction); " + ("explicit Runge-Kutta DOP853 (order 8)"
+                                    if spec.integrator == "DOP853" else
+                                    "implicit Runge-Kutta Radau IIA (order 5, Jacobian of "
+                                    "the linear part)") + f", rtol {rtol:g}"),
         damping=damping_note, cutoff_hz=float(cutoff), modes_integrated=r,
         modes_total=system.n_dof,
         energy={"work_in_j": work, "kinetic_j": kinetic, "strain_j": strain,
