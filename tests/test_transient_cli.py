@@ -130,3 +130,15 @@ def test_a_transient_names_an_unknown_load():
     with pytest.raises(torvib.ModelError, match="no load 'pulse'") as info:
         torvib.validate(model)
     assert info.value.path == "transient.loads.0"
+
+
+def test_a_running_start_of_a_train_tied_to_the_frame(tmp_path, capsys):
+    # The mill's girth gear is the frame: it cannot run steadily unless the gear turns.
+    text = (EXAMPLES / "mill-side-drive.yaml").read_text()
+    old = "  start: rest\n  duration: 6 s\n  ground_gears: {name: mill, inertia: 1.5e6 kg*m^2}"
+    assert text.count(old) == 1
+    path = tmp_path / "mill.yaml"
+    path.write_text(text.replace(old, "  start: running\n  duration: 6 s").replace(
+        "charge: {at: mill,", "charge: {at: pinion_a,"))
+    assert main(["transient", str(path)]) == 2
+    assert "tied to the frame" in capsys.readouterr().err

@@ -254,6 +254,11 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     rtol = rtol if rtol is not None else (spec.rtol if spec.rtol is not None else DEFAULT_RTOL)
     system = prepare(model)
     nodes = system.nodes
+    if spec.start == "running" and system.n_rigid == 0:
+        raise ModelError("a 'running' start needs a train free to turn, but this one is tied "
+                         "to the frame (springs or gears on the ground); a driven machine "
+                         "modelled as the frame turns with 'ground_gears'",
+                         path="transient.start")
 
     def resolve(ref, path):
         return nodes.resolve(ref, path=path)
