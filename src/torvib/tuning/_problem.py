@@ -224,7 +224,12 @@ class Problem:
                 self._cache[key] = (np.full(len(self.numbers), np.nan), None)
                 return self._cache[key]
             self.evaluations += 1
-            sens = sensitivity(modes, parameters=self.paths, numbers=list(self.numbers))
+            # Modes are constrained by number, and the gradient of the k-th eigenvalue is the
+            # simple formula wherever the eigenvalues are distinct (cluster_tol=0). The
+            # one-sided eigenspace derivatives of a close pair swap the slopes of two modes
+            # that approach each other, and SLSQP then never converges at a veering.
+            sens = sensitivity(modes, parameters=self.paths, numbers=list(self.numbers),
+                               cluster_tol=0.0)
             f = modes.frequencies_hz[self.numbers - 1]
             self._cache[key] = (f, sens.derivatives * self.initial_values)
         return self._cache[key]
