@@ -3,7 +3,7 @@
 A parameter known only within bounds (a rubber coupling's dynamic stiffness, a mesh stiffness)
 turns each eigenfrequency into a band. The model is re-analysed exactly at every corner of the
 box of ranges (2^k analyses for k ranged parameters, no first-order extrapolation), and each
-corner's modes are paired with the nominal ones by shape (MAC, :func:`torvib.pairing.pair_modes`):
+corner's modes are paired with the nominal ones by shape (MAC, :func:`torvib.pair_modes`):
 close modes may swap order across the box, and a band follows a physical mode, not a number.
 
 Corners give the exact extremes wherever a frequency is monotone in each parameter over its

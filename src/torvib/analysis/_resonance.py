@@ -9,7 +9,7 @@ excitation is the signed fraction
 
 with f_e the point of the excitation band nearest the mode: negative where the mode lies below
 the excitation, 0 where the mode lies inside the band. With parameter ranges the mode itself is
-a band [f_n,lo, f_n,hi] (:mod:`torvib.bands`) and the margin is taken between the nearest
+a band [f_n,lo, f_n,hi] (:func:`torvib.frequency_bands`) and the margin is taken between the nearest
 edges (0 where the bands overlap). A mode passes when |margin| > m: a margin of exactly m puts
 the mode on the edge of the closed band and fails.
 
@@ -271,7 +271,7 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
         Cut-off [Hz]; default the model's ``resonance.max_frequency``, else (1 + m) x the
         highest excitation.
     bands
-        Each mode's band over parameter ranges (:func:`torvib.bands.frequency_bands`);
+        Each mode's band over parameter ranges (:func:`torvib.frequency_bands`);
         default the eigenfrequencies themselves.
 
     Returns

@@ -222,7 +222,7 @@ def assemble(model: Model, *, check: bool = True) -> System:
     model
         The drivetrain.
     check
-        Validate the model first (:func:`torvib.validate.validate`). Turn off only for a
+        Validate the model first (:func:`torvib.validate`). Turn off only for a
         model already validated, e.g. in a parameter sweep, or for complex-step values.
 
     Returns

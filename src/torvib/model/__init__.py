@@ -4,6 +4,7 @@ The lowest stage: imports nothing from the rest of torvib but :mod:`torvib.error
 """
 
 from ._load import load, loads
+from ._nodes import Nodes
 from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
 from ._types import (
@@ -24,6 +25,7 @@ from ._types import (
     TuningSpec,
     Variable,
 )
+from ._units import Kind
 from ._validate import validate
 from ._writer import model_text, write_model
 
@@ -33,8 +35,10 @@ __all__ = [
     "Excitation",
     "Gear",
     "GearMesh",
+    "Kind",
     "Material",
     "Model",
+    "Nodes",
     "Operation",
     "Order",
     "Parameter",

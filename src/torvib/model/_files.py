@@ -1,6 +1,6 @@
 """Reading model files (YAML, TOML, JSON) into plain data, with the line of every key.
 
-Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :class:`Model`.
+Only the syntax is handled here; :mod:`torvib.model._parse` turns the data into a :class:`Model`.
 """
 
 from __future__ import annotations

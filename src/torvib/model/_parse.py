@@ -2,7 +2,7 @@
 
 This is the input boundary: key names, types and unit strings are checked and converted
 here, and every problem is reported with its key path. Values are checked (sizes, references)
-afterwards by :func:`torvib.validate.validate`, the same for file and Python-built models.
+afterwards by :func:`torvib.validate`, the same for file and Python-built models.
 """
 
 from __future__ import annotations
@@ -324,7 +324,7 @@ def model_from_dict(data: dict) -> Model:
     """Build a model from plain data laid out as a model file (see ``docs/model-file.md``).
 
     Values may be SI numbers or unit strings. The result is not yet validated: use
-    :func:`torvib.load` or :func:`torvib.validate.validate`.
+    :func:`torvib.load` or :func:`torvib.validate`.
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)

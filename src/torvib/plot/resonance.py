@@ -92,9 +92,9 @@ def frequency_chart(result, *, tuned=None):
 
     Parameters
     ----------
-    result : torvib.resonance.Resonance
+    result : torvib.Resonance
         A check (at a fixed speed, or over a range: excitation lines then become bands).
-    tuned : torvib.resonance.Resonance, optional
+    tuned : torvib.Resonance, optional
         A second check of a modified model (same excitations), drawn as circles beside the
         original stars.
 
@@ -171,7 +171,7 @@ def campbell_diagram(result, *, max_speed_rpm: float | None = None):
 
     Parameters
     ----------
-    result : torvib.resonance.Resonance
+    result : torvib.Resonance
         A check over a speed range (a fixed speed shows as one vertical line).
     max_speed_rpm : float, optional
         Right end of the speed axis; default 1.15 x the top of the operating range.

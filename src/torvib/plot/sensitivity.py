@@ -12,7 +12,7 @@ def sensitivity_bars(result, *, numbers=None, top: int = 10, max_panels: int = 6
 
     Parameters
     ----------
-    result : torvib.sensitivity.Sensitivity
+    result : torvib.Sensitivity
     numbers : sequence of int, optional
         1-based mode numbers; default the first ``max_panels`` flexible modes of the result.
     top

@@ -5,11 +5,11 @@ Analytic (paper eq. 23-25), for a simple eigenvalue and a mass-normalised mode v
     d lambda / d p = v^T (dK/dp - lambda dM/dp) v,   d f / d p = (d lambda / d p) / (8 pi^2 f)
     relative sensitivity  S = (d f / d p) p / f
 
-with dK/dp and dM/dp exact at element level (:mod:`torvib.derivatives`). A rigid-body mode
+with dK/dp and dM/dp exact at element level (:mod:`._derivatives`). A rigid-body mode
 has derivative 0: its frequency stays 0 whatever the parameters (v^T dK v = 0 because K v = 0
 for every parameter value, and lambda = 0).
 
-Repeated and close eigenvalues (:mod:`torvib.clusters`). Modes whose frequencies lie within
+Repeated and close eigenvalues (:mod:`._clusters`). Modes whose frequencies lie within
 a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1}, chained) form a *cluster*. For a
 cluster the eigenvectors are not defined one by one, and the derivative of a repeated
 eigenvalue is an eigenvalue mu_k of the small matrix D = V^T (dK/dp - lambda dM/dp) V over
@@ -22,7 +22,7 @@ mode shapes that the modes continue into. For a pair split by a gap much smaller
 design change, this is what the frequencies do; the simple formula holds only for changes
 small against the gap. Clustered modes are flagged in the result.
 
-Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`torvib.numerical`.
+Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`.
 """
 
 from __future__ import annotations
@@ -252,7 +252,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         but the highest, see :func:`choose_modes`).
     method
         ``"analytic"`` (eq. 23-25), ``"forward"`` (eq. 18), ``"central"`` differences, or
-        ``"complex-step"`` (see :mod:`torvib.numerical`).
+        ``"complex-step"`` (see :mod:`torvib.sensitivities._numerical`).
     step
         Relative step of a numerical method; default :data:`DEFAULT_STEP`.
     cluster_tol

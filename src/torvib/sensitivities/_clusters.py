@@ -1,7 +1,7 @@
 """Clusters of repeated and close eigenvalues, and the derivatives over their eigenspace.
 
 Modes whose frequencies lie within a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1},
-chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivity`.
+chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivities._analytic`.
 """
 
 from __future__ import annotations

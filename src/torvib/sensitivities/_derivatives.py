@@ -2,7 +2,7 @@
 
 A design parameter touches a few elements only: a section's diameter one shaft section, a
 material every section made of it, a face width one gear mesh. Every triplet of the assembly
-(:mod:`torvib.assembly`) is one of its element's coefficients times a fixed pattern, so the
+(:mod:`torvib.fe._assembly`) is one of its element's coefficients times a fixed pattern, so the
 derivative of a triplet's value is the value times a logarithmic derivative,
 
     d(value_t)/dp = value_t * d ln(coefficient)/dp,
@@ -196,7 +196,7 @@ def parameter_derivatives(system: System,
     system
         The assembled model; its ``model`` gives the parameter values.
     chosen
-        Parameters from :func:`torvib.parameters.parameters` (full paths).
+        Parameters from :func:`torvib.parameters` (full paths).
 
     Returns
     -------

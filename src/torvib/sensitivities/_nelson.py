@@ -94,7 +94,7 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
     parameters
         Full or short parameter paths; default all. Memory is n_dof x P.
     cluster_tol
-        A mode in a cluster (:func:`torvib.sensitivity.find_clusters`) is refused: its
+        A mode in a cluster (:func:`torvib.find_clusters`) is refused: its
         shape is not defined on its own. ``cluster_tol=0`` forces the simple formula for a
         close but distinct pair (dv grows like 1 / gap).
 

@@ -2,12 +2,12 @@
 
 Finite differences (paper eq. 18-19) re-assemble and re-solve the model at p +- Delta p
 (Delta p = step |p|, or step where p = 0) and pair the perturbed modes with the reference
-modes by shape (MAC, :mod:`torvib.pairing`), so that modes that veer or swap order under the
+modes by shape (MAC, :func:`torvib.pair_modes`), so that modes that veer or swap order under the
 step are still compared with themselves. Within a cluster of close modes the shapes are not
 defined one by one: there the perturbed frequencies of the cluster are sorted, ascending at
 p + Delta p and descending at p - Delta p (the branch with the k-th smallest slope is the
 k-th lowest above p and the k-th highest below), which matches the eigenspace derivatives
-of :mod:`torvib.sensitivity` for steps large against the cluster's gap.
+of :func:`torvib.sensitivity` for steps large against the cluster's gap.
 
 The complex step evaluates the element coefficients at p + i h, so K and M are complex, and
 solves the complex eigenproblem (K - lambda M) v = 0, v^T M v = 1 (no conjugates: the
@@ -16,7 +16,7 @@ the real mode. Im(lambda) / h is d lambda / d p with an error of order h^2 and n
 subtraction, so h can be tiny (default 1e-20 relative) and the result is accurate to
 round-off for simple eigenvalues. For a cluster, the same complex matrices are projected on
 the cluster's modes: the eigenvalues of Im(D) / h, D_ab = v_a^T (K - (lambda_a + lambda_b)/2
-M) v_b (as :func:`torvib.clusters.eigenspace_derivatives`).
+M) v_b (as :func:`torvib.sensitivities._clusters.eigenspace_derivatives`).
 """
 
 from __future__ import annotations
@@ -63,7 +63,7 @@ def finite_differences(modes: Modes, chosen, groups, *, step: float,
     modes
         Reference solution.
     chosen
-        Parameters (:class:`torvib.parameters.Parameter`).
+        Parameters (:class:`torvib.Parameter`).
     groups
         Clusters as arrays of 0-based mode indices.
     step

@@ -1,6 +1,6 @@
 """The smooth sub-problems of tuning: gaps between exclusion bands, constraints, SLSQP.
 
-Used by :mod:`torvib.tuning`; see its docstring for the formulation.
+Used by :func:`torvib.tune`; see :mod:`torvib.tuning._tune` for the formulation.
 """
 
 from __future__ import annotations

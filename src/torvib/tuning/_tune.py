@@ -15,8 +15,8 @@ the violating chosen modes is one smooth problem: every constrained mode must li
 L_i < f_i(x) < U_i. Modes are constrained by number (the eigenvalues in ascending order, which
 stay continuous where two modes veer and swap their shapes), so a swap cannot open a false
 way through a band. Each problem is solved by SLSQP (``scipy.optimize.minimize``) with the
-exact analytic gradients df_i/dx_j = p_j0 df_i/dp_j (:mod:`torvib.sensitivity`). Every
-candidate is then re-analysed exactly (:func:`torvib.resonance.resonance`), discrete steps are
+exact analytic gradients df_i/dx_j = p_j0 df_i/dp_j (:func:`torvib.sensitivity`). Every
+candidate is then re-analysed exactly (:func:`torvib.resonance`), discrete steps are
 honoured by rounding and a further exact check, and the verdict comes from that exact
 re-analysis only, with the modes of the tuned model paired to the original ones by shape (MAC).
 """

@@ -1,0 +1,85 @@
+"""The public API: complete, sorted ``__all__`` lists, re-exported names, the version.
+
+Completeness is checked by the types: every torvib class named in the signature or the
+fields of a public name is public itself (a user can import what a result holds).
+"""
+
+import dataclasses
+import importlib
+import importlib.metadata
+import typing
+
+import pytest
+
+import torvib
+
+STAGES = ["model", "fe", "analysis", "sensitivities", "tuning"]
+
+
+def isort_key(name: str) -> tuple[int, str]:
+    """The order of ruff's RUF022: CONSTANTS, then Classes, then everything else."""
+    return (0 if name.isupper() else 1 if name[:1].isupper() else 2, name)
+
+
+@pytest.mark.parametrize("module", ["torvib", *(f"torvib.{s}" for s in STAGES),
+                                    "torvib.plot", "torvib.errors"])
+def test_all_is_sorted_and_exists(module):
+    mod = importlib.import_module(module)
+    names = list(getattr(mod, "__all__", []))
+    if module == "torvib.errors":
+        assert not names  # errors.py has no __all__: its three classes are public
+        return
+    assert names == sorted(set(names), key=isort_key)
+    for name in names:
+        assert hasattr(mod, name), f"{module}.{name}"
+
+
+@pytest.mark.parametrize("stage", STAGES)
+def test_stage_names_are_reexported_from_the_top(stage):
+    mod = importlib.import_module(f"torvib.{stage}")
+    for name in mod.__all__:
+        assert name in torvib.__all__, name
+        assert getattr(torvib, name) is getattr(mod, name)
+
+
+def test_error_classes_are_public():
+    from torvib import errors
+
+    for name in ("ArgumentError", "ModelError", "ModelWarning"):
+        assert getattr(torvib, name) is getattr(errors, name)
+
+
+def _torvib_classes(tp, out: set) -> None:
+    if isinstance(tp, type) and tp.__module__.startswith("torvib"):
+        out.add(tp)
+    for arg in typing.get_args(tp):
+        _torvib_classes(arg, out)
+
+
+def test_every_type_a_public_name_refers_to_is_public():
+    missing, seen, todo = [], set(), [getattr(torvib, n) for n in torvib.__all__]
+    while todo:
+        obj = todo.pop()
+        if id(obj) in seen or not (callable(obj) or dataclasses.is_dataclass(obj)):
+            continue
+        seen.add(id(obj))
+        found: set = set()
+        for hint in typing.get_type_hints(obj).values():
+            _torvib_classes(hint, found)
+        for cls in found:
+            if getattr(torvib, cls.__name__, None) is not cls:
+                missing.append(f"{cls.__module__}.{cls.__name__} (in {obj.__name__})")
+            todo.append(cls)
+    assert sorted(set(missing)) == []
+
+
+def test_version_comes_from_the_package_metadata():
+    assert torvib.__version__ == importlib.metadata.version("torvib")
+
+
+@pytest.mark.parametrize("name", ["crossings", "separation_margin", "frequency_bands",
+                                  "pair_modes", "shape_sensitivity", "step_study", "check",
+                                  "with_values"])
+def test_documented_functions_are_top_level(name):
+    # docs/resonance.md and docs/sensitivity.md use these as torvib.NAME
+    assert callable(getattr(torvib, name))
