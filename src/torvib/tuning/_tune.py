@@ -1,4 +1,4 @@
-"""Tuning eigenfrequencies out of resonance bands (the paper's last step; issue 5).
+"""Tuning eigenfrequencies out of resonance bands (the paper's last step).
 
 The problem. Design parameters p_j that may change within bounds [low_j, high_j] (some in
 discrete steps), and modes that must clear the separation margin. Find the smallest weighted
