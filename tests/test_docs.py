@@ -211,3 +211,10 @@ def test_blocks_are_found_generically(tmp_path):
                    "import browser\n```\n\n  ```py\n  y = 2\n  ```\n\n```sh\ntorvib.x.y\n```\n")
     assert python_blocks(doc) == [(3, "x = 1"), (12, "y = 2")]
     assert dotted_names(doc) == {"torvib.x.y"}
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: p.name)
+def test_the_docs_speak_of_torvib_not_of_its_issue_tracker(path):
+    text = path.read_text(encoding="utf-8")
+    found = re.findall(r"(?i)\b(?:the|this|that|an?|our)\s+issue(?:'s)?\b|\bissue\s*#?\d+", text)
+    assert found == []
