@@ -44,7 +44,8 @@ def test_tuning_arguments_and_tuning_section(mill_model):
     with pytest.raises(torvib.ArgumentError, match="mode 54 is not checked"):
         torvib.tune(mill_model, modes=[54], vary={
             "stage_1.face_width": torvib.Variable(low=0.15, high=0.32)})
-    with pytest.raises(torvib.ArgumentError, match="vary stage_1.face_width: bounds"):
+    with pytest.raises(torvib.ArgumentError,
+                       match="vary stage_1.face_width.low: low bound 0.32 must be below"):
         torvib.tune(mill_model, modes=[13], vary={
             "stage_1.face_width": torvib.Variable(low=0.32, high=0.15)})
     spec = torvib.TuningSpec(vary={"gear_meshes.stage_1.face_width":

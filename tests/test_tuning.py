@@ -189,7 +189,7 @@ resonance: {frequencies: {exc: 100 Hz}}
     assert main(["tune", str(source), "--vary", "nothing=1:2"]) == 2
     assert main(["tune", str(source), "--vary", "k.stiffness=1e5:1e6", "--weight",
                  "k.stiffness=-1"]) == 2
-    assert "weight and step must be positive" in capsys.readouterr().err
+    assert "weight must be positive, got -1" in capsys.readouterr().err
     assert main(["tune", str(source)]) == 2  # nothing to vary
     assert "nothing to vary" in capsys.readouterr().err
     assert main(["tune", str(source), "--modes", "1", "--vary", "k.stiffness=1e5:1e6"]) == 2

@@ -13,8 +13,54 @@ status 2; any other exception is a bug in torvib and keeps its traceback.
 
 from __future__ import annotations
 
+from typing import Any, TypeVar
 
-class ModelError(ValueError):
+_L = TypeVar("_L", bound="_Located")
+
+
+class _Located:
+    """A message located in a model: key path, file and line (ModelError, ModelWarning)."""
+
+    message: str
+    path: str | None
+    source: str | None
+    line: int | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str | None = None,
+        source: str | None = None,
+        line: int | None = None,
+    ) -> None:
+        self.message = message
+        self.path = path
+        self.source = source
+        self.line = line
+        super().__init__(str(self))
+
+    def located(self: _L, *, source: str | None, line: int | None) -> _L:
+        """The same error with the file and line filled in (where not already known)."""
+        return type(self)(self.message, path=self.path, source=self.source or source,
+                          line=self.line or line)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON form: message, path, source, line (None where unknown)."""
+        return {"message": self.message, "path": self.path, "source": self.source,
+                "line": self.line}
+
+    def __str__(self) -> str:
+        where = []
+        if self.source:
+            where.append(self.source + (f":{self.line}" if self.line else ""))
+        if self.path:
+            where.append(f"key '{self.path}'")
+        prefix = ", ".join(where)
+        return f"{prefix}: {self.message}" if prefix else self.message
+
+
+class ModelError(_Located, ValueError):
     """A model that cannot be built or analysed as given.
 
     Parameters
@@ -29,38 +75,6 @@ class ModelError(ValueError):
         1-based line of the value in ``source``, where the parser knows it.
     """
 
-    def __init__(
-        self,
-        message: str,
-        *,
-        path: str | None = None,
-        source: str | None = None,
-        line: int | None = None,
-    ) -> None:
-        self.message = message
-        self.path = path
-        self.source = source
-        self.line = line
-        super().__init__(str(self))
-
-    def located(self, *, source: str | None, line: int | None) -> ModelError:
-        """The same error with the file and line filled in (where not already known)."""
-        return ModelError(
-            self.message,
-            path=self.path,
-            source=self.source or source,
-            line=self.line or line,
-        )
-
-    def __str__(self) -> str:
-        where = []
-        if self.source:
-            where.append(self.source + (f":{self.line}" if self.line else ""))
-        if self.path:
-            where.append(f"key '{self.path}'")
-        prefix = ", ".join(where)
-        return f"{prefix}: {self.message}" if prefix else self.message
-
 
 class ArgumentError(ValueError):
     """A bad argument to a library call or to the command line (not a problem of the model).
@@ -70,36 +84,10 @@ class ArgumentError(ValueError):
     """
 
 
-class ModelWarning(UserWarning):
+class ModelWarning(_Located, UserWarning):
     """A model that can be analysed but looks wrong (an implausible value, a loose part).
 
     Issued with :func:`warnings.warn`; the command line prints every one on stderr
-    (``torvib: warning: ...``) and lists them under ``warnings`` in its JSON output.
-    Same fields as :class:`ModelError`.
+    (``torvib: warning: ...``) and lists them under ``warnings`` in its JSON output
+    (:meth:`as_dict`). Same fields as :class:`ModelError`.
     """
-
-    def __init__(
-        self,
-        message: str,
-        *,
-        path: str | None = None,
-        source: str | None = None,
-        line: int | None = None,
-    ) -> None:
-        self.message = message
-        self.path = path
-        self.source = source
-        self.line = line
-        super().__init__(str(self))
-
-    def located(self, *, source: str | None, line: int | None) -> ModelWarning:
-        """The same warning with the file and line filled in (where not already known)."""
-        return ModelWarning(self.message, path=self.path, source=self.source or source,
-                            line=self.line or line)
-
-    def as_dict(self) -> dict:
-        """JSON form: message, path, source, line (None where unknown)."""
-        return {"message": self.message, "path": self.path, "source": self.source,
-                "line": self.line}
-
-    __str__ = ModelError.__str__

@@ -167,7 +167,7 @@ def _body_names(system: System) -> dict[int, str]:
         if "." not in label:
             rigid.setdefault(int(system.body[dof]), []).append(label)
     names = {}
-    for body in range(int(system.body.max()) + 1):
+    for body in range(system.n_bodies):
         parts = list(shafts.get(body, []))
         bodies = rigid.get(body, [])
         if not parts:

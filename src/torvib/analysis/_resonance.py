@@ -31,6 +31,7 @@ import numpy as np
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
 from ..model._types import Model
+from ..model._validate import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
 from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, modal
@@ -219,12 +220,11 @@ def _settings(model: Model, excitations: Excitations, margin, max_frequency_hz):
     """(m, cut-off [Hz], whether the cut-off is the default): arguments over the model's."""
     spec = model.resonance
     separation = spec.separation_margin if margin is None else margin
-    if not 0 <= separation < 1:
-        message = (f"the separation margin must lie in [0 %, 100 %), got {separation:g} (a "
-                   f"fraction: 0.1 for 10 %)")
+    problem = margin_problem(separation)
+    if problem is not None:
         if margin is None:
-            raise ModelError(message, path="resonance.separation_margin")
-        raise ArgumentError(message)
+            raise ModelError(problem, path="resonance.separation_margin")
+        raise ArgumentError(problem)
     cutoff = spec.max_frequency_hz if max_frequency_hz is None else max_frequency_hz
     if cutoff is None:
         return float(separation), default_max_frequency_hz(excitations, separation), True

@@ -11,6 +11,7 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -19,7 +20,7 @@ from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
-from ..model._types import GROUND, Model
+from ..model._types import GROUND, GearMesh, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
@@ -75,6 +76,26 @@ def coefficients(model: Model, layout: Structure):
     return np.array(k_coef), np.array(m_coef)
 
 
+def triplet_values(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
+    """Values of the K and M triplets of ``layout`` for the values of ``model``: each is its
+    element's coefficient (:func:`coefficients`) times the layout's fixed pattern factor."""
+    k_coef, m_coef = coefficients(model, layout)
+    return (k_coef[layout.k.coefficient] * layout.k.pattern,
+            m_coef[layout.m.coefficient] * layout.m.pattern)
+
+
+def mesh_links(model: Model, layout: Structure, ratio: Callable[[GearMesh], float],
+               ) -> tuple[Link, ...]:
+    """phi_w = ratio(mesh) phi_p between the bodies of every mesh between two nodes."""
+    links = []
+    for name, mesh in model.gear_meshes.items():
+        p, w = layout.mesh_dofs[name]
+        if p is not None and w is not None:
+            links.append(Link(int(layout.body[p]), int(layout.body[w]), float(ratio(mesh)),
+                              name))
+    return tuple(links)
+
+
 @dataclass(frozen=True, eq=False)
 class System:
     """The assembled torsional model.
@@ -128,16 +149,16 @@ class System:
         """For each DOF, the index of the rigidly joined body it belongs to."""
         return self.layout.body
 
+    @property
+    def n_bodies(self) -> int:
+        """Number of rigidly joined bodies (:attr:`body` runs over 0..n_bodies - 1)."""
+        return self.layout.n_bodies
+
     @cached_property
     def mesh_links(self) -> tuple[Link, ...]:
-        """Teeth-ratio links between bodies, one per mesh between two nodes."""
-        links = []
-        for name, mesh in self.model.gear_meshes.items():
-            p, w = self.layout.mesh_dofs[name]
-            if p is not None and w is not None:
-                ratio = -el.mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
-                links.append(Link(int(self.body[p]), int(self.body[w]), ratio, name))
-        return tuple(links)
+        """Teeth-ratio links between bodies, one per mesh between two nodes:
+        n_w = -s (z_p / z_w) n_p (theory.md 4)."""
+        return mesh_links(self.model, self.layout, el.teeth_ratio)
 
     @cached_property
     def stiffness(self) -> csr_matrix:
@@ -202,12 +223,7 @@ def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
     """
     if not layout.free_starts:
         return np.zeros((layout.nodes.n_dof, 0))
-    links = []
-    for name, mesh in model.gear_meshes.items():
-        p, w = layout.mesh_dofs[name]
-        if p is not None and w is not None:
-            links.append(Link(int(layout.body[p]), int(layout.body[w]),
-                              float(el.mesh_ratio(mesh)), name))
+    links = list(mesh_links(model, layout, el.mesh_ratio))
     shapes = [np.nan_to_num(propagate(layout.n_bodies, links, start,
                                       what="pitch-radius ratios")[layout.body], nan=0.0)
               for start in layout.free_starts]
@@ -233,9 +249,7 @@ def assemble(model: Model, *, check: bool = True) -> System:
     """
     nodes = validate(model) if check else number_nodes(model)
     layout = structure(model, nodes)
-    k_coef, m_coef = coefficients(model, layout)
-    k_values = k_coef[layout.k.coefficient] * layout.k.pattern
-    m_values = m_coef[layout.m.coefficient] * layout.m.pattern
+    k_values, m_values = triplet_values(model, layout)
     if check:
         on_diagonal = layout.m.diagonal
         diagonal = np.bincount(layout.m.rows[on_diagonal], weights=m_values[on_diagonal],

@@ -43,6 +43,11 @@ def mesh_sign(mesh: GearMesh) -> int:
     return 1 if mesh.kind == "external" else -1
 
 
+def teeth_ratio(mesh: GearMesh) -> float:
+    """n_w / n_p = -s z_p / z_w: the wheel's speed per pinion speed (theory.md 4)."""
+    return -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
+
+
 def mesh_block(mesh: GearMesh):
     """The 2x2 mesh stiffness block K_G over (pinion, wheel) [N m/rad].
 

@@ -15,7 +15,7 @@ from ..errors import ModelError
 from ..model._frozen import freeze_fields
 from ..model._types import SpeedRange
 from ._assembly import System
-from ._elements import mesh_sign
+from ._elements import teeth_ratio
 from ._graph import propagate
 
 
@@ -88,17 +88,13 @@ def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics
         raise ModelError("the model has no 'operation' section (driver and speed)",
                          path="operation")
     driver = system.nodes.resolve(op.driver, path="operation.driver")
-    n_bodies = int(system.body.max()) + 1
-    by_body = propagate(n_bodies, list(system.mesh_links), int(system.body[driver]),
+    by_body = propagate(system.n_bodies, list(system.mesh_links), int(system.body[driver]),
                         what="teeth ratios")
     ratio = by_body[system.body]
     gear_ratio, mesh_teeth = {}, {}
     for name, mesh in model.gear_meshes.items():
-        p = None if mesh.pinion.ground else system.nodes.resolve(
-            mesh.pinion.at, path=f"gear_meshes.{name}.pinion.at")
-        w = None if mesh.wheel.ground else system.nodes.resolve(
-            mesh.wheel.at, path=f"gear_meshes.{name}.wheel.at")
-        across = -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
+        p, w = system.layout.mesh_dofs[name]
+        across = teeth_ratio(mesh)
         r_p = ratio[p] if p is not None else ratio[w] / across
         r_w = ratio[w] if w is not None else ratio[p] * across
         gear_ratio[f"{name}.pinion"] = float(r_p)

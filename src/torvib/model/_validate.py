@@ -8,19 +8,59 @@ from collections import OrderedDict
 from ..errors import ModelError
 from ._geometry import gear_radii
 from ._nodes import Nodes, layout_key, number_nodes
-from ._types import GROUND, Model, SpeedRange
+from ._types import GROUND, Model, SpeedRange, Variable
 
 _RATIO_TOLERANCE = 0.01
 
 
-def _positive(value, path: str, what: str, *, allow_zero: bool = False) -> None:
+def _positive_problem(value: object, what: str, *, allow_zero: bool = False) -> str | None:
+    """What is wrong with a value that must be a positive (or non-negative) number."""
     if value is None:
-        return
+        return None
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ModelError(f"{what} must be a finite number, got {value!r}", path=path)
+        return f"{what} must be a finite number, got {value!r}"
     if value < 0 or (value == 0 and not allow_zero):
         bound = "zero or more" if allow_zero else "positive"
-        raise ModelError(f"{what} must be {bound}, got {value:g}", path=path)
+        return f"{what} must be {bound}, got {value:g}"
+    return None
+
+
+def _positive(value: object, path: str, what: str, *, allow_zero: bool = False) -> None:
+    problem = _positive_problem(value, what, allow_zero=allow_zero)
+    if problem is not None:
+        raise ModelError(problem, path=path)
+
+
+def variable_problem(v: Variable) -> tuple[str, str] | None:
+    """(field, what is wrong) for bounds, step or weight of a tuning variable; None if good.
+
+    0 < low < high, a positive step with a multiple within the bounds, a positive weight.
+    """
+    for field, what in (("low", "low bound"), ("high", "high bound"), ("step", "step"),
+                        ("weight", "weight")):
+        problem = _positive_problem(getattr(v, field), what)
+        if problem is not None:
+            return field, problem
+    if v.low >= v.high:
+        return "low", f"low bound {v.low:g} must be below the high bound {v.high:g}"
+    if v.step is not None and math.floor(v.high / v.step) * v.step < v.low - 1e-12 * v.high:
+        return "step", f"no multiple of the step {v.step:g} lies within [{v.low:g}, {v.high:g}]"
+    return None
+
+
+def margin_problem(margin: object) -> str | None:
+    """What is wrong with a separation margin (None for a fraction in [0, 1))."""
+    if isinstance(margin, bool) or not isinstance(margin, int | float) or not 0 <= margin < 1:
+        shown = f"{margin:g}" if isinstance(margin, int | float) else repr(margin)
+        return (f"separation margin must lie in [0 %, 100 %), got {shown} (a plain number is a "
+                f"fraction: write 0.1 or '10 %')")
+    return None
+
+
+def _margin(margin: object, path: str) -> None:
+    problem = margin_problem(margin)
+    if problem is not None:
+        raise ModelError(problem, path=path)
 
 
 def _names(model: Model) -> None:
@@ -210,10 +250,7 @@ def _resonance(model: Model) -> None:
     if isinstance(spec.mesh_harmonics, bool) or spec.mesh_harmonics < 1:
         raise ModelError(f"mesh_harmonics must be 1 or more, got {spec.mesh_harmonics!r}",
                          path="resonance.mesh_harmonics")
-    if not 0 <= spec.separation_margin < 1:
-        raise ModelError(f"separation margin must lie in [0 %, 100 %), got "
-                         f"{spec.separation_margin:g} (a plain number is a fraction: write "
-                         f"0.1 or '10 %')", path="resonance.separation_margin")
+    _margin(spec.separation_margin, "resonance.separation_margin")
     for i, order in enumerate(spec.running_orders):
         _positive(order, f"resonance.running_orders.{i}", "running order")
     for name, exc in spec.frequencies.items():
@@ -254,24 +291,16 @@ def _tuning(model: Model) -> None:
         where = f"tuning.vary.{path}"
         if path not in known:
             raise ModelError(f"'{path}' is not a design parameter of this model", path=where)
-        _positive(v.low, f"{where}.low", "low bound")
-        _positive(v.high, f"{where}.high", "high bound")
-        if v.low >= v.high:
-            raise ModelError(f"low bound {v.low:g} must be below the high bound {v.high:g}",
-                             path=f"{where}.low")
-        _positive(v.step, f"{where}.step", "step")
-        if v.step is not None and math.floor(v.high / v.step) * v.step < v.low - 1e-12 * v.high:
-            raise ModelError(f"no multiple of the step {v.step:g} lies within "
-                             f"[{v.low:g}, {v.high:g}]", path=f"{where}.step")
-        _positive(v.weight, f"{where}.weight", "weight")
+        problem = variable_problem(v)
+        if problem is not None:
+            raise ModelError(problem[1], path=f"{where}.{problem[0]}")
     if spec.modes is not None:
         for i, number in enumerate(spec.modes):
             if number < 1:
                 raise ModelError(f"mode numbers start at 1, got {number}",
                                  path=f"tuning.modes.{i}")
-    if spec.margin is not None and not 0 <= spec.margin < 1:
-        raise ModelError(f"separation margin must lie in [0 %, 100 %), got {spec.margin:g}",
-                         path="tuning.margin")
+    if spec.margin is not None:
+        _margin(spec.margin, "tuning.margin")
 
 
 def _parameters(model: Model):

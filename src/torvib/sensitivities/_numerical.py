@@ -27,7 +27,7 @@ from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..analysis._pairing import pair_modes
-from ..fe._assembly import System, assemble, coefficients
+from ..fe._assembly import System, assemble, triplet_values
 from ..model._parameters import Parameter, with_values
 
 NEWTON_STEPS = 2
@@ -97,11 +97,8 @@ def finite_differences(modes: Modes, chosen, groups, *, step: float,
 def complex_system(system: System, parameter: Parameter, h: float) -> System:
     """The system with parameter p at p + i h: complex K and M values, same layout."""
     model = with_values(system.model, {parameter.path: parameter.value + 1j * h})
-    k_coef, m_coef = coefficients(model, system.layout)
-    layout = system.layout
-    return System(model=model, layout=layout,
-                  k_values=k_coef[layout.k.coefficient] * layout.k.pattern,
-                  m_values=m_coef[layout.m.coefficient] * layout.m.pattern,
+    k_values, m_values = triplet_values(model, system.layout)
+    return System(model=model, layout=system.layout, k_values=k_values, m_values=m_values,
                   rigid_shapes=system.rigid_shapes)
 
 

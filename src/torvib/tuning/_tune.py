@@ -36,6 +36,7 @@ from ..analysis._resonance import Resonance, resonance
 from ..errors import ArgumentError, ModelError
 from ..model._parameters import resolve, with_values
 from ..model._types import Model, Variable
+from ..model._validate import variable_problem
 from ._problem import Gaps, Problem, exclusion_gaps
 
 TOUCHED_MIN = 0.2
@@ -160,11 +161,9 @@ def _variables(model: Model, vary: Mapping[str, Variable] | None):
     out = []
     for name, v in spec.items():
         parameter = resolve(model, name, path=f"tuning.vary.{name}" if from_model else None)
-        if not 0 < v.low < v.high:
-            raise fault(f"bounds must satisfy 0 < low < high, got {v.low:g}..{v.high:g}", name)
-        if not v.weight > 0 or (v.step is not None and not v.step > 0):
-            raise fault(f"weight and step must be positive, got weight {v.weight:g}"
-                        + (f", step {v.step:g}" if v.step is not None else ""), name)
+        problem = variable_problem(v)
+        if problem is not None:
+            raise fault(problem[1], f"{name}.{problem[0]}")
         if parameter.value == 0:
             raise fault("a parameter at 0 has no relative change", name)
         out.append((parameter, v))
