@@ -19,7 +19,53 @@ def model_warnings() -> list[dict]:
 
 
 def percent(share: float) -> str:
+    """An energy share as a whole percentage: 0.449 -> '45%'."""
     return f"{100 * share:.0f}%"
+
+
+def margin_percent(fraction: float) -> str:
+    """A separation margin as written in the model file: 0.1 -> '10 %'."""
+    return f"{100 * fraction:g} %"
+
+
+def signed_percent(fraction: float) -> str:
+    """A signed margin of a mode from an excitation: -0.0153 -> '-1.53%'."""
+    return f"{100 * fraction:+.2f}%"
+
+
+def unit_option(text: str, kind, flag: str) -> float:
+    """A command-line value with a unit (``--margin 10%``, ``--speed 990rpm``) in SI.
+
+    Raises
+    ------
+    ArgumentError
+        The text is no value of ``kind``; the message names the option.
+    """
+    from ..errors import ModelError
+    from ..model import _units as units
+
+    try:
+        return units.parse(text, kind, path=flag)
+    except ModelError as exc:
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
+
+
+def mode_list(text: str) -> list[int]:
+    """``--modes``: 1-based mode numbers, '3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
+    import argparse
+
+    numbers = []
+    for part in text.split(","):
+        low, dash, high = part.strip().partition("-")
+        try:
+            first, last = int(low), int(high) if dash else int(low)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
+        if first < 1 or last < first:
+            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
+        numbers.extend(range(first, last + 1))
+    return numbers
 
 
 def write_json(data: dict, target: str) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import out, save_figure, write_json
+from .common import margin_percent, out, save_figure, unit_option, write_json
 
 
 def add_parsers(subparsers) -> None:
@@ -31,16 +31,6 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_resonance)
 
 
-def _option(text: str, kind, flag: str) -> float:
-    from ..errors import ArgumentError, ModelError
-    from ..model import _units as units
-
-    try:
-        return units.parse(text, kind, path=flag)
-    except ModelError as exc:
-        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
-
-
 def _speed_range(text: str) -> tuple[float, float]:
     from ..errors import ArgumentError
     from ..model import _units as units
@@ -48,8 +38,8 @@ def _speed_range(text: str) -> tuple[float, float]:
     low, sep, high = text.partition(":")
     if not sep or not low.strip() or not high.strip():
         raise ArgumentError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
-    return (_option(low, units.SPEED, "--speed-range"),
-            _option(high, units.SPEED, "--speed-range"))
+    return (unit_option(low, units.SPEED, "--speed-range"),
+            unit_option(high, units.SPEED, "--speed-range"))
 
 
 def options(args) -> dict:
@@ -58,19 +48,15 @@ def options(args) -> dict:
 
     kwargs = {}
     if args.margin is not None:
-        kwargs["margin"] = _option(args.margin, units.FRACTION, "--margin")
+        kwargs["margin"] = unit_option(args.margin, units.FRACTION, "--margin")
     if args.speed is not None:
-        kwargs["speed_rpm"] = _option(args.speed, units.SPEED, "--speed")
+        kwargs["speed_rpm"] = unit_option(args.speed, units.SPEED, "--speed")
     if args.speed_range is not None:
         kwargs["speed_range_rpm"] = _speed_range(args.speed_range)
     if args.max_frequency is not None:
-        kwargs["max_frequency_hz"] = _option(args.max_frequency, units.FREQUENCY,
+        kwargs["max_frequency_hz"] = unit_option(args.max_frequency, units.FREQUENCY,
                                              "--max-frequency")
     return kwargs
-
-
-def _pct(fraction: float) -> str:
-    return f"{100 * fraction:g} %"
 
 
 def _numbers(numbers: list[int]) -> str:
@@ -100,10 +86,10 @@ def _header(result, model_name: str) -> list[str]:
     exc = result.excitations
     m = result.separation_margin
     lines = [f"{model_name}: resonance check, {_speed_text(exc)}",
-             f"separation margin {_pct(m)}: every mode must lie outside "
+             f"separation margin {margin_percent(m)}: every mode must lie outside "
              f"[f_lo (1 - m), f_hi (1 + m)] of every excitation band",
              f"  margin = (f_n - f_e) / f_e, signed (negative: mode below the excitation), "
-             f"0 inside a band; exactly {_pct(m)} fails"]
+             f"0 inside a band; exactly {margin_percent(m)} fails"]
     bands = result.bands
     if bands.ranges:
         lines.append(f"parameter ranges, modes analysed exactly at {bands.n_analyses} corners:")
@@ -145,7 +131,7 @@ def _check_table(result) -> list[str]:
     fixed = result.excitations.fixed_speed
     at = "" if fixed else f"  {'at rpm':>6}"
     lines = [f"{len(result.violations)} of {len(result.checks)} checked modes violate the "
-             f"{_pct(result.separation_margin)} margin:",
+             f"{margin_percent(result.separation_margin)} margin:",
              f"{'mode':>4}  {'f_n [Hz]':>{f_width}}  {'nearest excitation':<{exc_width}}  "
              f"{'f_e [Hz]':>9}{at}  {'margin':>8}  result  strain energy"]
     for c in checks:
@@ -198,7 +184,8 @@ def _line_json(line) -> dict:
             "high_hz": line.high_hz, "hz_per_rpm": line.hz_per_rpm, "fixed_hz": line.fixed_hz}
 
 
-def _check_json(result, k: int, c) -> dict:
+def check_json(result, k: int, c) -> dict:
+    """JSON of check ``c``, the ``k``-th of ``result.checks`` (also used by ``tune``)."""
     return {"mode": c.mode, "frequency_hz": c.frequency_hz, "low_hz": c.low_hz,
             "high_hz": c.high_hz, "nearest_excitation": c.nearest_excitation,
             "excitation_hz": c.excitation_hz, "excitation_low_hz": c.excitation_low_hz,
@@ -227,7 +214,7 @@ def resonance_json(result) -> dict:
         "ok": result.ok,
         "violations": [c.mode for c in result.violations],
         "excitations": [_line_json(line) for line in exc],
-        "checks": [_check_json(result, k, c) for k, c in enumerate(result.checks)],
+        "checks": [check_json(result, k, c) for k, c in enumerate(result.checks)],
         "left_out": [{"mode": x.mode, "frequency_hz": x.frequency_hz, "reason": x.reason}
                      for x in result.left_out],
     }

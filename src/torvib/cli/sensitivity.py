@@ -6,26 +6,10 @@ import argparse
 
 import numpy as np
 
-from .common import out, positive_int, save_figure, write_json
+from .common import mode_list, out, positive_int, save_figure, write_json
 
 TABLE_TOP = 10
 """Parameters per mode in the table and the plot unless ``--top`` says otherwise."""
-
-
-def _mode_list(text: str) -> list[int]:
-    """'3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
-    numbers = []
-    for part in text.split(","):
-        low, dash, high = part.strip().partition("-")
-        try:
-            first, last = int(low), int(high) if dash else int(low)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
-        if first < 1 or last < first:
-            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
-        numbers.extend(range(first, last + 1))
-    return numbers
 
 
 def _name_list(text: str) -> list[str]:
@@ -54,7 +38,7 @@ def add_parsers(subparsers) -> None:
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("--list", action="store_true",
                    help="list the design parameters with their values and units, and stop")
-    p.add_argument("--modes", type=_mode_list, metavar="LIST",
+    p.add_argument("--modes", type=mode_list, metavar="LIST",
                    help="1-based mode numbers, e.g. 3,10 or 2-5 (default: all)")
     p.add_argument("--parameters", type=_name_list, metavar="P,...",
                    help="parameter paths, full or short (stage_1.face_width); default: all")

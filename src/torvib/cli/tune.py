@@ -5,7 +5,15 @@ from __future__ import annotations
 import sys
 from datetime import date
 
-from .common import out, save_figure, write_json
+from .common import (
+    margin_percent,
+    mode_list,
+    out,
+    save_figure,
+    signed_percent,
+    unit_option,
+    write_json,
+)
 
 
 def add_parsers(subparsers) -> None:
@@ -22,8 +30,9 @@ def add_parsers(subparsers) -> None:
                    "(repeat for more; replaces the model file's tuning.vary)")
     p.add_argument("--weight", action="append", metavar="P=W", default=[],
                    help="weight of a parameter's relative change in the objective (default 1)")
-    p.add_argument("--modes", metavar="N,N", help="modes that must clear the margin "
-                   "(default: the model's tuning.modes, else every violating checked mode)")
+    p.add_argument("--modes", type=mode_list, metavar="N,N", help="modes that must clear the "
+                   "margin, e.g. 13, 12,13 or 12-14 (default: the model's tuning.modes, else "
+                   "every violating checked mode)")
     p.add_argument("--margin", metavar="M", help="separation margin, e.g. 10%%")
     p.add_argument("-o", "--output", metavar="TUNED.yaml", help="write the tuned model")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
@@ -76,17 +85,6 @@ def _vary(model, items: list[str], weights: list[str]):
     return vary
 
 
-def _modes(text: str | None):
-    from ..errors import ArgumentError
-
-    if text is None:
-        return None
-    try:
-        return [int(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ArgumentError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
-
-
 def _value(value: float, kind) -> str:
     from ..model._units import in_display_unit
 
@@ -94,8 +92,9 @@ def _value(value: float, kind) -> str:
     return f"{number:.5g} {unit}"
 
 
-def _pct(x: float) -> str:
-    return "above the cut-off" if x == float("inf") else f"{100 * x:+.2f}%"
+def _margin(x: float) -> str:
+    """A mode's margin, or the note that it lies above the cut-off (no check)."""
+    return "above the cut-off" if x == float("inf") else signed_percent(x)
 
 
 def tune_text(result, model_name: str) -> str:
@@ -103,7 +102,7 @@ def tune_text(result, model_name: str) -> str:
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
-             f"(margin {100 * result.before.separation_margin:g} %)", "",
+             f"(margin {margin_percent(result.before.separation_margin)})", "",
              f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
     for c in result.changes:
         kind = FIELD_KINDS[c.field]
@@ -125,8 +124,8 @@ def tune_text(result, model_name: str) -> str:
                   check.ok else "ok" if ok else "NEW VIOLATION")
         target = "*" if check.mode in result.targets else " "
         lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
-                     f"{_pct(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
-                     f"{_pct(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
+                     f"{_margin(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
+                     f"{_margin(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
                      f"{(after.nearest_excitation if after else '-'):<25} {status}")
     lines.append("(* a mode to clear)")
     lines.append("")
@@ -138,7 +137,7 @@ def tune_text(result, model_name: str) -> str:
                      "largest worst margin).")
         for u in result.uncleared:
             lines.append(f"  mode {u.mode} ({u.frequency_hz:.2f} Hz -> "
-                         f"{u.tuned_frequency_hz:.2f} Hz, margin {_pct(u.margin)}): {u.reason}")
+                         f"{u.tuned_frequency_hz:.2f} Hz, margin {_margin(u.margin)}): {u.reason}")
         if result.new_violations:
             lines.append("  new violations in the tuned model: modes "
                          + ", ".join(map(str, result.new_violations)))
@@ -146,10 +145,10 @@ def tune_text(result, model_name: str) -> str:
 
 
 def tune_json(result, tuned_file: str | None) -> dict:
-    from .resonance import _check_json
+    from .resonance import check_json
 
     def checks(res):
-        return [_check_json(res, k, c) for k, c in enumerate(res.checks)]
+        return [check_json(res, k, c) for k, c in enumerate(res.checks)]
 
     return {
         "feasible": result.feasible,
@@ -177,16 +176,14 @@ def run_tune(args) -> int:
     from ..model._units import FRACTION
     from ..model._writer import write_model
     from ..tuning._tune import tune
-    from .resonance import _option
-
     model = load(args.model)
 
     def progress(line: str) -> None:
         if not args.quiet:
             print(f"tune: {line}", file=sys.stderr, flush=True)
 
-    margin = _option(args.margin, FRACTION, "--margin") if args.margin else None
-    result = tune(model, vary=_vary(model, args.vary, args.weight), modes=_modes(args.modes),
+    margin = unit_option(args.margin, FRACTION, "--margin") if args.margin else None
+    result = tune(model, vary=_vary(model, args.vary, args.weight), modes=args.modes,
                   margin=margin, progress=progress)
     if args.output:
         header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"

@@ -43,7 +43,7 @@ from ._clusters import (
     eigenspace_derivatives,
     find_clusters,
 )
-from ._derivatives import parameter_derivatives
+from ._derivatives import frequency_derivatives, parameter_derivatives
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 
@@ -229,10 +229,7 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
             plan.groups, dk[:, n:], dm[:, n:], lam), strict=True):
         dlam[members] = mu.T
         rotations.append(q)
-    f = modes.frequencies_hz
-    with np.errstate(divide="ignore", invalid="ignore"):
-        df = np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
-    return df, rotations
+    return frequency_derivatives(modes, dlam), rotations
 
 
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,

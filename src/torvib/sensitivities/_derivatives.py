@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import csr_matrix
 
+from ..analysis._modal import Modes
 from ..fe._assembly import System
 from ..model._parameters import Parameter, parameters
 from ..model._types import GearMesh, Model
@@ -82,6 +83,14 @@ class ParameterDerivatives:
         m = self.mass[[j]].toarray().ravel()
         return (csr_matrix((k, (self.stiffness_rows, self.stiffness_cols)), shape=shape),
                 csr_matrix((m, (self.mass_rows, self.mass_cols)), shape=shape))
+
+
+def frequency_derivatives(modes: Modes, dlam: np.ndarray) -> np.ndarray:
+    """d f / d p = (d lambda / d p) / (8 pi^2 f) (paper eq. 24) of every mode row of ``dlam``
+    (``n_modes x P``); exactly 0 for rigid-body modes (their frequency stays 0)."""
+    f = modes.frequencies_hz
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
 
 
 def _times(derivative: csr_matrix, rows, cols, v, n_dof) -> np.ndarray:

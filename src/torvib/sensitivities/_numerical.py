@@ -29,6 +29,7 @@ from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..analysis._pairing import pair_modes
 from ..fe._assembly import System, assemble, triplet_values
 from ..model._parameters import Parameter, with_values
+from ._derivatives import frequency_derivatives
 
 NEWTON_STEPS = 2
 """Newton steps of the complex eigen-solution: the first gives the O(h) part exactly (the
@@ -156,7 +157,7 @@ def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.nda
     Returns ``n_modes x P`` [Hz per SI unit]; rows not needed and rigid-body modes are 0.
     """
     system = modes.system
-    lam, shapes, f = modes.eigenvalues, modes.shapes, modes.frequencies_hz
+    lam, shapes = modes.eigenvalues, modes.shapes
     in_cluster = np.concatenate([np.zeros(0, np.intp), *groups])
     simple = np.setdiff1d(needed, in_cluster)
     simple = simple[~modes.rigid[simple]]
@@ -173,5 +174,4 @@ def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.nda
             v, pair = shapes[:, members], lam[members]
             projected = v.T @ (k @ v) - 0.5 * np.add.outer(pair, pair) * (v.T @ (m @ v))
             dlam[members, j] = np.linalg.eigvalsh(np.asarray(projected).imag / h)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
+    return frequency_derivatives(modes, dlam)

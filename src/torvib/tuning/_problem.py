@@ -124,9 +124,13 @@ class Problem:
     def row_of(self, number: int) -> int:
         return int(np.flatnonzero(self.numbers == number)[0])
 
-    def objective(self, values: np.ndarray) -> float:
-        x = values / self.initial_values - 1
+    def cost(self, x: np.ndarray) -> float:
+        """The objective sum_j w_j x_j^2 of relative changes x."""
         return float(np.sum(self.weights * x * x))
+
+    def objective(self, values: np.ndarray) -> float:
+        """The objective of parameter values [SI]: :meth:`cost` of their relative change."""
+        return self.cost(values / self.initial_values - 1)
 
     def side_choices(self, sides: dict[int, tuple[str, ...]] | None = None
                      ) -> list[dict[int, str]]:
@@ -316,13 +320,13 @@ class Problem:
         best, best_key = None, None
         for x0 in (np.clip(np.zeros(len(self.paths)), self.lower, self.upper),
                    self._start(choice)):
-            result = minimize(lambda x: float(np.sum(self.weights * x * x)), x0,
+            result = minimize(self.cost, x0,
                               jac=lambda x: 2 * self.weights * x, bounds=box,
                               constraints=[constraint], method="SLSQP",
                               options={"maxiter": 50, "ftol": 1e-10})
             x = self._restore(np.clip(result.x, self.lower, self.upper), constraint["fun"])
             g = constraint["fun"](x)
-            key = (max(0.0, -float(np.min(g, initial=0.0))), float(np.sum(self.weights * x * x)))
+            key = (max(0.0, -float(np.min(g, initial=0.0))), self.cost(x))
             if best_key is None or key < best_key:
                 best, best_key = x, key
         # SLSQP leaves parameters that do not matter a hair off their start: put them back

@@ -1,0 +1,29 @@
+"""Helpers the sub-commands share: one grammar for mode lists, one format per number kind."""
+
+import argparse
+
+import pytest
+
+from torvib.cli.common import margin_percent, mode_list, percent, signed_percent
+from torvib.cli.main import build_parser
+
+
+def test_mode_list_grammar():
+    assert mode_list("3,10") == [3, 10]
+    assert mode_list("2-5,13") == [2, 3, 4, 5, 13]
+    assert mode_list(" 13 ") == [13]
+    for bad in ("0", "5-2", "x", "2-", ""):
+        with pytest.raises(argparse.ArgumentTypeError):
+            mode_list(bad)
+
+
+@pytest.mark.parametrize("command", ["sensitivity", "tune"])
+def test_sensitivity_and_tune_read_modes_alike(command):
+    args = build_parser().parse_args([command, "model.yaml", "--modes", "12-14,20"])
+    assert args.modes == [12, 13, 14, 20]
+
+
+def test_number_formats_say_what_they_are():
+    assert percent(0.449) == "45%"  # an energy share
+    assert margin_percent(0.1) == "10 %"  # a separation margin as the model file writes it
+    assert signed_percent(-0.0153) == "-1.53%"  # a mode's signed margin
