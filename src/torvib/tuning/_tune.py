@@ -23,7 +23,6 @@ re-analysis only, with the modes of the tuned model paired to the original ones 
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -34,7 +33,7 @@ import numpy as np
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
 from ..errors import ArgumentError, ModelError
-from ..model._parameters import resolve, with_values
+from ..model._parameters import Parameter, resolve, with_values
 from ..model._types import Model, Variable
 from ..model._validate import variable_problem
 from ._problem import Gaps, Problem, exclusion_gaps
@@ -192,8 +191,28 @@ class _Candidate:
                 -self.worst_target_margin if violations else 0.0, self.objective)
 
 
-def _judge(before: Resonance, result: Resonance, targets, separation: float, values,
-           objective: float) -> _Candidate:
+@dataclass(frozen=True, eq=False)
+class _Setup:
+    """What every phase of a tuning shares: the model, its variables, the original check,
+    the chosen modes, the cut-off kept for the re-analyses, the sub-problems, the report."""
+
+    model: Model
+    variables: tuple[tuple[Parameter, Variable], ...]
+    before: Resonance
+    targets: tuple[int, ...]
+    cutoff: float
+    problem: Problem
+    report: Callable[[str], None]
+
+    @property
+    def separation(self) -> float:
+        return self.before.separation_margin
+
+
+def _judge(setup: _Setup, result: Resonance, values: np.ndarray,
+           choice: dict[int, str] | None = None) -> _Candidate:
+    """The verdict on one exactly re-analysed candidate, against the original modes (MAC)."""
+    before, targets, separation = setup.before, setup.targets, setup.separation
     pairing, pairing_mac = paired_mac(before.modes, result.modes)
     fails, margins = [], []
     for number in targets:
@@ -209,8 +228,8 @@ def _judge(before: Resonance, result: Resonance, targets, separation: float, val
         if original is None or original.ok:
             if inverse.get(check.mode - 1, -1) + 1 not in targets:
                 new.append(check.mode)
-    return _Candidate(values, objective, result, pairing, pairing_mac, tuple(fails), tuple(new),
-                      min(margins) if margins else math.inf)
+    return _Candidate(values, setup.problem.objective(values), result, pairing, pairing_mac,
+                      tuple(fails), tuple(new), min(margins) if margins else math.inf, choice)
 
 
 def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
@@ -235,9 +254,10 @@ def _clean(values: np.ndarray) -> np.ndarray:
     return np.array([float(f"{v:.12g}") for v in values])
 
 
-def _explain(problem: Problem, number: int, variables, separation: float) -> str:
+def _explain(setup: _Setup, number: int) -> str:
     """Why a chosen mode was left in a band: its energy lies elsewhere, the bounds are too
     tight (which ones), or clearing it pushes another mode into a band."""
+    problem, variables = setup.problem, setup.variables
     modes = problem.initial_modes
     share = problem.touched_energy(number)
     if share < TOUCHED_MIN:
@@ -265,59 +285,36 @@ def _explain(problem: Problem, number: int, variables, separation: float) -> str
             "neighbour holds it: modes veer rather than cross)")
 
 
-def _solve_all(problem: Problem, choices, model, before, targets, separation, cutoff,
-               variables, report, tag: str) -> list[_Candidate]:
-    out = []
+def _solve(setup: _Setup, choices: list[dict[int, str]], tag: str) -> list[_Candidate]:
+    """Solve the sub-problem of each side choice, round to the steps, re-analyse exactly."""
+    problem, out = setup.problem, []
     for k, choice in enumerate(choices, start=1):
-        report(f"{tag} {k}/{len(choices)}: "
-               + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
+        setup.report(f"{tag} {k}/{len(choices)}: "
+                     + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
         values = problem.solve(choice)
-        for rounded in _roundings(values, variables):
+        for rounded in _roundings(values, setup.variables):
             rounded = _clean(rounded)
-            tuned = with_values(model, dict(zip(problem.paths, rounded, strict=True)))
+            tuned = with_values(setup.model, dict(zip(problem.paths, rounded, strict=True)))
             try:
-                result = resonance(tuned, margin=separation, max_frequency_hz=cutoff)
+                result = resonance(tuned, margin=setup.separation, max_frequency_hz=setup.cutoff)
             except ModelError:
                 continue  # an invalid geometry (e.g. a bore beyond the outer diameter)
-            candidate = _judge(before, result, targets, separation, rounded,
-                               problem.objective(rounded))
-            candidate = dataclasses.replace(candidate, choice=choice)
+            candidate = _judge(setup, result, rounded, choice)
             out.append(candidate)
             left = candidate.rank[0]
-            report(f"  exact check: {'clears all' if not left else f'{left} violation(s) left'}"
-                   f", change {math.sqrt(candidate.objective):.3f}")
+            setup.report(f"  exact check: "
+                         f"{'clears all' if not left else f'{left} violation(s) left'}, "
+                         f"change {math.sqrt(candidate.objective):.3f}")
     return out
 
 
-def tune(model: Model, *, vary: dict[str, Variable] | None = None,
-         modes: Sequence[int] | None = None, margin: float | None = None,
-         progress: Callable[[str], None] | None = None) -> Tuning:
-    """Change the allowed parameters so that the chosen modes clear the separation margin.
-
-    Parameters
-    ----------
-    model
-        The drivetrain, with its ``operation`` and ``resonance`` settings.
-    vary
-        Full or short parameter path -> :class:`~torvib.model.Variable` (bounds in SI);
-        default the model's ``tuning.vary``.
-    modes
-        1-based modes that must clear the margin; default the model's ``tuning.modes``, else
-        every checked mode that violates it.
-    margin
-        Separation margin (fraction); default ``tuning.margin``, else the resonance section's.
-    progress
-        Called with a line of text at each step (the library itself never prints).
-
-    Returns
-    -------
-    Tuning
-    """
+def _setup(model: Model, vary: Mapping[str, Variable] | None, modes: Sequence[int] | None,
+           margin: float | None, progress: Callable[[str], None] | None) -> _Setup:
+    """Phase 0: the variables, the exact check of the original model, the chosen modes."""
     report = progress or (lambda _text: None)
-    variables = _variables(model, vary)
+    variables = tuple(_variables(model, vary))
     margin = margin if margin is not None else model.tuning.margin
     before = resonance(model, margin=margin)
-    separation = before.separation_margin
     checked = {c.mode for c in before.checks}
     targets = tuple(modes if modes is not None else
                     model.tuning.modes if model.tuning.modes is not None else
@@ -333,59 +330,123 @@ def tune(model: Model, *, vary: dict[str, Variable] | None = None,
     # Modes pushed just above the default cut-off stay in the tuned model's table (there is
     # no band above it, so this cannot add violations); a cut-off the user set is kept.
     cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
-    gaps = exclusion_gaps(before)
-    problem = Problem(model, variables, before, gaps, targets)
+    problem = Problem(model, variables, before, exclusion_gaps(before), targets)
     report(f"{len(variables)} parameter(s), {len(targets)} mode(s) to clear "
-           f"({', '.join(map(str, targets)) or 'none'}), margin {100 * separation:g} %")
-    candidates = [_judge(before, before, targets, separation, problem.initial_values, 0.0)]
-    args = (problem, model, before, targets, separation, cutoff, variables, report)
-    # 1. each violating chosen mode alone, both ways: which can be cleared at all, and how
-    alone = _solve_all(*args[:1], [c for n in sorted(problem.options)
-                                   for c in problem.side_choices({n: problem.reachable(n)})],
-                       *args[1:], tag="mode alone")
-    candidates += alone
+           f"({', '.join(map(str, targets)) or 'none'}), margin "
+           f"{100 * before.separation_margin:g} %")
+    return _Setup(model, variables, before, targets, cutoff, problem, report)
+
+
+def _alone(setup: _Setup) -> list[_Candidate]:
+    """Phase 1: each violating chosen mode alone, each side it can reach: which modes can be
+    cleared at all, and how."""
+    problem = setup.problem
+    choices = [c for n in sorted(problem.options)
+               for c in problem.side_choices({n: problem.reachable(n)})]
+    return _solve(setup, choices, "mode alone")
+
+
+def _clearable_sides(alone: list[_Candidate]) -> dict[int, list[str]]:
+    """The sides by which each mode cleared alone, without a new violation."""
     sides: dict[int, list[str]] = {}
     for c in alone:
         (number, side), = c.choice.items()
         if number not in c.target_fails and not c.new_violations:
             sides.setdefault(number, []).append(side)
-    # 2. the clearable ones together, over the sides that worked alone
-    if len(sides) > 1:
-        choices = problem.side_choices({n: tuple(v) for n, v in sides.items()})[:MAX_STARTS]
-        together = _solve_all(*args[:1], choices, *args[1:], tag="together")
-        candidates += together
-        # 3. where they conflict: add them one by one, cheapest first, keeping each that
-        # can join the others without a new violation
-        if not any(c.rank[0] == len(problem.options) - len(sides) for c in together):
-            cost = {n: min(c.objective for c in alone if c.choice.get(n) in sides[n])
-                    for n in sides}
-            accepted: dict[int, str] = {}
-            for n in sorted(sides, key=cost.get):
-                trials = problem.side_choices({**{m: (s,) for m, s in accepted.items()},
-                                               n: tuple(sides[n])})
-                tried = _solve_all(*args[:1], trials, *args[1:], tag=f"adding mode {n}")
-                candidates += tried
-                good = [c for c in tried if not c.new_violations
-                        and not set(c.choice) & set(c.target_fails)]
-                if good:
-                    accepted = dict(min(good, key=lambda c: c.objective).choice)
+    return sides
+
+
+def _together(setup: _Setup, sides: dict[int, list[str]]) -> list[_Candidate]:
+    """Phase 2: the clearable modes together, over the sides that worked alone."""
+    choices = setup.problem.side_choices({n: tuple(v) for n, v in sides.items()})
+    return _solve(setup, choices[:MAX_STARTS], "together")
+
+
+def _one_by_one(setup: _Setup, sides: dict[int, list[str]],
+                alone: list[_Candidate]) -> list[_Candidate]:
+    """Phase 3, where the modes conflict: add them one by one, cheapest first, keeping each
+    that can join the others without a new violation."""
+    cost = {n: min(c.objective for c in alone if c.choice.get(n) in sides[n]) for n in sides}
+    accepted: dict[int, str] = {}
+    out: list[_Candidate] = []
+    for n in sorted(sides, key=cost.get):
+        trials = setup.problem.side_choices({**{m: (s,) for m, s in accepted.items()},
+                                             n: tuple(sides[n])})
+        tried = _solve(setup, trials, f"adding mode {n}")
+        out += tried
+        good = [c for c in tried if not c.new_violations
+                and not set(c.choice) & set(c.target_fails)]
+        if good:
+            accepted = dict(min(good, key=lambda c: c.objective).choice)
+    return out
+
+
+def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
+    """The best candidate (:attr:`_Candidate.rank`) as the result, with reasons for the modes
+    it leaves in a band."""
     best = min(candidates, key=lambda c: c.rank)
-    tuned_model = with_values(model, dict(zip(problem.paths, best.values, strict=True)))
+    problem, before = setup.problem, setup.before
     changes = tuple(Change(p.path, p.unit, p.value, float(x), v.low, v.high, v.step, v.weight)
-                    for (p, v), x in zip(variables, best.values, strict=True))
+                    for (p, v), x in zip(setup.variables, best.values, strict=True))
     uncleared = tuple(
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
                   best.result.check_of(int(best.pairing[number - 1]) + 1).margin,
-                  _explain(problem, number, variables, separation))
+                  _explain(setup, number))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
-    report("feasible" if feasible else "not feasible: best compromise kept")
-    return Tuning(feasible=feasible, model=tuned_model, changes=changes, targets=targets,
-                  before=before, after=best.result, pairing=best.pairing,
-                  pairing_mac=best.pairing_mac, uncleared=uncleared,
+    setup.report("feasible" if feasible else "not feasible: best compromise kept")
+    return Tuning(feasible=feasible,
+                  model=with_values(setup.model, dict(zip(problem.paths, best.values,
+                                                          strict=True))),
+                  changes=changes, targets=setup.targets, before=before, after=best.result,
+                  pairing=best.pairing, pairing_mac=best.pairing_mac, uncleared=uncleared,
                   new_violations=best.new_violations, objective=best.objective,
                   problems=len(candidates) - 1, evaluations=problem.evaluations)
+
+
+def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
+         modes: Sequence[int] | None = None, margin: float | None = None,
+         progress: Callable[[str], None] | None = None) -> Tuning:
+    """Change the allowed parameters so that the chosen modes clear the separation margin.
+
+    Parameters
+    ----------
+    model
+        The drivetrain, with its ``operation`` and ``resonance`` settings.
+    vary
+        Full or short parameter path -> :class:`~torvib.Variable` (bounds in SI); default
+        the model's ``tuning.vary``.
+    modes
+        1-based modes that must clear the margin; default the model's ``tuning.modes``, else
+        every checked mode that violates it.
+    margin
+        Separation margin (fraction); default ``tuning.margin``, else the resonance section's.
+    progress
+        Called with a line of text at each step (the library itself never prints).
+
+    Returns
+    -------
+    Tuning
+
+    Raises
+    ------
+    ModelError
+        A bad ``tuning`` section of the model (a key path names it).
+    ArgumentError
+        A bad ``vary`` or ``modes`` argument.
+    """
+    setup = _setup(model, vary, modes, margin, progress)
+    candidates = [_judge(setup, setup.before, setup.problem.initial_values)]
+    alone = _alone(setup)
+    candidates += alone
+    sides = _clearable_sides(alone)
+    if len(sides) > 1:
+        together = _together(setup, sides)
+        candidates += together
+        if not any(c.rank[0] == len(setup.problem.options) - len(sides) for c in together):
+            candidates += _one_by_one(setup, sides, alone)
+    return _outcome(setup, candidates)
 
 
 __all__ = ["Change", "Gaps", "Tuning", "Uncleared", "tune"]
