@@ -178,8 +178,8 @@ def test_coupling_stiffness_range_widens_the_band_to_the_exact_corners():
 
 
 def test_bands_follow_modes_by_shape_at_every_corner():
-    # Two ranges: 4 corners; each corner's frequencies checked against an independent
-    # re-analysis of that corner model.
+    # Two ranges: 4 corners; each corner's frequencies checked against a separate analysis of
+    # that corner model (the same solver: this checks the corners and their bookkeeping).
     model = torvib.load(MILL)
     modes = torvib.modal(torvib.assemble(model))
     ranges = {"springs.pencoflex.stiffness": (2.0e6, 3.0e6),

@@ -33,7 +33,8 @@ def test_table_lists_violations_first(capsys):
     assert main(["resonance", str(MILL)]) == 0
     text = capsys.readouterr().out
     table = rows(text)
-    # The modes the Python API finds violating (independent path), in mode order, first.
+    # The modes the Python API finds violating, in mode order, first (the same functions
+    # compute both: this checks the command's table, not the numbers).
     violating = [c.mode for c in torvib.resonance(torvib.load(MILL)).violations]
     assert [int(r[0]) for r in table[:len(violating)]] == violating
     assert all("FAIL" in r for r in table[:len(violating)])
@@ -82,7 +83,7 @@ def test_json_contract(capsys):
         assert {"mode", "frequency_hz", "nearest_excitation", "excitation_hz", "margin",
                 "ok"} <= set(c)
         assert len(c["margins"]) == len(data["excitations"])
-    # Checked against the Python API (independent path).
+    # Against the Python API (the same functions: this checks the JSON, not the numbers).
     result = torvib.resonance(torvib.load(MILL))
     assert [c["mode"] for c in data["checks"]] == [c.mode for c in result.checks]
     assert_allclose([c["margin"] for c in data["checks"]], [c.margin for c in result.checks],

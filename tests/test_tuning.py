@@ -3,7 +3,9 @@
 import json
 import math
 
+import numpy as np
 import pytest
+import scipy.linalg
 from numpy.testing import assert_allclose
 
 import torvib
@@ -11,6 +13,8 @@ from torvib import Disk, Excitation, Model, Operation, ResonanceSpec, Spring
 from torvib.model._types import Variable
 from torvib.tuning._problem import INSIDE
 from torvib.tuning._tune import tune
+
+from .test_reference_assembly import reference_matrices
 
 J1, J2, K0 = 2.0, 3.0, 4.0e5
 F_EXC = 100.0  # Hz, a fixed excitation
@@ -120,12 +124,20 @@ def test_a_mode_no_allowed_parameter_touches_is_named_with_its_energy():
 def test_the_verdict_is_the_exact_reanalysis(mill_model):
     result = tune(mill_model, modes=[13], vary={
         "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
-    # Independent exact analysis of the tuned model (no reuse of the tuner's results).
+    # The verdict is about the returned model: a fresh analysis of it reproduces `after` (the
+    # same functions as the tuner: a consistency check, not an independent one) ...
     again = torvib.resonance(result.model, max_frequency_hz=1.25 * result.before.max_frequency_hz)
     assert_allclose([c.frequency_hz for c in again.checks],
                     [c.frequency_hz for c in result.after.checks], rtol=1e-12)
     pair = int(result.pairing[12])
-    tuned_f = again.modes.frequencies_hz[pair]
+    # ... and independently, the tuned model's eigenfrequencies from the reference dense
+    # assembly written from theory.md alone (tests/test_reference_assembly.py), against the
+    # stage_1 mesh band computed by hand.
+    k_ref, m_ref = reference_matrices(result.model)
+    reference_hz = np.sqrt(np.maximum(scipy.linalg.eigh(k_ref, m_ref, eigvals_only=True),
+                                      0.0)) / (2 * np.pi)
+    assert_allclose(reference_hz[pair], again.modes.frequencies_hz[pair], rtol=1e-10)
+    tuned_f = reference_hz[pair]
     lo, hi = 3 * 445.5 * (1 - 0.1), 3 * 445.5 * (1 + 0.1)  # stage_1 mesh x3 band, by hand
     assert result.feasible == (not lo <= tuned_f <= hi)
     assert result.feasible
