@@ -18,7 +18,7 @@ from typing import Any, TypeVar
 _L = TypeVar("_L", bound="_Located")
 
 
-class _Located:
+class _Located(Exception):
     """A message located in a model: key path, file and line (ModelError, ModelWarning)."""
 
     message: str

@@ -203,7 +203,7 @@ def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]
 
 def _running_lines(system: System, kin: Kinematics, orders, speeds) -> list[ExcitationLine]:
     names = _body_names(system)
-    by_body = {}
+    by_body: dict[int, float] = {}
     for dof, body in enumerate(system.body):
         by_body.setdefault(int(body), abs(float(kin.ratio[dof])))
     # A body the driver does not turn (NaN ratio) has no running speed to excite.

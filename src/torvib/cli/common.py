@@ -54,7 +54,7 @@ def mode_list(text: str) -> list[int]:
     """``--modes``: 1-based mode numbers, '3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
     import argparse
 
-    numbers = []
+    numbers: list[int] = []
     for part in text.split(","):
         low, dash, high = part.strip().partition("-")
         try:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from .common import margin_percent, out, save_figure, unit_option, write_json
 
 
@@ -46,7 +48,7 @@ def options(args) -> dict:
     """Keyword arguments of :func:`torvib.resonance` from the command line."""
     from ..model import _units as units
 
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     if args.margin is not None:
         kwargs["margin"] = unit_option(args.margin, units.FRACTION, "--margin")
     if args.speed is not None:

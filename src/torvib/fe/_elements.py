@@ -31,10 +31,11 @@ def shaft_element(material: Material, section: Section):
             material.density * jp * element_length / 6.0)
 
 
-def mesh_stiffness(mesh: GearMesh):
+def mesh_stiffness(mesh: GearMesh) -> float:
     """Mesh stiffness k_G [N/m] along the line of action: given, or c_gamma * b."""
     if mesh.mesh_stiffness is not None:
         return mesh.mesh_stiffness
+    assert mesh.stiffness_per_width is not None and mesh.face_width is not None  # validated
     return mesh.stiffness_per_width * mesh.face_width
 
 

@@ -161,7 +161,7 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     n_parts, part = bodies(n_bodies, np.array(mesh_rows, dtype=np.intp),
                            np.array(mesh_cols, dtype=np.intp))
     grounded = np.zeros(n_parts, dtype=bool)
-    grounded[part[body[grounded_dofs]]] = True
+    grounded[part[body[np.array(grounded_dofs, dtype=np.intp)]]] = True
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),

@@ -32,12 +32,12 @@ class FrozenDict(dict[K, V]):
 
     __setitem__ = _immutable
     __delitem__ = _immutable
-    __ior__ = _immutable  # type: ignore[assignment]
+    __ior__ = _immutable
     clear = _immutable
-    pop = _immutable  # type: ignore[assignment]
+    pop = _immutable
     popitem = _immutable
-    setdefault = _immutable  # type: ignore[assignment]
-    update = _immutable  # type: ignore[assignment]
+    setdefault = _immutable
+    update = _immutable
 
     def __hash__(self) -> int:  # type: ignore[override]
         try:

@@ -29,14 +29,16 @@ class Nodes:
     def n_dof(self) -> int:
         return len(self.labels)
 
-    def resolve(self, ref: str, *, path: str) -> int:
+    def resolve(self, ref: str | None, *, path: str) -> int:
         """DOF index of a node reference (``input.8``, ``input.pinion``, ``motor``).
 
         Raises
         ------
         ModelError
-            The reference names no node of the model.
+            The reference names no node of the model (or is missing: None).
         """
+        if ref is None:
+            raise ModelError("missing node reference", path=path)
         if ref in self.index:
             return self.index[ref]
         if ref in self.stations:

@@ -9,14 +9,15 @@ whole numbers and not continuous parameters.
 from __future__ import annotations
 
 import dataclasses
-import functools
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..errors import ArgumentError, ModelError
 from . import _units as units
-from ._types import Model
+from ._types import Model, Variable
 
 FIELD_KINDS: dict[str, units.Kind] = {
     "shear_modulus": units.MODULUS,
@@ -53,13 +54,20 @@ class Parameter:
         return self.path.rpartition(".")[2]
 
 
-@functools.cache
-def _parameter_fields(cls) -> tuple[str, ...]:
-    """The fields of a model dataclass that hold design parameters."""
-    return tuple(f.name for f in dataclasses.fields(cls) if f.name in FIELD_KINDS)
+_FIELDS: dict[type, tuple[str, ...]] = {}
 
 
-def _numeric_fields(obj, prefix: str):
+def _parameter_fields(cls: type) -> tuple[str, ...]:
+    """The fields of a model dataclass that hold design parameters (remembered per class:
+    they depend on the class alone)."""
+    fields = _FIELDS.get(cls)
+    if fields is None:
+        fields = _FIELDS[cls] = tuple(f.name for f in dataclasses.fields(cls)
+                                      if f.name in FIELD_KINDS)
+    return fields
+
+
+def _numeric_fields(obj: Any, prefix: str) -> Iterator[Parameter]:
     for name in _parameter_fields(type(obj)):
         value = getattr(obj, name)
         if isinstance(value, float | int):
@@ -132,7 +140,7 @@ class ParameterColumns:
         return np.array([p.value for p in self.parameters])
 
 
-def _replace(obj, segments: list[str], value: float):
+def _replace(obj: Any, segments: list[str], value: float | complex) -> Any:
     head, rest = segments[0], segments[1:]
     if isinstance(obj, dict):
         new = dict(obj)
@@ -145,8 +153,9 @@ def _replace(obj, segments: list[str], value: float):
     return dataclasses.replace(obj, **{head: _replace(current, rest, value) if rest else value})
 
 
-def with_values(model: Model, values: dict[str, float]) -> Model:
-    """A copy of ``model`` with the parameters at the given full paths set [SI]."""
+def with_values(model: Model, values: Mapping[str, float | complex]) -> Model:
+    """A copy of ``model`` with the parameters at the given full paths set [SI] (complex
+    values for the complex-step derivatives)."""
     for path, value in values.items():
         model = _replace(model, path.split("."), value)
     return model
@@ -158,23 +167,25 @@ def convert_ranges(model: Model) -> Model:
     for name, bounds in model.resonance.ranges.items():
         where = f"resonance.ranges.{name}"
         parameter = resolve(model, name, path=where)
-        ranges[parameter.path] = tuple(
-            units.parse(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
+        low, high = (units.parse(b, parameter.kind, path=f"{where}.{i}")
+                     for i, b in enumerate(bounds))
+        ranges[parameter.path] = (low, high)
     return dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
                                                                     ranges=ranges))
 
 
 def convert_tuning(model: Model) -> Model:
     """Resolve ``tuning.vary``: full parameter paths, bounds and steps converted to SI."""
-    vary = {}
+    vary: dict[str, Variable] = {}
     for name, v in model.tuning.vary.items():
         where = f"tuning.vary.{name}"
         parameter = resolve(model, name, path=where)
         if parameter.path in vary:
             raise ModelError(f"'{parameter.path}' is listed twice", path=where)
-        si = {key: None if value is None else units.parse(value, parameter.kind,
-                                                          path=f"{where}.{key}")
-              for key, value in (("low", v.low), ("high", v.high), ("step", v.step))}
-        vary[parameter.path] = dataclasses.replace(v, **si)
+        low, high = (units.parse(value, parameter.kind, path=f"{where}.{key}")
+                     for key, value in (("low", v.low), ("high", v.high)))
+        step = None if v.step is None else units.parse(v.step, parameter.kind,
+                                                        path=f"{where}.step")
+        vary[parameter.path] = dataclasses.replace(v, low=low, high=high, step=step)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
 

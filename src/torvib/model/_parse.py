@@ -8,6 +8,7 @@ afterwards by :func:`torvib.validate`, the same for file and Python-built models
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _units as units
@@ -30,6 +31,7 @@ from ._types import (
 )
 
 Path = tuple
+T = TypeVar("T")
 
 
 def dotted(path: Path) -> str:
@@ -67,7 +69,12 @@ def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     return units.parse(data[key], kind, path=dotted((*path, key)))
 
 
-def _integer(data: dict, key: str, path: Path, default=None) -> int | None:
+@overload
+def _integer(data: dict, key: str, path: Path, default: int) -> int: ...
+@overload
+def _integer(data: dict, key: str, path: Path, default: None = None) -> int | None: ...
+def _integer(data: dict, key: str, path: Path, default: int | None = None) -> int | None:
+    """A whole number at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
@@ -77,13 +84,25 @@ def _integer(data: dict, key: str, path: Path, default=None) -> int | None:
     return int(value)
 
 
-def _string(data: dict, key: str, path: Path, default=None) -> str | None:
+@overload
+def _string(data: dict, key: str, path: Path, default: str) -> str: ...
+@overload
+def _string(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
+def _string(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
+    """A name at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
     return str(value)
+
+
+def _required(value: T | None, key: str, path: Path) -> T:
+    """A required key's value (``_keys`` checked that it is there)."""
+    if value is None:
+        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+    return value
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -130,9 +149,10 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[str(name)] = _integer(raw, name, (*path, "stations"))
+            stations[str(name)] = _required(_integer(raw, name, (*path, "stations")), name,
+                                            (*path, "stations"))
     return Shaft(
-        material=_string(data, "material", path),
+        material=_required(_string(data, "material", path), "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
         stations=stations,
     )
@@ -187,7 +207,7 @@ def _gear(data, path: Path) -> Gear:
     if at is not None and len(at) != 1:
         raise ModelError("a gear sits at one node", path=dotted((*path, "at")))
     return Gear(
-        teeth=_integer(data, "teeth", path),
+        teeth=_required(_integer(data, "teeth", path), "teeth", path),
         at=at[0] if at else None,
         radius=_value(data, "radius", units.LENGTH, path),
         ground=ground,

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from ..errors import ModelError
 
@@ -50,14 +51,15 @@ _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecon
 
 
 @lru_cache(maxsize=1)
-def registry():
+def registry() -> Any:
     """The shared pint registry (created on first use: pint is slow to start)."""
     import pint
 
     try:
         # pint's on-disk cache of its parsed definitions (the user's cache folder, as
         # matplotlib keeps its font cache) saves most of the registry's start-up time.
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True,
+                                      cache_folder=":auto:")
     except (OSError, RuntimeError, ValueError):
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("rev = revolution")

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from ..errors import ModelError
 from ._geometry import gear_radii
 from ._nodes import Nodes, layout_key, number_nodes
 from ._types import GROUND, Model, SpeedRange, Variable
+
+if TYPE_CHECKING:
+    from ._parameters import Parameter
 
 _RATIO_TOLERANCE = 0.01
 
@@ -122,8 +127,9 @@ def _shaft_values(model: Model) -> None:
                     f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
 
 
-def _refs(nodes: Nodes, refs, path: str, *, ground: bool = False) -> list[int | None]:
-    out = []
+def _refs(nodes: Nodes, refs: Sequence[str], path: str, *,
+          ground: bool = False) -> list[int | None]:
+    out: list[int | None] = []
     for i, ref in enumerate(refs):
         p = f"{path}.{i}" if len(refs) > 1 else path
         if ground and ref == GROUND:
@@ -164,7 +170,7 @@ def _mesh_layout(model: Model, nodes: Nodes) -> None:
                 for role, gear in (("pinion", mesh.pinion), ("wheel", mesh.wheel))]
         if dofs[0] is None and dofs[1] is None:
             raise ModelError("pinion and wheel cannot both be on the ground", path=path)
-        if dofs[0] == dofs[1]:
+        if dofs[0] is not None and dofs[0] == dofs[1]:
             raise ModelError(f"pinion and wheel are at the same node "
                              f"'{nodes.labels[dofs[0]]}'", path=f"{path}.wheel.at")
 
@@ -251,8 +257,8 @@ def _resonance(model: Model) -> None:
         raise ModelError(f"mesh_harmonics must be 1 or more, got {spec.mesh_harmonics!r}",
                          path="resonance.mesh_harmonics")
     _margin(spec.separation_margin, "resonance.separation_margin")
-    for i, order in enumerate(spec.running_orders):
-        _positive(order, f"resonance.running_orders.{i}", "running order")
+    for i, running in enumerate(spec.running_orders):
+        _positive(running, f"resonance.running_orders.{i}", "running order")
     for name, exc in spec.frequencies.items():
         path = f"resonance.frequencies.{name}"
         _positive(exc.frequency_hz, path, "frequency")
@@ -303,7 +309,7 @@ def _tuning(model: Model) -> None:
         _margin(spec.margin, "tuning.margin")
 
 
-def _parameters(model: Model):
+def _parameters(model: Model) -> tuple[Parameter, ...]:
     from ._parameters import parameters
 
     return parameters(model)

@@ -361,18 +361,19 @@ def step_study(modes: Modes, *, number: int, parameter: str,
     cluster_tol
         As in :func:`sensitivity`.
     """
-    steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
+    relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
 
-    def relative(method, step=None):
+    def relative(method: str, step: float | None = None) -> tuple[float, Sensitivity]:
         result = sensitivity(modes, parameters=[parameter], numbers=[number], method=method,
                              step=step, cluster_tol=cluster_tol)
         return float(result.relative[0, 0]), result
 
     analytic, reference = relative("analytic")
-    runs = {method: np.array([relative(method, s)[0] for s in steps])
+    runs = {method: np.array([relative(method, float(s))[0] for s in relative_steps])
             for method in ("forward", "central", "complex-step")}
     return StepStudy(number=int(reference.numbers[0]), parameter=reference.parameters[0],
                      frequency_hz=float(reference.frequencies_hz[0]),
-                     clustered=bool(reference.clustered[0]), analytic=analytic, steps=steps,
+                     clustered=bool(reference.clustered[0]), analytic=analytic,
+                     steps=relative_steps,
                      forward=runs["forward"], central=runs["central"],
                      complex_step=runs["complex-step"])

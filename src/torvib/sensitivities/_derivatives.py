@@ -217,7 +217,7 @@ def parameter_derivatives(system: System,
     chosen = tuple(parameters(model) if chosen is None else chosen)
     index = {name: e for e, name in enumerate(layout.names)}
     param, element, g_k, g_m = [], [], [], []
-    mesh = ([], [], [])
+    mesh: tuple[list[int], list[int], list[float]] = ([], [], [])
     meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, parameter in enumerate(chosen):
         if parameter.path.startswith("gear_meshes."):

@@ -91,7 +91,7 @@ class Problem:
         self.gaps = gaps
         self.targets = tuple(targets)
         self.evaluations = 0
-        self._cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+        self._cache: dict[bytes, tuple[np.ndarray, np.ndarray | None]] = {}
         self.initial_modes = before.modes
         self.numbers, self.fixed, self.options = self._classify()
         sens = sensitivity(before.modes, parameters=self.paths, numbers=list(self.numbers))
@@ -239,18 +239,16 @@ class Problem:
         return self._cache[key]
 
     def _constraints(self, bounds):
-        rows, scale, sign = [], [], []
+        entries: list[tuple[int, float, float]] = []  # (row, 1 / bound, +1 lower, -1 upper)
         for n, (lo, hi) in sorted(bounds.items()):
             r = self.row_of(n)
             if lo > 0:
-                rows.append(r)
-                scale.append(1 / lo)
-                sign.append(1.0)
+                entries.append((r, 1 / lo, 1.0))
             if math.isfinite(hi):
-                rows.append(r)
-                scale.append(1 / hi)
-                sign.append(-1.0)
-        rows, scale, sign = np.array(rows, dtype=int), np.array(scale), np.array(sign)
+                entries.append((r, 1 / hi, -1.0))
+        rows = np.array([e[0] for e in entries], dtype=int)
+        scale = np.array([e[1] for e in entries])
+        sign = np.array([e[2] for e in entries])
 
         def fun(x):
             f, _ = self.evaluate(x)
@@ -329,6 +327,7 @@ class Problem:
             key = (max(0.0, -float(np.min(g, initial=0.0))), self.cost(x))
             if best_key is None or key < best_key:
                 best, best_key = x, key
+        assert best is not None  # two starts were tried
         # SLSQP leaves parameters that do not matter a hair off their start: put them back
         # where the constraints still hold, so that the change names only what matters.
         snapped = np.where(np.abs(best) < 1e-3, 0.0, best)

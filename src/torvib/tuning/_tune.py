@@ -26,7 +26,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -179,7 +179,7 @@ class _Candidate:
     target_fails: tuple[int, ...]
     new_violations: tuple[int, ...]
     worst_target_margin: float
-    choice: dict | None = None
+    choice: dict[int, str] = field(default_factory=dict)  # {} for the original model
 
     @property
     def rank(self) -> tuple:
@@ -229,7 +229,8 @@ def _judge(setup: _Setup, result: Resonance, values: np.ndarray,
             if inverse.get(check.mode - 1, -1) + 1 not in targets:
                 new.append(check.mode)
     return _Candidate(values, setup.problem.objective(values), result, pairing, pairing_mac,
-                      tuple(fails), tuple(new), min(margins) if margins else math.inf, choice)
+                      tuple(fails), tuple(new), min(margins) if margins else math.inf,
+                      choice or {})
 
 
 def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
@@ -243,7 +244,8 @@ def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
         hi = math.floor(v.high / v.step + 1e-9) * v.step
         down = min(max(math.floor(value / v.step + 1e-9) * v.step, lo), hi)
         up = min(max(math.ceil(value / v.step - 1e-9) * v.step, lo), hi)
-        options.append(sorted({down, up}, key=lambda c, x=value: abs(c - x)))
+        nearest_first = [down, up] if abs(down - value) <= abs(up - value) else [up, down]
+        options.append(nearest_first if down != up else [down])
     combos = list(itertools.islice(itertools.product(*options), MAX_ROUNDINGS))
     return [np.array(c) for c in combos]
 
@@ -369,7 +371,7 @@ def _one_by_one(setup: _Setup, sides: dict[int, list[str]],
     cost = {n: min(c.objective for c in alone if c.choice.get(n) in sides[n]) for n in sides}
     accepted: dict[int, str] = {}
     out: list[_Candidate] = []
-    for n in sorted(sides, key=cost.get):
+    for n in sorted(sides, key=lambda m: cost[m]):
         trials = setup.problem.side_choices({**{m: (s,) for m, s in accepted.items()},
                                              n: tuple(sides[n])})
         tried = _solve(setup, trials, f"adding mode {n}")
@@ -379,6 +381,12 @@ def _one_by_one(setup: _Setup, sides: dict[int, list[str]],
         if good:
             accepted = dict(min(good, key=lambda c: c.objective).choice)
     return out
+
+
+def _margin_after(candidate: _Candidate, number: int) -> float:
+    """The margin of the counterpart of original mode ``number`` (inf: above the cut-off)."""
+    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
+    return check.margin if check is not None else math.inf
 
 
 def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
@@ -391,8 +399,7 @@ def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
     uncleared = tuple(
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
-                  best.result.check_of(int(best.pairing[number - 1]) + 1).margin,
-                  _explain(setup, number))
+                  _margin_after(best, number), _explain(setup, number))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     setup.report("feasible" if feasible else "not feasible: best compromise kept")
