@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
@@ -62,7 +63,7 @@ class ExcitationLine:
     low_hz: float
     high_hz: float
 
-    def frequency_hz(self, driver_rpm):
+    def frequency_hz(self, driver_rpm: ArrayLike) -> np.ndarray:
         """Frequency [Hz] at a driver speed [rpm] (scalar or array)."""
         return self.fixed_hz + self.hz_per_rpm * np.asarray(driver_rpm, dtype=float)
 

@@ -7,10 +7,15 @@ number then compares different physical modes. MAC_ij = (a_i^T W b_j)^2 /
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
+if TYPE_CHECKING:
+    from ._modal import Modes
 
-def mac(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
+
+def mac(a: np.ndarray, b: np.ndarray, weight: Any = None) -> np.ndarray:
     """Modal assurance criterion between the columns of ``a`` and of ``b``.
 
     Parameters
@@ -35,7 +40,7 @@ def mac(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
     return np.nan_to_num(out)
 
 
-def paired_mac(reference, other) -> tuple[np.ndarray, np.ndarray]:
+def paired_mac(reference: Modes, other: Modes) -> tuple[np.ndarray, np.ndarray]:
     """For each mode of ``reference``, the index of its counterpart in ``other`` and the MAC
     of the pair.
 
@@ -54,7 +59,7 @@ def paired_mac(reference, other) -> tuple[np.ndarray, np.ndarray]:
     return index, quality
 
 
-def pair_modes(reference, other) -> np.ndarray:
+def pair_modes(reference: Modes, other: Modes) -> np.ndarray:
     """For each mode of ``reference``, the index of its counterpart in ``other`` (-1: none);
     see :func:`paired_mac`."""
     return paired_mac(reference, other)[0]

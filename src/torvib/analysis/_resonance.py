@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
@@ -45,7 +46,8 @@ MARGIN_DEFINITION = (
 )
 
 
-def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.ndarray:
+def separation_margin(mode_low_hz: ArrayLike, mode_high_hz: ArrayLike, exc_low_hz: ArrayLike,
+                      exc_high_hz: ArrayLike) -> np.ndarray:
     """Signed separation margin between mode bands and excitation bands (broadcasting).
 
     Parameters
@@ -73,7 +75,7 @@ def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.
     return out
 
 
-def passes(margin, separation: float):
+def passes(margin: ArrayLike, separation: float) -> np.ndarray:
     """True where |margin| > m (a margin of exactly m fails)."""
     return np.abs(margin) > separation
 

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import ArgumentError, ModelWarning
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..model._units import Kind
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -33,7 +40,7 @@ def signed_percent(fraction: float) -> str:
     return f"{100 * fraction:+.2f}%"
 
 
-def unit_option(text: str, kind, flag: str) -> float:
+def unit_option(text: str, kind: Kind, flag: str) -> float:
     """A command-line value with a unit (``--margin 10%``, ``--speed 990rpm``) in SI.
 
     Raises
@@ -82,14 +89,14 @@ def write_json(data: dict, target: str) -> None:
         raise ArgumentError(f"cannot write '{target}': {exc.strerror}") from None
 
 
-def save_figure(figure, target: str) -> None:
+def save_figure(figure: Figure, target: str) -> None:
     try:
         figure.savefig(target, dpi=120, bbox_inches="tight")
     except (OSError, ValueError) as exc:
         raise ArgumentError(f"cannot write the plot '{target}': {exc}") from None
 
 
-def out(text: str, args) -> None:
+def out(text: str, args: argparse.Namespace) -> None:
     """Print the human-readable table, to stderr when stdout carries JSON."""
     stream = sys.stderr if getattr(args, "json", None) == "-" else sys.stdout
     print(text, file=stream)

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from .common import out, percent, positive_int, save_figure, write_json
 
+if TYPE_CHECKING:
+    from ..analysis import Modes
+    from ..fe import Kinematics, System
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser("modal", help="eigenfrequencies, mode shapes, modal energies",
                               description="Modal analysis of a drivetrain model.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
@@ -29,7 +36,7 @@ def _shares(row, names, count=3) -> str:
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes) -> str:
+def modal_table(modes: Modes) -> str:
     system = modes.system
     names = system.element_names
     rows = []
@@ -47,7 +54,7 @@ def modal_table(modes) -> str:
     return "\n".join(lines)
 
 
-def modal_json(modes) -> dict:
+def modal_json(modes: Modes) -> dict[str, Any]:
     system = modes.system
     names = system.element_names
     return {
@@ -72,7 +79,7 @@ def modal_json(modes) -> dict:
     }
 
 
-def run_modal(args) -> int:
+def run_modal(args: argparse.Namespace) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
@@ -88,7 +95,7 @@ def run_modal(args) -> int:
     return 0
 
 
-def check_summary(system, speeds) -> str:
+def check_summary(system: System, speeds: Kinematics | None) -> str:
     model = system.model
     kinds: dict[str, int] = {}
     for e in system.elements:
@@ -125,7 +132,7 @@ def check_summary(system, speeds) -> str:
     return "\n".join(lines)
 
 
-def run_check(args) -> int:
+def run_check(args: argparse.Namespace) -> int:
     from .. import assemble, kinematics, load
 
     model = load(args.model)

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+import argparse
+from typing import TYPE_CHECKING, Any
 
 from .common import margin_percent, out, save_figure, unit_option, write_json
 
+if TYPE_CHECKING:
+    from ..analysis import ModeCheck, Resonance
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "resonance", help="separation margins of the eigenfrequencies from the excitations",
         description="Check every mode against the gear-mesh, running-speed and user "
@@ -44,7 +48,7 @@ def _speed_range(text: str) -> tuple[float, float]:
             unit_option(high, units.SPEED, "--speed-range"))
 
 
-def options(args) -> dict:
+def options(args: argparse.Namespace) -> dict[str, Any]:
     """Keyword arguments of :func:`torvib.resonance` from the command line."""
     from ..model import _units as units
 
@@ -173,7 +177,7 @@ def _left_out(result) -> list[str]:
     return lines
 
 
-def resonance_text(result) -> str:
+def resonance_text(result: Resonance) -> str:
     """The human-readable report: header, excitations, checks (violations first)."""
     parts = [_header(result, result.modes.system.model.name), _excitation_table(result.excitations),
              _check_table(result), _left_out(result)]
@@ -186,7 +190,7 @@ def _line_json(line) -> dict:
             "high_hz": line.high_hz, "hz_per_rpm": line.hz_per_rpm, "fixed_hz": line.fixed_hz}
 
 
-def check_json(result, k: int, c) -> dict:
+def check_json(result: Resonance, k: int, c: ModeCheck) -> dict[str, Any]:
     """JSON of check ``c``, the ``k``-th of ``result.checks`` (also used by ``tune``)."""
     return {"mode": c.mode, "frequency_hz": c.frequency_hz, "low_hz": c.low_hz,
             "high_hz": c.high_hz, "nearest_excitation": c.nearest_excitation,
@@ -197,7 +201,7 @@ def check_json(result, k: int, c) -> dict:
             "margins": [float(x) for x in result.margins[k]]}
 
 
-def resonance_json(result) -> dict:
+def resonance_json(result: Resonance) -> dict[str, Any]:
     """The results as plain data (``--json``); margins are signed fractions."""
     exc = result.excitations
     low, high = exc.speed_range_rpm
@@ -222,7 +226,7 @@ def resonance_json(result) -> dict:
     }
 
 
-def run_resonance(args) -> int:
+def run_resonance(args: argparse.Namespace) -> int:
     from .. import load
     from ..analysis._resonance import resonance
 

@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .common import mode_list, out, positive_int, save_figure, write_json
+
+if TYPE_CHECKING:
+    from ..model import Parameter
+    from ..sensitivities import Sensitivity, StepStudy
 
 TABLE_TOP = 10
 """Parameters per mode in the table and the plot unless ``--top`` says otherwise."""
@@ -27,7 +33,7 @@ def _number(text: str, *, allow_zero: bool) -> float:
     return value
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     from ..sensitivities._analytic import METHODS
     from ..sensitivities._clusters import CLUSTER_TOL
 
@@ -69,7 +75,7 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_sensitivity)
 
 
-def list_table(chosen) -> str:
+def list_table(chosen: Sequence[Parameter]) -> str:
     width = max([len(p.path) for p in chosen] + [9])
     lines = [f"{'parameter':<{width}}  {'value':>12}  unit"]
     lines += [f"{p.path:<{width}}  {p.value:>12.6g}  {p.unit}" for p in chosen]
@@ -89,7 +95,7 @@ def _mode_heading(result, row: int) -> str:
     return text
 
 
-def sensitivity_table(result, top: int) -> str:
+def sensitivity_table(result: Sensitivity, top: int) -> str:
     model = result.modes.system.model
     method = {"analytic": "analytic (eq. 23-25)", "forward": "forward differences (eq. 18)",
               "central": "central differences", "complex-step": "complex step"}[result.method]
@@ -116,7 +122,7 @@ def sensitivity_table(result, top: int) -> str:
     return "\n".join(lines)
 
 
-def sensitivity_json(result, top: int | None) -> dict:
+def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
     entries = []
     for row, number in enumerate(result.numbers):
         for j in result.ranked(int(number), top=top):
@@ -142,7 +148,8 @@ def sensitivity_json(result, top: int | None) -> dict:
     }
 
 
-def compare(analytic, others: dict, top: int) -> tuple[str, list]:
+def compare(analytic: Sensitivity, others: dict[str, Sensitivity],
+            top: int) -> tuple[str, list[dict[str, Any]]]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
     from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
@@ -183,7 +190,7 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     return "\n".join(lines), rows
 
 
-def study_table(study) -> str:
+def study_table(study: StepStudy) -> str:
     p = study.parameter
     lines = [f"step study: mode {study.number} ({study.frequency_hz:.3f} Hz), {p.path} = "
              f"{p.value:g} {p.unit}; analytic S = {study.analytic:+.10f}"
@@ -197,7 +204,7 @@ def study_table(study) -> str:
     return "\n".join(lines)
 
 
-def study_json(study) -> dict:
+def study_json(study: StepStudy) -> dict[str, Any]:
     return {"mode": study.number, "parameter": study.parameter.path,
             "analytic": study.analytic, "steps": study.steps.tolist(),
             **{m: getattr(study, m.replace("-", "_")).tolist()
@@ -206,7 +213,8 @@ def study_json(study) -> dict:
                for m in ("forward", "central", "complex-step")}}
 
 
-def shapes_report(result, top: int, cluster_tol: float) -> tuple[str, list]:
+def shapes_report(result: Sensitivity, top: int,
+                  cluster_tol: float) -> tuple[str, list[dict[str, Any]]]:
     """Nelson's mode-shape sensitivities of the simple flexible modes of ``result``."""
     from ..sensitivities._nelson import shape_sensitivity
 
@@ -239,7 +247,7 @@ def _modes(args, system):
     return modal(system, n_modes=n_modes)
 
 
-def run_sensitivity(args) -> int:
+def run_sensitivity(args: argparse.Namespace) -> int:
     from .. import assemble, load
     from ..sensitivities._analytic import choose_parameters, sensitivity
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from datetime import date
+from typing import TYPE_CHECKING, Any
 
 from .common import (
     margin_percent,
@@ -15,8 +17,11 @@ from .common import (
     write_json,
 )
 
+if TYPE_CHECKING:
+    from ..tuning import Tuning
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "tune", help="change design parameters so that modes clear the separation margin",
         description="Tune design parameters within bounds so that the chosen modes clear the "
@@ -97,7 +102,7 @@ def _margin(x: float) -> str:
     return "above the cut-off" if x == float("inf") else signed_percent(x)
 
 
-def tune_text(result, model_name: str) -> str:
+def tune_text(result: Tuning, model_name: str) -> str:
     from ..model._parameters import FIELD_KINDS
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
@@ -144,7 +149,7 @@ def tune_text(result, model_name: str) -> str:
     return "\n".join(lines)
 
 
-def tune_json(result, tuned_file: str | None) -> dict:
+def tune_json(result: Tuning, tuned_file: str | None) -> dict[str, Any]:
     from .resonance import check_json
 
     def checks(res):
@@ -171,7 +176,7 @@ def tune_json(result, tuned_file: str | None) -> dict:
     }
 
 
-def run_tune(args) -> int:
+def run_tune(args: argparse.Namespace) -> int:
     from .. import load
     from ..model._units import FRACTION
     from ..model._writer import write_model

@@ -51,7 +51,7 @@ class Element:
     mass: Triplets
 
 
-def coefficients(model: Model, layout: Structure):
+def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
     """Element coefficients of K and M, in the order the layout's triplets refer to them.
 
     Shaft section: k_e, m_e (theory.md 2); disk: J / (nodes it is spread over); spring: k;

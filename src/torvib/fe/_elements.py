@@ -7,18 +7,20 @@ derivatives of element matrices are exact to round-off).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..model._geometry import gear_radii
 from ..model._types import GearMesh, Material, Section
 
 
-def polar_moment(outer_diameter, inner_diameter):
+def polar_moment(outer_diameter: Any, inner_diameter: Any) -> Any:
     """Jp = pi (D^4 - d^4) / 32 [m^4] (theory.md section 2)."""
     return np.pi * (outer_diameter**4 - inner_diameter**4) / 32.0
 
 
-def shaft_element(material: Material, section: Section):
+def shaft_element(material: Material, section: Section) -> tuple[Any, Any]:
     """Coefficients (k_e, m_e) of one finite element of a section.
 
     K_e = k_e [[1, -1], [-1, 1]] with k_e = G Jp / l_e [N m/rad];
@@ -49,7 +51,7 @@ def teeth_ratio(mesh: GearMesh) -> float:
     return -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
 
 
-def mesh_block(mesh: GearMesh):
+def mesh_block(mesh: GearMesh) -> np.ndarray:
     """The 2x2 mesh stiffness block K_G over (pinion, wheel) [N m/rad].
 
     K_G = k_G cos^2(alpha) cos^2(beta) [[r_p^2, s r_p r_w], [s r_p r_w, r_w^2]].
@@ -61,7 +63,7 @@ def mesh_block(mesh: GearMesh):
     return np.array([[c * r_p * r_p, s * c * r_p * r_w], [s * c * r_p * r_w, c * r_w * r_w]])
 
 
-def mesh_ratio(mesh: GearMesh):
+def mesh_ratio(mesh: GearMesh) -> Any:
     """phi_w / phi_p in a rigid-body motion: -s r_p / r_w (zero tooth deflection)."""
     r_p, r_w = gear_radii(mesh)
     return -mesh_sign(mesh) * r_p / r_w

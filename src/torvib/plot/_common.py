@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from typing import Any
 
-def pyplot():
+
+def pyplot() -> Any:
     """matplotlib.pyplot, imported on first use only."""
     import matplotlib.pyplot as plt
 

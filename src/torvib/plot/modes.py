@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import pyplot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..analysis import Modes
 
 
 def _layout(system):
@@ -26,7 +34,8 @@ def _layout(system):
     return placed
 
 
-def mode_shapes(modes, *, numbers=None, max_panels: int = 12):
+def mode_shapes(modes: Modes, *, numbers: Sequence[int] | None = None,
+                max_panels: int = 12) -> Figure:
     """Mode shapes along each shaft, one panel a mode.
 
     Parameters

@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import pyplot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..analysis import Resonance
 
 _KIND_COLORS = {"mesh": "C0", "running": "C2", "order": "C4", "frequency": "C1"}
 _FAIL = "#d62728"
@@ -87,7 +94,7 @@ def _left_out_note(fig, result) -> None:
                  fontsize=7, color="0.35")
 
 
-def frequency_chart(result, *, tuned=None):
+def frequency_chart(result: Resonance, *, tuned: Resonance | None = None) -> Figure:
     """Eigenfrequencies against the excitations with their margin bands (paper's Fig. 4).
 
     Parameters
@@ -166,7 +173,7 @@ def _speed_lines(ax, result, x_max: float, y_max: float) -> None:
                     rotation=90, ha="center", va="bottom", color=_KIND_COLORS[line.kind])
 
 
-def campbell_diagram(result, *, max_speed_rpm: float | None = None):
+def campbell_diagram(result: Resonance, *, max_speed_rpm: float | None = None) -> Figure:
     """Interference (Campbell) diagram: natural frequencies against the excitation lines.
 
     Parameters

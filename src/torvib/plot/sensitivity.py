@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import pyplot
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def sensitivity_bars(result, *, numbers=None, top: int = 10, max_panels: int = 6):
+    from ..sensitivities import Sensitivity
+
+
+def sensitivity_bars(result: Sensitivity, *, numbers: Sequence[int] | None = None,
+                     top: int = 10, max_panels: int = 6) -> Figure:
     """Relative sensitivities S = (p/f) df/dp of each mode, largest |S| first.
 
     Parameters

@@ -35,6 +35,7 @@ import numpy as np
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
     CLUSTER_TOL,
@@ -149,7 +150,7 @@ class Sensitivity(ParameterColumns):
         return shapes @ cluster.rotations[parameter]
 
 
-def choose_parameters(model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
+def choose_parameters(model: Model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
     """Parameters by full or short path (default all), duplicates dropped.
 
     Raises

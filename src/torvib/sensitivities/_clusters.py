@@ -6,6 +6,7 @@ chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensiti
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,7 +79,7 @@ def _upper(size: int) -> tuple[np.ndarray, np.ndarray]:
     return a, np.concatenate([np.arange(i, size) for i in range(size)])
 
 
-def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
+def cluster_pairs(groups: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """0-based mode indices (a, b), a <= b, of every entry of every cluster's D, in order."""
     upper = {size: _upper(size) for size in {len(g) for g in groups}}
     empty = np.zeros(0, dtype=np.intp)
@@ -86,7 +87,8 @@ def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
             np.concatenate([empty, *(g[upper[len(g)][1]] for g in groups)]))
 
 
-def eigenspace_derivatives(groups, dk: np.ndarray, dm: np.ndarray, lam: np.ndarray) -> list:
+def eigenspace_derivatives(groups: Sequence[np.ndarray], dk: np.ndarray, dm: np.ndarray,
+                           lam: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """Derivatives of repeated eigenvalues over their eigenspaces (theory.md 6).
 
     Parameters

@@ -53,7 +53,8 @@ class ParameterDerivatives:
     mass_cols: np.ndarray
     n_dof: int
 
-    def quadratic(self, a: np.ndarray, b: np.ndarray | None = None):
+    def quadratic(self, a: np.ndarray,
+                  b: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """a_k^T (dK/dp_j) b_k and a_k^T (dM/dp_j) b_k for every column pair and parameter.
 
         Parameters
@@ -71,12 +72,12 @@ class ParameterDerivatives:
         dm = self.mass @ (a[self.mass_rows] * b[self.mass_cols])
         return np.asarray(dk), np.asarray(dm)
 
-    def times(self, v: np.ndarray):
+    def times(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dK/dp_j) v and (dM/dp_j) v for every parameter: two ``P x n_dof`` arrays."""
         return (_times(self.stiffness, self.stiffness_rows, self.stiffness_cols, v, self.n_dof),
                 _times(self.mass, self.mass_rows, self.mass_cols, v, self.n_dof))
 
-    def matrices(self, j: int):
+    def matrices(self, j: int) -> tuple[csr_matrix, csr_matrix]:
         """dK/dp_j and dM/dp_j as sparse ``n_dof x n_dof`` matrices (for checks and tests)."""
         shape = (self.n_dof, self.n_dof)
         k = self.stiffness[[j]].toarray().ravel()

@@ -21,6 +21,8 @@ M) v_b (as :func:`torvib.sensitivities._clusters.eigenspace_derivatives`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from scipy.sparse import bmat, csc_matrix
 from scipy.sparse.linalg import splu
@@ -55,7 +57,8 @@ def _frequencies(reference: Modes, model, groups, *, descending: bool) -> np.nda
     return f
 
 
-def finite_differences(modes: Modes, chosen, groups, *, step: float,
+def finite_differences(modes: Modes, chosen: Sequence[Parameter],
+                       groups: Sequence[np.ndarray], *, step: float,
                        scheme: str) -> np.ndarray:
     """d f / d p of every mode by forward (eq. 18) or central differences.
 
@@ -151,7 +154,8 @@ def _newton_sparse(k, m, lam, shapes) -> np.ndarray:
     return out
 
 
-def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.ndarray:
+def complex_step(modes: Modes, chosen: Sequence[Parameter], needed: np.ndarray,
+                 groups: Sequence[np.ndarray], *, step: float) -> np.ndarray:
     """d f / d p of the ``needed`` modes (0-based) by the complex step.
 
     Returns ``n_modes x P`` [Hz per SI unit]; rows not needed and rigid-body modes are 0.

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -16,7 +17,8 @@ from ..analysis._modal import modal
 from ..analysis._resonance import Resonance
 from ..errors import ModelError
 from ..fe._assembly import assemble
-from ..model._parameters import with_values
+from ..model._parameters import Parameter, with_values
+from ..model._types import Model, Variable
 from ..sensitivities._analytic import sensitivity
 
 INSIDE = 1e-4
@@ -79,7 +81,8 @@ class Problem:
     for repeatedly at the same points.
     """
 
-    def __init__(self, model, variables, before: Resonance, gaps: Gaps, targets) -> None:
+    def __init__(self, model: Model, variables: Sequence[tuple[Parameter, Variable]],
+                 before: Resonance, gaps: Gaps, targets: Sequence[int]) -> None:
         self.model = model
         self.variables = variables
         self.paths = [p.path for p, _ in variables]
@@ -216,7 +219,7 @@ class Problem:
             total += need * need / reach if reach > 0 else math.inf
         return total
 
-    def evaluate(self, x: np.ndarray):
+    def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Frequencies [Hz] of the constrained modes at x, and df/dx (``modes x params``)."""
         key = x.tobytes()
         if key not in self._cache:

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis._pairing import paired_mac
-from ..analysis._resonance import Resonance, resonance
+from ..analysis._resonance import ModeCheck, Resonance, resonance
 from ..errors import ArgumentError, ModelError
 from ..model._parameters import Parameter, resolve, with_values
 from ..model._types import Model, Variable
@@ -137,7 +137,7 @@ class Tuning:
     problems: int
     evaluations: int
 
-    def after_of(self, mode: int):
+    def after_of(self, mode: int) -> ModeCheck | None:
         """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""
         return self.after.check_of(int(self.pairing[mode - 1]) + 1)
 
