@@ -7,12 +7,11 @@ number then compares different physical modes. MAC_ij = (a_i^T W b_j)^2 /
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from ._modal import Modes
+from ._modal import Modes
 
 
 def mac(a: np.ndarray, b: np.ndarray, weight: Any = None) -> np.ndarray:
