@@ -13,6 +13,12 @@ energy share times (omega h / c)^2 / 24, with c = sqrt(G / rho).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._resonance import Resonance
+
 import math
 import warnings
 from dataclasses import dataclass
@@ -143,7 +149,8 @@ def _greedy_pairs(score: np.ndarray) -> np.ndarray:
     return counterpart
 
 
-def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -> Convergence:
+def convergence(modes: Modes, *, numbers: Iterable[int] | None = None,
+                tolerance: float | None = None) -> Convergence:
     """Estimate the discretisation error of modes by re-solving with elements doubled.
 
     Parameters
@@ -211,7 +218,7 @@ def _verdict_changes(resonance, mode: int, frequency_hz: float) -> bool:
     return ok != check.ok
 
 
-def convergence_warnings(result: Convergence, *, resonance=None,
+def convergence_warnings(result: Convergence, *, resonance: Resonance | None = None,
                          source: str | None = None) -> None:
     """Issue a :class:`~torvib.errors.ModelWarning` per mode whose estimated error exceeds
     the tolerance, or (given the ``resonance`` check) whose verdict changes at the converged

@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
@@ -62,7 +63,7 @@ class ExcitationLine:
     low_hz: float
     high_hz: float
 
-    def frequency_hz(self, driver_rpm):
+    def frequency_hz(self, driver_rpm: ArrayLike) -> np.ndarray:
         """Frequency [Hz] at a driver speed [rpm] (scalar or array)."""
         return self.fixed_hz + self.hz_per_rpm * np.asarray(driver_rpm, dtype=float)
 
@@ -167,7 +168,7 @@ def _body_names(system: System) -> dict[int, str]:
         if "." not in label:
             rigid.setdefault(int(system.body[dof]), []).append(label)
     names = {}
-    for body in range(int(system.body.max()) + 1):
+    for body in range(system.n_bodies):
         parts = list(shafts.get(body, []))
         bodies = rigid.get(body, [])
         if not parts:
@@ -206,7 +207,7 @@ def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]
 
 def _running_lines(system: System, kin: Kinematics, orders, speeds) -> list[ExcitationLine]:
     names = _body_names(system)
-    by_body = {}
+    by_body: dict[int, float] = {}
     for dof, body in enumerate(system.body):
         by_body.setdefault(int(body), abs(float(kin.ratio[dof])))
     # A body the driver does not turn (NaN ratio) has no running speed to excite.

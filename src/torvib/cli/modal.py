@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from .common import out, percent, positive_int, save_figure, write_json
 
+if TYPE_CHECKING:
+    from ..analysis import Modes
+    from ..analysis._convergence import Convergence
+    from ..fe import Kinematics, System
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser("modal", help="eigenfrequencies, mode shapes, modal energies",
                               description="Modal analysis of a drivetrain model.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
@@ -35,7 +43,7 @@ def _shares(row, names, count=3) -> str:
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes) -> str:
+def modal_table(modes: Modes) -> str:
     system = modes.system
     names = system.element_names
     rows = []
@@ -53,7 +61,7 @@ def modal_table(modes) -> str:
     return "\n".join(lines)
 
 
-def modal_json(modes) -> dict:
+def modal_json(modes: Modes) -> dict[str, Any]:
     system = modes.system
     names = system.element_names
     return {
@@ -78,7 +86,7 @@ def modal_json(modes) -> dict:
     }
 
 
-def convergence_table(conv) -> str:
+def convergence_table(conv: Convergence) -> str:
     """The discretisation estimate, one line per mode."""
     lines = [f"discretisation error (every shaft element halved, Richardson extrapolation; "
              f"tolerance {100 * conv.tolerance:g} %):",
@@ -93,7 +101,7 @@ def convergence_table(conv) -> str:
     return "\n".join(lines)
 
 
-def convergence_json(conv) -> list[dict]:
+def convergence_json(conv: Convergence) -> list[dict]:
     return [{"mode": n, "frequency_hz": float(conv.frequencies_hz[k]),
              "halved_hz": float(conv.refined_hz[k]),
              "extrapolated_hz": float(conv.extrapolated_hz[k]),
@@ -101,7 +109,7 @@ def convergence_json(conv) -> list[dict]:
              "sections": list(conv.sections[k])} for k, n in enumerate(conv.modes)]
 
 
-def run_modal(args) -> int:
+def run_modal(args: argparse.Namespace) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
@@ -128,7 +136,7 @@ def run_modal(args) -> int:
     return 0
 
 
-def body_speeds(system, speeds) -> dict[str, float | None]:
+def body_speeds(system: System, speeds: Kinematics) -> dict[str, float | None]:
     """Speed [rpm] of each shaft and rigid body (None: the driver does not turn it)."""
     rpm = speeds.speed_rpm()
     out: dict[str, float | None] = {}
@@ -139,7 +147,7 @@ def body_speeds(system, speeds) -> dict[str, float | None]:
     return out
 
 
-def check_summary(system, speeds) -> str:
+def check_summary(system: System, speeds: Kinematics | None) -> str:
     model = system.model
     kinds: dict[str, int] = {}
     for e in system.elements:
@@ -175,7 +183,7 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-def check_json(system, speeds, conv) -> dict:
+def check_json(system: System, speeds: Kinematics | None, conv: Convergence) -> dict:
     """``torvib check --json``: nodes, speeds, mesh frequencies (None: not driven)."""
     rpm = speeds.speed_rpm() if speeds is not None else None
     data = {
@@ -197,7 +205,7 @@ def check_json(system, speeds, conv) -> dict:
     return data
 
 
-def run_check(args) -> int:
+def run_check(args: argparse.Namespace) -> int:
     import warnings
 
     from .. import assemble, kinematics, load

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -168,8 +168,8 @@ class TorqueRows:
 
     element: np.ndarray
     spans: tuple[tuple[int, int], ...]
-    elastic: csr_matrix
-    viscous: csr_matrix
+    elastic: Any  # scipy.sparse.csr_matrix (not imported on the dense path)
+    viscous: Any  # scipy.sparse.csr_matrix
     loss_factor: np.ndarray
 
     @property

@@ -2,7 +2,7 @@
 
 This is the input boundary: key names, types and unit strings are checked and converted
 here, and every problem is reported with its key path. Values are checked (sizes, references)
-afterwards by :func:`torvib.validate.validate`, the same for file and Python-built models.
+afterwards by :func:`torvib.validate`, the same for file and Python-built models.
 """
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 import warnings
 from collections.abc import Callable
+from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _limits as limits
@@ -38,6 +39,7 @@ from ._types import (
 )
 
 Path = tuple
+T = TypeVar("T")
 
 
 def dotted(path: Path) -> str:
@@ -87,9 +89,16 @@ def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     return value
 
 
-def _integer(data: dict, key: str, path: Path, default=None, *, field: str | None = None
-             ) -> int | None:
-    """A whole number, finite and within its range (:data:`limits.WHOLE_RANGES`)."""
+@overload
+def _integer(data: dict, key: str, path: Path, default: int, *,
+             field: str | None = None) -> int: ...
+@overload
+def _integer(data: dict, key: str, path: Path, default: None = None, *,
+             field: str | None = None) -> int | None: ...
+def _integer(data: dict, key: str, path: Path, default: int | None = None, *,
+             field: str | None = None) -> int | None:
+    """A whole number at ``key`` (``default`` where the key is absent), finite and within its
+    range (:data:`limits.WHOLE_RANGES`)."""
     if key not in data:
         return default
     return limits.whole(data[key], field or key, path=dotted((*path, key)))
@@ -106,13 +115,25 @@ def _name(key: object, path: Path) -> str:
     return str(key)
 
 
-def _string(data: dict, key: str, path: Path, default=None) -> str | None:
+@overload
+def _string(data: dict, key: str, path: Path, default: str) -> str: ...
+@overload
+def _string(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
+def _string(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
+    """A name at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
     return _name(value, (*path, key))
+
+
+def _required(value: T | None, key: str, path: Path) -> T:
+    """A required key's value (``_keys`` checked that it is there)."""
+    if value is None:
+        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+    return value
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -163,10 +184,11 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[_name(name, (*path, "stations"))] = _integer(
-                raw, name, (*path, "stations"), field="stations")
+            stations[_name(name, (*path, "stations"))] = _required(
+                _integer(raw, name, (*path, "stations"), field="stations"), name,
+                (*path, "stations"))
     return Shaft(
-        material=_string(data, "material", path),
+        material=_required(_string(data, "material", path), "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
         stations=stations,
     )
@@ -242,7 +264,7 @@ def _gear(data, path: Path) -> Gear:
     if at is not None and len(at) != 1:
         raise ModelError("a gear sits at one node", path=dotted((*path, "at")))
     return Gear(
-        teeth=_integer(data, "teeth", path),
+        teeth=_required(_integer(data, "teeth", path), "teeth", path),
         at=at[0] if at else None,
         radius=_value(data, "radius", units.LENGTH, path),
         ground=ground,
@@ -339,7 +361,7 @@ def _number(data: dict, key: str, path: Path, default=None) -> float | None:
     return float(value)
 
 
-def speed_torque(data, path: Path) -> SpeedTorque:
+def speed_torque(data: object, path: Path) -> SpeedTorque:
     """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
     table ``{speeds: [...], values: [...]}``."""
     if not isinstance(data, dict):
@@ -503,7 +525,7 @@ def model_from_dict(data: dict) -> Model:
     """Build a model from plain data laid out as a model file (see ``docs/model-file.md``).
 
     Values may be SI numbers or unit strings. The result is not yet validated: use
-    :func:`torvib.load` or :func:`torvib.validate.validate`.
+    :func:`torvib.load` or :func:`torvib.validate`.
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)

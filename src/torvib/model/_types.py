@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._frozen import FrozenDict, freeze_fields
 
@@ -308,7 +309,7 @@ class SpeedTorque:
     def constant(self) -> bool:
         return self.speeds_rpm is None and (self.at_speed_rpm is None or self.exponent == 0)
 
-    def at(self, speed_rpm):
+    def at(self, speed_rpm: ArrayLike) -> np.ndarray:
         """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
         n = np.abs(np.asarray(speed_rpm, dtype=float))
         if self.speeds_rpm is not None:

@@ -16,8 +16,10 @@ import contextlib
 import contextvars
 import math
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from ..errors import ModelError, ModelWarning
 
@@ -62,7 +64,7 @@ _EXPLICIT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_units_e
 
 
 @contextlib.contextmanager
-def explicit(flag: bool = True):
+def explicit(flag: bool = True) -> Iterator[None]:
     """Within the block, a plain number for a dimensioned value is an error
     (the model file's ``units: explicit``)."""
     token = _EXPLICIT.set(bool(flag))
@@ -98,14 +100,15 @@ _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecon
 
 
 @lru_cache(maxsize=1)
-def registry():
+def registry() -> Any:
     """The shared pint registry (created on first use: pint is slow to start)."""
     import pint
 
     try:
         # pint's on-disk cache of its parsed definitions (the user's cache folder, as
         # matplotlib keeps its font cache) saves most of the registry's start-up time.
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True,
+                                      cache_folder=":auto:")
     except (OSError, RuntimeError, ValueError):
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("rev = revolution")

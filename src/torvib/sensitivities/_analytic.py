@@ -5,11 +5,11 @@ Analytic (paper eq. 23-25), for a simple eigenvalue and a mass-normalised mode v
     d lambda / d p = v^T (dK/dp - lambda dM/dp) v,   d f / d p = (d lambda / d p) / (8 pi^2 f)
     relative sensitivity  S = (d f / d p) p / f
 
-with dK/dp and dM/dp exact at element level (:mod:`torvib.derivatives`). A rigid-body mode
+with dK/dp and dM/dp exact at element level (:mod:`._derivatives`). A rigid-body mode
 has derivative 0: its frequency stays 0 whatever the parameters (v^T dK v = 0 because K v = 0
 for every parameter value, and lambda = 0).
 
-Repeated and close eigenvalues (:mod:`torvib.clusters`). Modes whose frequencies lie within
+Repeated and close eigenvalues (:mod:`._clusters`). Modes whose frequencies lie within
 a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1}, chained) form a *cluster*. For a
 cluster the eigenvectors are not defined one by one, and the derivative of a repeated
 eigenvalue is an eigenvalue mu_k of the small matrix D = V^T (dK/dp - lambda dM/dp) V over
@@ -22,7 +22,7 @@ mode shapes that the modes continue into. For a pair split by a gap much smaller
 design change, this is what the frequencies do; the simple formula holds only for changes
 small against the gap. Clustered modes are flagged in the result.
 
-Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`torvib.numerical`.
+Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`.
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ import numpy as np
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
     CLUSTER_TOL,
@@ -43,7 +44,7 @@ from ._clusters import (
     eigenspace_derivatives,
     find_clusters,
 )
-from ._derivatives import parameter_derivatives
+from ._derivatives import frequency_derivatives, parameter_derivatives
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 
@@ -149,7 +150,7 @@ class Sensitivity(ParameterColumns):
         return shapes @ cluster.rotations[parameter]
 
 
-def choose_parameters(model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
+def choose_parameters(model: Model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
     """Parameters by full or short path (default all), duplicates dropped.
 
     Raises
@@ -229,10 +230,7 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
             plan.groups, dk[:, n:], dm[:, n:], lam), strict=True):
         dlam[members] = mu.T
         rotations.append(q)
-    f = modes.frequencies_hz
-    with np.errstate(divide="ignore", invalid="ignore"):
-        df = np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
-    return df, rotations
+    return frequency_derivatives(modes, dlam), rotations
 
 
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
@@ -252,7 +250,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         but the highest, see :func:`choose_modes`).
     method
         ``"analytic"`` (eq. 23-25), ``"forward"`` (eq. 18), ``"central"`` differences, or
-        ``"complex-step"`` (see :mod:`torvib.numerical`).
+        ``"complex-step"`` (see :mod:`torvib.sensitivities._numerical`).
     step
         Relative step of a numerical method; default :data:`DEFAULT_STEP`.
     cluster_tol
@@ -364,18 +362,19 @@ def step_study(modes: Modes, *, number: int, parameter: str,
     cluster_tol
         As in :func:`sensitivity`.
     """
-    steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
+    relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
 
-    def relative(method, step=None):
+    def relative(method: str, step: float | None = None) -> tuple[float, Sensitivity]:
         result = sensitivity(modes, parameters=[parameter], numbers=[number], method=method,
                              step=step, cluster_tol=cluster_tol)
         return float(result.relative[0, 0]), result
 
     analytic, reference = relative("analytic")
-    runs = {method: np.array([relative(method, s)[0] for s in steps])
+    runs = {method: np.array([relative(method, float(s))[0] for s in relative_steps])
             for method in ("forward", "central", "complex-step")}
     return StepStudy(number=int(reference.numbers[0]), parameter=reference.parameters[0],
                      frequency_hz=float(reference.frequencies_hz[0]),
-                     clustered=bool(reference.clustered[0]), analytic=analytic, steps=steps,
+                     clustered=bool(reference.clustered[0]), analytic=analytic,
+                     steps=relative_steps,
                      forward=runs["forward"], central=runs["central"],
                      complex_step=runs["complex-step"])

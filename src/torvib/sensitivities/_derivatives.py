@@ -2,7 +2,7 @@
 
 A design parameter touches a few elements only: a section's diameter one shaft section, a
 material every section made of it, a face width one gear mesh. Every triplet of the assembly
-(:mod:`torvib.assembly`) is one of its element's coefficients times a fixed pattern, so the
+(:mod:`torvib.fe._assembly`) is one of its element's coefficients times a fixed pattern, so the
 derivative of a triplet's value is the value times a logarithmic derivative,
 
     d(value_t)/dp = value_t * d ln(coefficient)/dp,
@@ -18,10 +18,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..analysis._modal import Modes
 from ..fe._assembly import System
 from ..model._parameters import Parameter, parameters
 from ..model._types import GearMesh, Model
@@ -47,15 +48,16 @@ class ParameterDerivatives:
     """
 
     parameters: tuple[Parameter, ...]
-    stiffness: csr_matrix
-    mass: csr_matrix
+    stiffness: Any  # scipy.sparse.csr_matrix (imported on use)
+    mass: Any  # scipy.sparse.csr_matrix
     stiffness_rows: np.ndarray
     stiffness_cols: np.ndarray
     mass_rows: np.ndarray
     mass_cols: np.ndarray
     n_dof: int
 
-    def quadratic(self, a: np.ndarray, b: np.ndarray | None = None):
+    def quadratic(self, a: np.ndarray,
+                  b: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """a_k^T (dK/dp_j) b_k and a_k^T (dM/dp_j) b_k for every column pair and parameter.
 
         Parameters
@@ -73,12 +75,12 @@ class ParameterDerivatives:
         dm = self.mass @ (a[self.mass_rows] * b[self.mass_cols])
         return np.asarray(dk), np.asarray(dm)
 
-    def times(self, v: np.ndarray):
+    def times(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dK/dp_j) v and (dM/dp_j) v for every parameter: two ``P x n_dof`` arrays."""
         return (_times(self.stiffness, self.stiffness_rows, self.stiffness_cols, v, self.n_dof),
                 _times(self.mass, self.mass_rows, self.mass_cols, v, self.n_dof))
 
-    def matrices(self, j: int):
+    def matrices(self, j: int) -> tuple[csr_matrix, csr_matrix]:
         """dK/dp_j and dM/dp_j as sparse ``n_dof x n_dof`` matrices (for checks and tests)."""
         from scipy.sparse import csr_matrix
 
@@ -87,6 +89,14 @@ class ParameterDerivatives:
         m = self.mass[[j]].toarray().ravel()
         return (csr_matrix((k, (self.stiffness_rows, self.stiffness_cols)), shape=shape),
                 csr_matrix((m, (self.mass_rows, self.mass_cols)), shape=shape))
+
+
+def frequency_derivatives(modes: Modes, dlam: np.ndarray) -> np.ndarray:
+    """d f / d p = (d lambda / d p) / (8 pi^2 f) (paper eq. 24) of every mode row of ``dlam``
+    (``n_modes x P``); exactly 0 for rigid-body modes (their frequency stays 0)."""
+    f = modes.frequencies_hz
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
 
 
 def _times(derivative: csr_matrix, rows, cols, v, n_dof) -> np.ndarray:
@@ -205,7 +215,7 @@ def parameter_derivatives(system: System,
     system
         The assembled model; its ``model`` gives the parameter values.
     chosen
-        Parameters from :func:`torvib.parameters.parameters` (full paths).
+        Parameters from :func:`torvib.parameters` (full paths).
 
     Returns
     -------
@@ -217,7 +227,7 @@ def parameter_derivatives(system: System,
     chosen = tuple(parameters(model) if chosen is None else chosen)
     index = {name: e for e, name in enumerate(layout.names)}
     param, element, g_k, g_m = [], [], [], []
-    mesh = ([], [], [])
+    mesh: tuple[list[int], list[int], list[float]] = ([], [], [])
     meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, parameter in enumerate(chosen):
         if parameter.path.startswith("gear_meshes."):
