@@ -169,8 +169,9 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     vectors = np.array(vectors, dtype=float)
     values[:n_rigid] = 0.0
     if n_rigid:
-        # the dense path keeps to the dense M it has (no scipy.sparse for a small model)
-        mass = system.dense()[1] if solver == "dense" else system.mass
+        # a small model keeps to the dense M it has (no scipy.sparse); from a few hundred
+        # DOF the sparse products are far cheaper (M @ V dense is n^3)
+        mass = system.dense()[1] if solver == "dense" and n <= SPARSE_FROM else system.mass
         rigid_basis = _rigid_basis(system, mass)
         vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
         # The solver's flexible modes carry round-off along the (exactly known) null space

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
+import operator
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,33 +62,120 @@ def _parameter_fields(cls) -> tuple[str, ...]:
     return tuple(f.name for f in dataclasses.fields(cls) if f.name in FIELD_KINDS)
 
 
-def _numeric_fields(obj, prefix: str):
-    for name in _parameter_fields(type(obj)):
-        value = getattr(obj, name)
-        if isinstance(value, float | int):
-            # An inner diameter of 0 (a solid shaft) has a derivative of 0 and no relative
-            # change; it is listed only for hollow sections.
-            if name == "inner_diameter" and value == 0:
-                continue
-            yield Parameter(f"{prefix}.{name}", float(value), FIELD_KINDS[name])
+def _runs(model: Model) -> list:
+    """The parts that hold parameters, in file order, in runs: (objects, a function giving
+    their key path prefixes). Prefixes are built only when a catalogue is new."""
+    meshes = model.gear_meshes
+    return [
+        (list(model.materials.values()), lambda: [f"materials.{n}" for n in model.materials]),
+        ([x for shaft in model.shafts.values() for x in shaft.sections],
+         lambda: [f"shafts.{n}.sections.{i}" for n, shaft in model.shafts.items()
+                  for i in range(len(shaft.sections))]),
+        (list(model.disks.values()), lambda: [f"disks.{n}" for n in model.disks]),
+        (list(model.springs.values()), lambda: [f"springs.{n}" for n in model.springs]),
+        ([x for mesh in meshes.values() for x in (mesh, mesh.pinion, mesh.wheel)],
+         lambda: [f"gear_meshes.{n}{role}" for n in meshes for role in ("", ".pinion", ".wheel")]),
+    ]
+
+
+def _is_parameter(name: str, value) -> bool:
+    # An inner diameter of 0 (a solid shaft) has a derivative of 0 and no relative change;
+    # it is listed only for hollow sections.
+    return isinstance(value, float | int) and not (name == "inner_diameter" and value == 0)
+
+
+def _run_fields(objects: list) -> tuple[object, list, set]:
+    """(class key, field names of each object, all field names) of a run of parts."""
+    classes = set(map(type, objects))
+    if len(classes) == 1:
+        cls = classes.pop()
+        fields = _parameter_fields(cls)
+        return cls, [fields] * len(objects), set(fields)
+    per_object = [_parameter_fields(type(x)) for x in objects]
+    return tuple(map(type, objects)), per_object, {n for names in per_object for n in names}
+
+
+def _field_values(objects: list, cls, fields: list) -> list:
+    """The values of every field of every object, object by object (C loops for one class)."""
+    if not isinstance(cls, type):
+        return [getattr(x, name) for x, own in zip(objects, fields, strict=True) for name in own]
+    if not objects or not fields[0]:
+        return []
+    if len(fields[0]) == 1:
+        return list(map(operator.attrgetter(fields[0][0]), objects))
+    return list(itertools.chain.from_iterable(map(operator.attrgetter(*fields[0]), objects)))
+
+
+_CATALOGUES: OrderedDict = OrderedDict()
+_CATALOGUES_SIZE = 16
+
+
+@dataclass(eq=False)
+class _Catalogue:
+    """A catalogue as last built: its parameters and the bit patterns of their values."""
+
+    parameters: tuple[Parameter, ...]
+    bits: np.ndarray
 
 
 def parameters(model: Model) -> tuple[Parameter, ...]:
-    """All design parameters of a model, in file order."""
-    out: list[Parameter] = []
-    for name, material in model.materials.items():
-        out.extend(_numeric_fields(material, f"materials.{name}"))
-    for name, shaft in model.shafts.items():
-        for i, section in enumerate(shaft.sections):
-            out.extend(_numeric_fields(section, f"shafts.{name}.sections.{i}"))
-    for group in ("disks", "springs"):
-        for name, item in getattr(model, group).items():
-            out.extend(_numeric_fields(item, f"{group}.{name}"))
-    for name, mesh in model.gear_meshes.items():
-        out.extend(_numeric_fields(mesh, f"gear_meshes.{name}"))
-        for role in ("pinion", "wheel"):
-            out.extend(_numeric_fields(getattr(mesh, role), f"gear_meshes.{name}.{role}"))
-    return tuple(out)
+    """All design parameters of a model, in file order.
+
+    The catalogue (paths and kinds) is remembered per *catalogue layout*: the part names in
+    their order, the classes of the parts and which of their fields hold parameters (a gear
+    radius may be None, an inner diameter 0) - exactly what the paths depend on. The values
+    are read afresh on every call; a remembered :class:`Parameter` is reused only where its
+    value is the same to the bit.
+    """
+    key: list = [tuple(model.materials), tuple(len(x.sections) for x in model.shafts.values()),
+                 tuple(model.shafts), tuple(model.disks), tuple(model.springs),
+                 tuple(model.gear_meshes)]
+    runs = _runs(model)
+    values: list[float] = []
+    kept = []
+    for objects, _ in runs:
+        cls, fields, names = _run_fields(objects)
+        raw = _field_values(objects, cls, fields)
+        if "inner_diameter" not in names and set(map(type, raw)) <= {float, int}:
+            keep = None  # every field of every part is a parameter
+            values.extend(map(float, raw))
+        else:
+            flags = [isinstance(v, float | int) for v in raw]
+            if "inner_diameter" in names:  # as _is_parameter: a solid section's 0 is none
+                at = 0
+                for own in fields:
+                    if "inner_diameter" in own:
+                        i = at + own.index("inner_diameter")
+                        flags[i] = flags[i] and raw[i] != 0
+                    at += len(own)
+            keep = tuple(flags)
+            values.extend([float(v) for v, k in zip(raw, keep, strict=True) if k])
+        key.append((cls, keep))
+        kept.append((fields, keep))
+    bits = np.array(values, dtype=float).view(np.int64)
+    hit = _CATALOGUES.get(tuple(key))
+    if hit is None:
+        out = []
+        value = iter(values)
+        for (_, prefixes), (fields, keep) in zip(runs, kept, strict=True):
+            paths = [(prefix, name) for prefix, own in zip(prefixes(), fields, strict=True)
+                     for name in own]
+            flags = keep if keep is not None else itertools.repeat(True, len(paths))
+            for (prefix, name), k in zip(paths, flags, strict=True):
+                if k:
+                    out.append(Parameter(f"{prefix}.{name}", next(value), FIELD_KINDS[name]))
+        _CATALOGUES[tuple(key)] = _Catalogue(tuple(out), bits)
+        if len(_CATALOGUES) > _CATALOGUES_SIZE:
+            _CATALOGUES.popitem(last=False)
+        return tuple(out)
+    _CATALOGUES.move_to_end(tuple(key))
+    changed = np.flatnonzero(bits != hit.bits)
+    if len(changed):
+        out = list(hit.parameters)
+        for i in changed.tolist():
+            out[i] = dataclasses.replace(out[i], value=values[i])
+        hit.parameters, hit.bits = tuple(out), bits
+    return hit.parameters
 
 
 def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:

@@ -199,16 +199,18 @@ class _Plan:
 
 
 def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
-    wanted = set(index.tolist())
-    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted.intersection(g.tolist()))
+    wanted = np.zeros(len(modes.eigenvalues), dtype=bool)
+    wanted[index] = True
+    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted[g].any())
     top = len(modes.eigenvalues) - 1
     for g in groups:
         if top in g and top < modes.system.n_dof - 1:
             raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
-    needed = np.unique(np.concatenate([index, *groups])).astype(np.intp)
-    return _Plan(needed, groups)
+    for g in groups:
+        wanted[g] = True
+    return _Plan(np.flatnonzero(wanted), groups)
 
 
 def _analytic(modes: Modes, chosen, plan: _Plan):

@@ -6,6 +6,7 @@ chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensiti
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,9 +67,12 @@ def _eigh(d: np.ndarray):
     mean, radius = 0.5 * (a + b), np.hypot(0.5 * (a - b), c)
     theta = 0.5 * np.arctan2(2.0 * c, a - b)  # direction of the larger eigenvalue
     cos, sin = np.cos(theta), np.sin(theta)
-    vectors = np.stack([np.stack([-sin, cos], axis=-1), np.stack([cos, sin], axis=-1)],
-                       axis=-1)
-    return np.stack([mean - radius, mean + radius], axis=-1), vectors
+    vectors = np.empty(d.shape)
+    vectors[..., 0, 0], vectors[..., 1, 0] = -sin, cos
+    vectors[..., 0, 1], vectors[..., 1, 1] = cos, sin
+    values = np.empty(d.shape[:-1])
+    values[..., 0], values[..., 1] = mean - radius, mean + radius
+    return values, vectors
 
 
 def _upper(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -77,12 +81,42 @@ def _upper(size: int) -> tuple[np.ndarray, np.ndarray]:
     return a, np.concatenate([np.arange(i, size) for i in range(size)])
 
 
-def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
-    """0-based mode indices (a, b), a <= b, of every entry of every cluster's D, in order."""
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)  # shared by every call with the same clusters
+    return array
+
+
+@functools.lru_cache(maxsize=64)
+def _bookkeeping(groups: tuple[tuple[int, ...], ...]):
+    """Index arrays of a set of clusters (0-based mode indices), built once per set.
+
+    Returns ``(first, second, by_size)``: the pairs of :func:`cluster_pairs`, and per cluster
+    size ``(clusters of that size, a, b, columns of their D entries among the pairs)``. It
+    depends on the clusters' members only, which are the key.
+    """
     upper = {size: _upper(size) for size in {len(g) for g in groups}}
     empty = np.zeros(0, dtype=np.intp)
-    return (np.concatenate([empty, *(g[upper[len(g)][0]] for g in groups)]),
-            np.concatenate([empty, *(g[upper[len(g)][1]] for g in groups)]))
+    members = [np.asarray(g, dtype=np.intp) for g in groups]
+    first = np.concatenate([empty, *(g[upper[len(g)][0]] for g in members)])
+    second = np.concatenate([empty, *(g[upper[len(g)][1]] for g in members)])
+    offsets = np.cumsum([0] + [len(g) * (len(g) + 1) // 2 for g in groups])
+    by_size = []
+    for size in sorted(upper):
+        which = [i for i, g in enumerate(groups) if len(g) == size]
+        a, b = upper[size]
+        columns = (offsets[which][:, None] + np.arange(len(a))).ravel()
+        by_size.append((size, tuple(which), _frozen(a), _frozen(b), _frozen(columns)))
+    return _frozen(first), _frozen(second), tuple(by_size)
+
+
+def _key(groups) -> tuple[tuple[int, ...], ...]:
+    return tuple(tuple(np.asarray(g).tolist()) for g in groups)
+
+
+def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
+    """0-based mode indices (a, b), a <= b, of every entry of every cluster's D, in order."""
+    first, second, _ = _bookkeeping(_key(groups))
+    return first, second
 
 
 def eigenspace_derivatives(groups, dk: np.ndarray, dm: np.ndarray, lam: np.ndarray) -> list:
@@ -106,14 +140,10 @@ def eigenspace_derivatives(groups, dk: np.ndarray, dm: np.ndarray, lam: np.ndarr
         [rad^2/s^2 per SI unit]; ``rotations`` is ``P x m x m``, their eigenvectors
         (V @ rotations[j] are the rotated shapes).
     """
-    first, second = cluster_pairs(groups)
+    first, second, by_size = _bookkeeping(_key(groups))
     entries = dk - 0.5 * (lam[first] + lam[second]) * dm
-    offsets = np.cumsum([0] + [len(g) * (len(g) + 1) // 2 for g in groups])
     out: list = [None] * len(groups)
-    for size in sorted({len(g) for g in groups}):
-        which = [i for i, g in enumerate(groups) if len(g) == size]
-        a, b = _upper(size)
-        columns = (offsets[which][:, None] + np.arange(len(a))).ravel()
+    for size, which, a, b, columns in by_size:
         d = np.zeros((len(which), dk.shape[0], size, size))
         d[:, :, a, b] = entries[:, columns].reshape(-1, len(which), len(a)).transpose(1, 0, 2)
         d[:, :, b, a] = d[:, :, a, b]
