@@ -204,7 +204,7 @@ def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted[g].any())
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top in g and top < modes.system.n_dof - 1:
+        if top < modes.system.n_dof - 1 and top in g:  # (a full solution has no such top)
             raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
