@@ -50,9 +50,11 @@ def test_closed_form_two_inertias():
     assert result.feasible
     expected = stiffness_for((1 + MARGIN) * F_EXC * (1 + INSIDE))
     (change,) = result.changes
-    assert_allclose(change.tuned, expected, rtol=1e-6)
+    # tuned values are rounded to 6 significant digits (as the tuned file writes them):
+    # within 5e-6 of the closed form, which moves the objective by 2 x 5e-6 / 0.098 ~ 1e-4
+    assert_allclose(change.tuned, expected, rtol=5e-6)
     assert change.tuned > stiffness_for((1 + MARGIN) * F_EXC)  # exactly m would fail
-    assert_allclose(result.objective, (expected / K_START - 1) ** 2, rtol=1e-5)
+    assert_allclose(result.objective, (expected / K_START - 1) ** 2, rtol=2e-4)
     (check,) = result.after.checks
     assert check.ok and check.margin > MARGIN
     assert_allclose(check.frequency_hz, frequency(change.tuned), rtol=1e-12)
@@ -65,8 +67,8 @@ def test_downward_when_the_band_is_left_cheaper_below():
                   vary={"springs.k.stiffness": Variable(0.5 * k_start, 2 * k_start)})
     assert result.feasible
     # f = f_e (1 - m) / (1 + INSIDE): the upper constraint is f / U <= 1 - INSIDE
-    assert_allclose(result.changes[0].tuned,
-                    stiffness_for((1 - MARGIN) * F_EXC * (1 - INSIDE)), rtol=1e-6)
+    assert_allclose(result.changes[0].tuned,  # 6 significant digits, as written
+                    stiffness_for((1 - MARGIN) * F_EXC * (1 - INSIDE)), rtol=5e-6)
 
 
 def test_discrete_step_rounds_to_the_next_feasible_size():

@@ -170,7 +170,7 @@ def tune_json(result, tuned_file: str | None) -> dict:
 def run_tune(args) -> int:
     from .. import load
     from ..model._units import FRACTION
-    from ..model._writer import write_model
+    from ..model._writer import write_model, written_values
     from ..tuning._tune import tune
     from .resonance import _option
 
@@ -184,12 +184,14 @@ def run_tune(args) -> int:
     result = tune(model, vary=_vary(model, args.vary, args.weight), modes=_modes(args.modes),
                   margin=margin, progress=progress)
     if args.output:
+        values = {c.path: c.tuned for c in result.changes}
+        steps = {c.path: c.step for c in result.changes if c.step}
+        written = written_values(args.model, values, steps)
         header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"
                   f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"
-                  + "\n".join(f"  {c.path}: {c.initial:.6g} -> {c.tuned:.12g} {c.unit}"
-                              for c in result.changes))
-        write_model(args.model, {c.path: c.tuned for c in result.changes}, args.output,
-                    header=header)
+                  + "\n".join(f"  {path}: {old} -> {new}"
+                              for path, (old, new) in written.items()))
+        write_model(args.model, values, args.output, header=header, steps=steps)
     if args.json:
         write_json(tune_json(result, args.output), args.json)
     if args.json != "-":

@@ -230,10 +230,23 @@ def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
     return [np.array(c) for c in combos]
 
 
-def _clean(values: np.ndarray) -> np.ndarray:
-    """Values as written to a model file (12 significant digits): the verdict is then about
-    exactly the model that the tuned file holds."""
-    return np.array([float(f"{v:.12g}") for v in values])
+def _clean(values: np.ndarray, variables) -> np.ndarray:
+    """Values as written to a model file (6 significant digits, which the file's own unit
+    keeps where it is a power of ten of SI: mm, GPa, N/(mm*um)...): the verdict is then about
+    exactly the model that the tuned file holds. A value on a bound keeps the bound (the
+    rounding never leaves the bounds)."""
+    out = []
+    for value, (_, v) in zip(values, variables, strict=True):
+        # within the rounding (and the solver's tolerance) of a bound: the bound itself
+        near = 1e-6 * (v.high - v.low) + 5e-6 * abs(value)
+        if v.step is None and not (value <= v.low + near or value >= v.high - near):
+            value = float(f"{value:.6g}")
+        out.append(min(max(v.low, value), v.high) if v.step is None else value)
+        if v.step is None and value <= v.low + near:
+            out[-1] = v.low
+        elif v.step is None and value >= v.high - near:
+            out[-1] = v.high
+    return np.array(out)
 
 
 def _explain(problem: Problem, number: int, variables, separation: float) -> str:
@@ -284,7 +297,7 @@ def _solve_all(problem: Problem, choices, model, before, targets, separation, cu
                + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
         values = problem.solve(choice)
         for rounded in _roundings(values, variables):
-            rounded = _clean(rounded)
+            rounded = _clean(rounded, variables)
             tuned = with_values(model, dict(zip(problem.paths, rounded, strict=True)))
             try:
                 result = resonance(tuned, margin=separation, max_frequency_hz=cutoff)
