@@ -131,7 +131,8 @@ def test_examples_run_with_a_plot(path, tmp_path, capsys):
 def test_conveyor_table_shows_bands_and_ranges(capsys):
     assert main(["resonance", str(CONVEYOR)]) == 0
     text = capsys.readouterr().out
-    assert "springs.tyre_coupling.stiffness: 45000 .. 85000 N*m/rad" in text
+    # in the unit the file wrote the parameter in (issue 12)
+    assert "springs.tyre_coupling.stiffness: 45 kN*m/rad .. 85 kN*m/rad" in text
     assert "left out: mode 1 (rigid-body, never checked)" in text
     assert [int(r[0]) for r in rows(text)[:2]] == [4, 7]
 

@@ -231,7 +231,10 @@ def test_result_arrays_and_selection(mill_modes, mill_analytic):
     assert_allclose(result.eigenvalue_derivatives, 8 * np.pi**2 * f * result.derivatives)
     assert_allclose(result.relative, result.derivatives * result.values / f)
     order = mill_analytic.ranked(13)
-    assert np.all(np.diff(np.abs(mill_analytic.relative[12, order])) <= 0)
+    # largest first; values equal to 1e-9 of the largest (twins such as girth_a/girth_b,
+    # equal but for round-off) are ordered by name instead (issue 12: determinism)
+    ranked = np.abs(mill_analytic.relative[12, order])
+    assert np.all(np.diff(ranked) <= 1e-9 * ranked[0])
 
 
 def test_bad_requests(mill_modes):

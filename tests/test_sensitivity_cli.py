@@ -28,8 +28,11 @@ def test_list_prints_every_parameter_with_value_and_unit(capsys, mill_model):
     assert len(lines) == 1 + len(catalogue)
     for line, p in zip(lines[1:], catalogue, strict=True):
         path, value, unit = line.split()
-        assert (path, unit) == (p.path, p.unit)
-        assert_allclose(float(value), p.value, rtol=1e-5)
+        # in the unit the file wrote it in (issue 12): 190 mm, 80.8 GPa
+        assert (path, unit) == (p.path, p.display_unit)
+        assert_allclose(float(value), p.shown(), rtol=1e-5)
+    assert "shafts.input.sections.1.outer_diameter  " in lines[6] and lines[6].endswith(
+        "190  mm")
 
 
 def test_json_contract_matches_the_python_api(capsys, mill_modes):
@@ -47,7 +50,8 @@ def test_json_contract_matches_the_python_api(capsys, mill_modes):
     # per mode, sorted by size
     for mode in (2, 3, 13):
         values = [abs(e["relative"]) for e in data["sensitivities"] if e["mode"] == mode]
-        assert values == sorted(values, reverse=True)
+        # sorted by size; values equal to 1e-9 of the largest are ordered by name
+        assert all(b <= a + 1e-9 * values[0] for a, b in zip(values, values[1:], strict=False))
     assert table == ""  # with --json - stdout carries the JSON only
 
 

@@ -91,8 +91,18 @@ class Modes:
         Returns ``[(element name, share), ...]``, largest first, zero shares left out.
         """
         shares = (self.strain_energy if energy == "strain" else self.kinetic_energy)[mode - 1]
-        order = np.argsort(shares)[::-1][:count]
+        order = ranked_by_share(shares, self.element_names)[:count]
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
+
+
+def ranked_by_share(shares, names) -> list[int]:
+    """Indices of ``shares`` largest first; shares equal to 1e-9 (twins such as girth_a and
+    girth_b, equal but for round-off) in the order of their names, so that every run lists
+    them alike."""
+    shares = np.asarray(shares, dtype=float)
+    scale = float(np.max(np.abs(shares))) if shares.size else 0.0
+    key = np.round(shares / scale, 9) if scale > 0 else shares
+    return sorted(range(len(shares)), key=lambda i: (-key[i], names[i]))
 
 
 def _rigid_basis(system: System) -> np.ndarray:

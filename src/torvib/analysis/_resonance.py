@@ -395,4 +395,4 @@ def crossings(result: Resonance, *, max_speed_rpm: float | None = None) -> tuple
             if 0 < speed <= top:
                 out.append(Crossing(c.mode, line.name, float(speed), c.frequency_hz,
                                     bool(low <= speed <= high)))
-    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode)))
+    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode, x.excitation)))

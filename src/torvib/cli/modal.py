@@ -31,7 +31,9 @@ def add_parsers(subparsers) -> None:
 
 
 def _shares(row, names, count=3) -> str:
-    order = np.argsort(row)[::-1][:count]
+    from ..analysis._modal import ranked_by_share
+
+    order = ranked_by_share(row, names)[:count]
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 

@@ -109,8 +109,8 @@ def _header(result, model_name: str) -> list[str]:
         lines.append(f"parameter ranges, modes analysed exactly at {bands.n_analyses} corners:")
         model = result.modes.system.model
         for path, (low, high) in bands.ranges.items():
-            unit = resolve(model, path).unit
-            lines.append(f"  {path}: {low:g} .. {high:g} {unit}")
+            parameter = resolve(model, path)
+            lines.append(f"  {path}: {parameter.text(low)} .. {parameter.text(high)}")
     return lines
 
 
@@ -185,10 +185,33 @@ def _left_out(result) -> list[str]:
     return lines
 
 
+def _crossings(result) -> list:
+    """Every crossing of a checked mode with an excitation line inside the speed range."""
+    from ..analysis._resonance import crossings
+
+    if result.excitations.fixed_speed:
+        return []
+    return [c for c in crossings(result) if c.in_range]
+
+
+def _crossing_table(result) -> list[str]:
+    found = _crossings(result)
+    if not found:
+        return [] if result.excitations.fixed_speed else ["critical speeds: none in the range"]
+    width = max(len(c.excitation) for c in found)
+    lines = [f"critical speeds in the range ({len(found)}): every crossing of a checked mode "
+             f"with an excitation line",
+             f"  {'speed [rpm]':>11}  {'mode':>4}  {'f [Hz]':>10}  excitation"]
+    lines += [f"  {c.speed_rpm:>11.1f}  {c.mode:>4}  {c.frequency_hz:>10.3f}  "
+              f"{c.excitation:<{width}}" for c in found]
+    return lines
+
+
 def resonance_text(result) -> str:
-    """The human-readable report: header, excitations, checks (violations first)."""
+    """The human-readable report: header, excitations, checks (violations first), critical
+    speeds over a speed range."""
     parts = [_header(result, result.modes.system.model.name), _excitation_table(result.excitations),
-             _check_table(result), _left_out(result)]
+             _check_table(result), _crossing_table(result), _left_out(result)]
     return "\n\n".join("\n".join(p) for p in parts if p)
 
 
@@ -230,6 +253,8 @@ def resonance_json(result) -> dict:
         "checks": [_check_json(result, k, c) for k, c in enumerate(result.checks)],
         "left_out": [{"mode": x.mode, "frequency_hz": x.frequency_hz, "reason": x.reason}
                      for x in result.left_out],
+        "crossings": [{"mode": c.mode, "excitation": c.excitation, "speed_rpm": c.speed_rpm,
+                       "frequency_hz": c.frequency_hz} for c in _crossings(result)],
     }
 
 

@@ -87,8 +87,8 @@ def add_parsers(subparsers) -> None:
 
 def list_table(chosen) -> str:
     width = max([len(p.path) for p in chosen] + [9])
-    lines = [f"{'parameter':<{width}}  {'value':>12}  unit"]
-    lines += [f"{p.path:<{width}}  {p.value:>12.6g}  {p.unit}" for p in chosen]
+    lines = [f"{'parameter':<{width}}  {'value':>12}  unit (as the file writes it)"]
+    lines += [f"{p.path:<{width}}  {p.shown():>12.6g}  {p.display_unit}" for p in chosen]
     return "\n".join(lines)
 
 
@@ -121,12 +121,14 @@ def sensitivity_table(result, top: int) -> str:
         lines.append(_mode_heading(result, row))
         if result.rigid[row]:
             continue
-        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<8}  "
+        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<9}  "
                      f"{'df/dp [Hz/unit]':>15}  {'relative':>9}")
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
-            lines.append(f"  {p.path:<{width}}  {p.value:>10.4g}  {p.unit:<8}  "
-                         f"{result.derivatives[row, j]:>+15.4e}  {result.relative[row, j]:>+9.4f}")
+            # df/dp per the unit shown: df/dp [Hz/SI] / (display units per SI unit)
+            per_unit = result.derivatives[row, j] / p.shown(1.0)
+            lines.append(f"  {p.path:<{width}}  {p.shown():>10.4g}  {p.display_unit:<9}  "
+                         f"{per_unit:>+15.4e}  {result.relative[row, j]:>+9.4f}")
         if top < len(result.parameters):
             lines.append(f"  ({top} of {len(result.parameters)} parameters; --top N for more)")
     return "\n".join(lines)
@@ -139,6 +141,7 @@ def sensitivity_json(result, top: int | None) -> dict:
             p = result.parameters[j]
             entries.append({"mode": int(number), "frequency_hz": float(result.frequencies_hz[row]),
                             "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(),
                             "derivative": float(result.derivatives[row, j]),
                             "relative": float(result.relative[row, j]),
                             "clustered": bool(result.clustered[row])})
@@ -152,8 +155,8 @@ def sensitivity_json(result, top: int | None) -> dict:
                    "rigid": bool(result.rigid[i]),
                    "cluster": list(c.numbers) if (c := result.cluster_of(int(n))) else None}
                   for i, n in enumerate(result.numbers)],
-        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                       for p in result.parameters],
+        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                        "display": p.text()} for p in result.parameters],
         "sensitivities": entries,
     }
 
@@ -263,8 +266,8 @@ def run_sensitivity(args) -> int:
     chosen = choose_parameters(model, args.parameters)
     if args.list:
         if args.json:
-            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                                       for p in chosen]}, args.json)
+            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                                        "display": p.text()} for p in chosen]}, args.json)
         if args.json != "-":
             out(list_table(chosen), args)
         return 0

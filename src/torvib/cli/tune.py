@@ -78,20 +78,20 @@ def _modes(text: str | None):
         raise ModelError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
 
 
-def _value(value: float, kind) -> str:
-    from ..model._units import in_display_unit
-
-    number, unit = in_display_unit(value, kind)
-    return f"{number:.5g} {unit}"
+def _value(value: float, parameter) -> str:
+    """A value [SI] in the unit the model file wrote the parameter in."""
+    return parameter.text(value, digits=6)
 
 
 def _pct(x: float) -> str:
     return "above the cut-off" if x == float("inf") else f"{100 * x:+.2f}%"
 
 
-def tune_text(result, model_name: str) -> str:
-    from ..model._parameters import FIELD_KINDS
+def tune_text(result, model_name: str, model=None) -> str:
+    from ..model._parameters import FIELD_KINDS, Parameter, parameters
     from ..tuning._tune import MAC_CLEARED
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
@@ -99,11 +99,12 @@ def tune_text(result, model_name: str) -> str:
              f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
     for c in result.changes:
         kind = FIELD_KINDS[c.field]
+        p = shown.get(c.path) or Parameter(c.path, c.initial, kind, kind.display)
         bound = f"  (at its {c.at_bound} bound)" if c.at_bound else ""
-        step = f", step {_value(c.step, kind)}" if c.step else ""
-        lines.append(f"{c.path:<40} {_value(c.initial, kind):>14} {_value(c.tuned, kind):>14} "
-                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, kind)} .. "
-                     f"{_value(c.high, kind)}{step}{bound}")
+        step = f", step {_value(c.step, p)}" if c.step else ""
+        lines.append(f"{c.path:<40} {_value(c.initial, p):>14} {_value(c.tuned, p):>14} "
+                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, p)} .. "
+                     f"{_value(c.high, p)}{step}{bound}")
     lines += ["", "modes before and after (paired by shape, MAC):",
               f"{'mode':>4} {'before [Hz]':>12} {'margin':>8}   {'mode':>4} {'after [Hz]':>11} "
               f"{'margin':>18} {'MAC':>5}  nearest excitation after   result"]
@@ -140,8 +141,11 @@ def tune_text(result, model_name: str) -> str:
     return "\n".join(lines)
 
 
-def tune_json(result, tuned_file: str | None) -> dict:
+def tune_json(result, tuned_file: str | None, model=None) -> dict:
+    from ..model._parameters import parameters
     from .resonance import _check_json
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     def checks(res):
         return [_check_json(res, k, c) for k, c in enumerate(res.checks)]
@@ -153,7 +157,12 @@ def tune_json(result, tuned_file: str | None) -> dict:
         "parameters": {c.path: {"initial": c.initial, "tuned": c.tuned, "low": c.low,
                                 "high": c.high, "unit": c.unit, "step": c.step,
                                 "weight": c.weight, "relative_change": c.relative,
-                                "at_bound": c.at_bound} for c in result.changes},
+                                "at_bound": c.at_bound,
+                                **({"display": {"initial": shown[c.path].text(c.initial),
+                                                "tuned": shown[c.path].text(c.tuned),
+                                                "unit": shown[c.path].display_unit}}
+                                   if c.path in shown else {})}
+                       for c in result.changes},
         "before": checks(result.before),
         "after": checks(result.after),
         "pairs": [{"before": i + 1, "after": int(j) + 1, "mac": float(result.pairing_mac[i])}
@@ -193,9 +202,9 @@ def run_tune(args) -> int:
                               for path, (old, new) in written.items()))
         write_model(args.model, values, args.output, header=header, steps=steps)
     if args.json:
-        write_json(tune_json(result, args.output), args.json)
+        write_json(tune_json(result, args.output, model), args.json)
     if args.json != "-":
-        out(tune_text(result, model.name), args)
+        out(tune_text(result, model.name, model), args)
     if args.plot:
         from ..plot import frequency_chart
 

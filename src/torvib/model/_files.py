@@ -15,13 +15,13 @@ from ..errors import ModelError
 
 
 class Mapping(dict):
-    """A dict that remembers the 1-based line of each key (YAML only)."""
+    """A dict that remembers the 1-based line of each key (YAML and JSON)."""
 
     lines: dict
 
 
 class Sequence(list):
-    """A list that remembers the 1-based line of each item (YAML only)."""
+    """A list that remembers the 1-based line of each item (YAML and JSON)."""
 
     lines: list
 
@@ -62,13 +62,50 @@ _Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
 _Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
 
 
-def _no_duplicates(pairs: list) -> dict:
-    out: dict = {}
-    for key, value in pairs:
-        if key in out:
-            raise ModelError(f"duplicate key '{key}'")
-        out[key] = value
-    return out
+def _read_json(text: str):
+    """JSON with the line of every key and item (Python's own scanner, its object and
+    array parsers wrapped to record where each value starts), duplicate keys refused."""
+    import bisect
+    from json import decoder, scanner
+
+    newlines = [i for i, c in enumerate(text) if c == "\n"]
+
+    def line(index: int) -> int:
+        return bisect.bisect_left(newlines, index) + 1
+
+    def recording(scan_once, positions):
+        def scan(string, index):
+            positions.append(index)
+            return scan_once(string, index)
+        return scan
+
+    def parse_object(s_and_end, strict, scan_once, object_hook, object_pairs_hook, memo=None,
+                     _w=decoder.WHITESPACE.match, _ws=decoder.WHITESPACE_STR):
+        positions: list[int] = []
+        pairs, end = decoder.JSONObject(s_and_end, strict, recording(scan_once, positions),
+                                        None, list, memo, _w, _ws)
+        data = Mapping()
+        data.lines = {}
+        for (key, value), at in zip(pairs, positions, strict=True):
+            if key in data:
+                raise ModelError(f"duplicate key '{key}' (first on line {data.lines[key]})",
+                                 line=line(at))
+            data[key] = value
+            data.lines[key] = line(at)
+        return data, end
+
+    def parse_array(s_and_end, scan_once, _w=decoder.WHITESPACE.match):
+        positions: list[int] = []
+        values, end = decoder.JSONArray(s_and_end, recording(scan_once, positions), _w)
+        data = Sequence(values)
+        data.lines = [line(at) for at in positions[:len(values)]]
+        return data, end
+
+    parser = json.JSONDecoder()
+    parser.parse_object = parse_object
+    parser.parse_array = parse_array
+    parser.scan_once = scanner.py_make_scanner(parser)
+    return parser.decode(text)
 
 
 def read(path: str | Path) -> dict:
@@ -99,7 +136,7 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
         elif suffix == ".toml":
             data = tomllib.loads(text)
         elif suffix == ".json":
-            data = json.loads(text, object_pairs_hook=_no_duplicates) if text.strip() else None
+            data = _read_json(text) if text.strip() else None
         else:
             raise ModelError(
                 f"unknown model file type '{suffix}': use .yaml, .yml, .toml or .json"

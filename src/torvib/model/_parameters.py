@@ -43,10 +43,25 @@ class Parameter:
     path: str
     value: float
     kind: units.Kind
+    display: str = ""
 
     @property
     def unit(self) -> str:
         return self.kind.si_unit
+
+    @property
+    def display_unit(self) -> str:
+        """The unit the model file wrote the value in (SI where it gave a plain number)."""
+        return self.display or self.kind.si_unit
+
+    def shown(self, value: float | None = None) -> float:
+        """A value of this parameter [SI] (default its own) in :attr:`display_unit`."""
+        return units.convert(self.value if value is None else value, self.kind,
+                             self.display_unit)
+
+    def text(self, value: float | None = None, digits: int = 6) -> str:
+        """``"190 mm"``: a value [SI] (default its own) in the file's unit."""
+        return f"{self.shown(value):.{digits}g} {self.display_unit}"
 
     @property
     def field(self) -> str:
@@ -85,6 +100,10 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
         out.extend(_numeric_fields(mesh, f"gear_meshes.{name}"))
         for role in ("pinion", "wheel"):
             out.extend(_numeric_fields(getattr(mesh, role), f"gear_meshes.{name}.{role}"))
+    written = model.written_units
+    if written:
+        out = [dataclasses.replace(p, display=written[p.path]) if p.path in written else p
+               for p in out]
     return tuple(out)
 
 

@@ -7,6 +7,7 @@ afterwards by :func:`torvib.validate.validate`, the same for file and Python-bui
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import warnings
 from collections.abc import Callable
@@ -359,8 +360,9 @@ def model_from_dict(data: dict) -> Model:
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)
-    with units.explicit(explicit_units(data)):
-        return _model(data)
+    with units.explicit(explicit_units(data)), units.recording() as written:
+        model = _model(data)
+    return dataclasses.replace(model, written_units=written)
 
 
 def _model(data: dict) -> Model:

@@ -193,3 +193,6 @@ class Model:
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
+    #: The unit each value was written in (key path -> unit such as ``"mm"``), for display
+    #: only; the values themselves are SI.
+    written_units: dict[str, str] = field(default_factory=dict, compare=False, repr=False)

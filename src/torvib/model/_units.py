@@ -53,6 +53,29 @@ _EXPLICIT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_units_e
                                                                 default=False)
 
 
+_WRITTEN: contextvars.ContextVar[dict | None] = contextvars.ContextVar("torvib_units_written",
+                                                                      default=None)
+
+
+@contextlib.contextmanager
+def recording():
+    """Within the block, :func:`parse` records the unit each value was written in
+    (key path -> unit, e.g. ``"mm"``), yielded as a dict."""
+    written: dict[str, str] = {}
+    token = _WRITTEN.set(written)
+    try:
+        yield written
+    finally:
+        _WRITTEN.reset(token)
+
+
+def convert(value: float, kind: Kind, unit: str) -> float:
+    """An SI value of a kind in another unit of that kind (``0.19`` m -> 190 in mm)."""
+    if not unit or unit == kind.si_unit:
+        return value
+    return float(registry().Quantity(value, kind.si_unit).to(unit).magnitude)
+
+
 @contextlib.contextmanager
 def explicit(flag: bool = True):
     """Within the block, a plain number for a dimensioned value is an error
@@ -200,6 +223,9 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
     number, unit = _strict_split(value, kind, path)
     if not unit:
         return parse(number, kind, path=path)
+    written = _WRITTEN.get()
+    if written is not None and kind not in (SPEED, FREQUENCY, FRACTION):
+        written[path] = unit
     ureg = registry()
     try:
         quantity = ureg.Quantity(number, unit)

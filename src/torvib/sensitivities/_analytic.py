@@ -131,8 +131,12 @@ class Sensitivity(ParameterColumns):
         return int(hits[0])
 
     def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
-        """Parameter indices of mode ``number``, largest |relative sensitivity| first."""
-        order = np.argsort(-np.abs(self.relative[self.row(number)]), kind="stable")
+        """Parameter indices of mode ``number``, largest |relative sensitivity| first (equal
+        ones, to 1e-9, by name)."""
+        from ..analysis._modal import ranked_by_share
+
+        order = np.array(ranked_by_share(np.abs(self.relative[self.row(number)]), self.names),
+                         dtype=np.intp)
         return order[:top]
 
     def rotated_shapes(self, number: int, parameter: int) -> np.ndarray:
