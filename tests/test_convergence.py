@@ -82,3 +82,74 @@ def test_check_and_modal_json_carry_the_estimate(tmp_path):
     assert main(["modal", str(MILL), "--convergence", "--json", str(target)]) == 0
     modal = json.loads(target.read_text())
     assert len(modal["convergence"]) == 54
+
+
+def _with_discretisation(path, tolerance: str = "0.1 %") -> tuple[str, str]:
+    text = path.read_text()
+    if path.suffix == ".toml":  # a table after the top-level keys
+        return text.replace("[materials.steel]", f'[discretisation]\nmax_frequency_error = '
+                            f'"{tolerance}"\n\n[materials.steel]', 1), "toml"
+    return text + f"\ndiscretisation: {{max_frequency_error: {tolerance}}}\n", "yaml"
+
+
+@pytest.mark.parametrize("name", ["mill-side-drive.yaml", "compressor-train.toml",
+                                  "variable-speed-conveyor.yaml"])
+def test_discretisation_meets_its_tolerance_on_the_examples(name):
+    from .conftest import EXAMPLES
+
+    text, fmt = _with_discretisation(EXAMPLES / name)
+    model = torvib.loads(text, format=fmt)
+    result = torvib.resonance(model)
+    conv = convergence(result.modes, numbers=[c.mode for c in result.checks])
+    assert conv.tolerance == pytest.approx(0.001)
+    assert conv.exceeded == () and max(abs(conv.relative_error)) <= 0.001
+    # the given elements stay a grid of the refined ones: node references hold
+    original = torvib.load(EXAMPLES / name)
+    for shaft, s in model.shafts.items():
+        for given, refined in zip(original.shafts[shaft].sections, s.sections, strict=True):
+            assert refined.elements % given.elements == 0
+
+
+def test_elements_auto_counts_by_the_elements_known_error():
+    # One auto section of a uniform shaft, cut-off 2 kHz: h_max = c / omega sqrt(24 e)
+    # (omega_h / omega = 1 + (kappa h)^2 / 24), so n = ceil(L / h_max); the shaft's own modes
+    # below the cut-off then err by at most e against the continuum k c / (2 L).
+    text = f"""
+name: auto
+materials: {{steel: {{shear_modulus: {G}, density: {RHO}}}}}
+shafts:
+  s:
+    material: steel
+    sections: [{{length: 2 m, outer_diameter: 100 mm, elements: auto}}]
+resonance: {{max_frequency: 2 kHz}}
+discretisation: {{max_frequency_error: 0.05 %}}
+"""
+    model = torvib.loads(text)
+    c = math.sqrt(G / RHO)
+    h_max = c / (2 * math.pi * 2000.0) * math.sqrt(24 * 0.0005)
+    assert model.shafts["s"].sections[0].elements == math.ceil(2.0 / h_max)
+    modes = torvib.modal(torvib.assemble(model))
+    for k in range(1, 4):
+        exact = k * c / (2 * 2.0)
+        if exact < 2000:
+            assert 0 < modes.frequencies_hz[k] / exact - 1 <= 0.0005
+
+
+def test_elements_auto_keeps_node_references():
+    # 'a.1' is the end of the shaft's single (auto) section: after refinement the disk
+    # and spring must still sit at the end.
+    text = """
+name: refs
+materials: {steel: {shear_modulus: 80 GPa, density: 7850 kg/m^3}}
+shafts:
+  a: {material: steel, sections: [{length: 1 m, outer_diameter: 100 mm, elements: auto}]}
+disks: {end: {at: a.1, inertia: 5 kg*m^2}}
+springs: {k: {between: [a.0, ground], stiffness: 1 MN*m/rad}}
+resonance: {max_frequency: 3 kHz}
+"""
+    model = torvib.loads(text)
+    n = model.shafts["a"].sections[0].elements
+    assert n > 1 and model.disks["end"].at == (f"a.{n}",)
+    with pytest.raises(torvib.ModelError, match="give 'resonance.max_frequency' or an "
+                                                "'operation'"):
+        torvib.loads(text.replace("resonance: {max_frequency: 3 kHz}", ""))

@@ -145,7 +145,7 @@ def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -
     """
     system = modes.system
     if tolerance is None:
-        tolerance = getattr(system.model, "max_frequency_error", None) or DEFAULT_TOLERANCE
+        tolerance = system.model.max_frequency_error or DEFAULT_TOLERANCE
     if numbers is None:
         numbers = [int(n) for n in modes.numbers if not modes.rigid[n - 1]]
     numbers = tuple(int(n) for n in numbers)

@@ -9,7 +9,10 @@ by station or by rigid body are unchanged.
 from __future__ import annotations
 
 import dataclasses
+import math
 
+from ..errors import ModelError
+from ._nodes import Nodes
 from ._types import Model, Shaft
 
 
@@ -67,3 +70,130 @@ def refine(model: Model, factors: dict[str, tuple[int, ...]]) -> Model:
 def doubled(model: Model) -> Model:
     """Every shaft element halved (the re-solve of the convergence estimate)."""
     return refine(model, {name: (2,) * len(s.sections) for name, s in model.shafts.items()})
+
+
+def speed_ratios(model: Model, nodes: Nodes) -> tuple[list[float], dict[str, float]]:
+    """|speed / driver speed| of every DOF (NaN where the driver does not turn it) and of
+    every mesh gear (``"mesh.pinion"``), from the teeth alone (theory.md section 4)."""
+    from ._connectivity import _ref, _Union
+
+    union = _Union(nodes.n_dof)
+    for name, shaft in model.shafts.items():
+        first = nodes.shaft_offsets[name]
+        for k in range(shaft.n_elements):
+            union.join(first + k, first + k + 1)
+    for disk in model.disks.values():
+        dofs = [d for d in (_ref(nodes, r) for r in disk.at or ()) if d is not None]
+        for d in dofs[1:]:
+            union.join(dofs[0], d)
+    for spring in model.springs.values():
+        a, b = (_ref(nodes, r) for r in spring.between)
+        if a is not None and b is not None:
+            union.join(a, b)
+    ratio: dict[int, float] = {}
+    driver = _ref(nodes, model.operation.driver) if model.operation is not None else None
+    if driver is not None:
+        ratio[union.find(driver)] = 1.0
+    links = []
+    for mesh in model.gear_meshes.values():
+        p = None if mesh.pinion.ground else _ref(nodes, mesh.pinion.at)
+        w = None if mesh.wheel.ground else _ref(nodes, mesh.wheel.at)
+        if p is not None and w is not None:
+            links.append((union.find(p), union.find(w), mesh.pinion.teeth / mesh.wheel.teeth))
+    changed = True
+    while changed:  # a few passes over the meshes (trains are short)
+        changed = False
+        for p, w, across in links:
+            if p in ratio and w not in ratio:
+                ratio[w], changed = ratio[p] * across, True
+            elif w in ratio and p not in ratio:
+                ratio[p], changed = ratio[w] / across, True
+    dof = [ratio.get(union.find(i), math.nan) for i in range(nodes.n_dof)]
+    gears: dict[str, float] = {}
+    for name, mesh in model.gear_meshes.items():
+        across = mesh.pinion.teeth / mesh.wheel.teeth
+        p = None if mesh.pinion.ground else _ref(nodes, mesh.pinion.at)
+        w = None if mesh.wheel.ground else _ref(nodes, mesh.wheel.at)
+        r_p = dof[p] if p is not None else (dof[w] / across if w is not None else math.nan)
+        gears[f"{name}.pinion"] = r_p
+        gears[f"{name}.wheel"] = r_p * across
+    return dof, gears
+
+
+def cutoff_hz(model: Model, nodes: Nodes) -> float:
+    """The analysis cut-off [Hz]: ``resonance.max_frequency``, else (1 + m) times the highest
+    excitation at the top speed (as :func:`torvib.resonance` takes it).
+
+    Raises
+    ------
+    ModelError
+        Neither a ``max_frequency`` nor an ``operation`` to find the excitations from.
+    """
+    spec = model.resonance
+    if spec.max_frequency_hz is not None:
+        return spec.max_frequency_hz
+    if model.operation is None:
+        raise ModelError("'elements: auto' and 'discretisation' choose the elements for the "
+                         "modes up to the analysis cut-off: give 'resonance.max_frequency' "
+                         "or an 'operation' (driver and speed)", path="discretisation")
+    n = model.operation.nominal_rpm
+    dof, gears = speed_ratios(model, nodes)
+    driven = [r for r in dof if math.isfinite(r)]
+    top = [max(spec.running_orders, default=0.0) * max(driven, default=0.0) * n / 60.0]
+    for name, mesh in model.gear_meshes.items():
+        r = gears[f"{name}.pinion"]
+        if math.isfinite(r):
+            top.append(spec.mesh_harmonics * mesh.pinion.teeth * r * n / 60.0)
+    for order in spec.orders.values():
+        r = gears.get(order.of)
+        if r is None:
+            r = dof[nodes.resolve(order.of, path="resonance.orders")]
+        if math.isfinite(r):
+            top.append(order.order * r * n / 60.0)
+    top += [e.frequency_hz * e.harmonics for e in spec.frequencies.values()]
+    return (1.0 + spec.separation_margin) * max(top)
+
+
+MAX_AUTO_ELEMENTS = 2000
+"""The most elements ``elements: auto`` gives one section."""
+
+
+def auto_elements(model: Model, nodes: Nodes) -> Model:
+    """Resolve ``elements: auto`` and ``discretisation.max_frequency_error``.
+
+    The two-node consistent-mass element has omega_h / omega = 1 + (kappa h)^2 / 24 for a
+    torsional wave of wavenumber kappa = omega / c, c = sqrt(G / rho). Elements no longer than
+    h_max = (c / omega_cut) sqrt(24 e) keep that error below e for every mode up to the
+    cut-off omega_cut, in every section. An ``auto`` section gets ceil(L / h_max) elements; with
+    a ``discretisation`` section, every other section is divided by the smallest whole factor
+    that does the same (its node numbers stay valid). A model with neither is returned as is.
+    """
+    autos = [(n, i) for n, s in model.shafts.items() for i, x in enumerate(s.sections)
+             if x.auto]
+    if not autos and model.max_frequency_error is None:
+        return model
+    from ._parse import DEFAULT_MAX_FREQUENCY_ERROR
+
+    tolerance = model.max_frequency_error or DEFAULT_MAX_FREQUENCY_ERROR
+    omega = 2.0 * math.pi * cutoff_hz(model, nodes)
+    factors = {}
+    for name, shaft in model.shafts.items():
+        material = model.materials[shaft.material]
+        h_max = math.sqrt(material.shear_modulus / material.density) / omega * math.sqrt(
+            24.0 * tolerance)
+        row = []
+        for i, section in enumerate(shaft.sections):
+            needed = max(1, math.ceil(section.length / h_max - 1e-9))
+            if needed > MAX_AUTO_ELEMENTS:
+                raise ModelError(f"meeting a frequency error of {100 * tolerance:g} % up to "
+                                 f"{omega / (2 * math.pi):.4g} Hz needs {needed} elements in "
+                                 f"this section (at most {MAX_AUTO_ELEMENTS}): allow a larger "
+                                 f"error or a lower 'resonance.max_frequency'",
+                                 path=f"shafts.{name}.sections.{i}.elements")
+            row.append(max(1, math.ceil(needed / section.elements)))
+        factors[name] = tuple(row)
+    refined = refine(model, factors)
+    shafts = {name: dataclasses.replace(shaft, sections=tuple(
+        dataclasses.replace(s, auto=False) for s in shaft.sections))
+        for name, shaft in refined.shafts.items()}
+    return dataclasses.replace(refined, shafts=shafts)

@@ -9,6 +9,7 @@ from ..errors import ModelError, ModelWarning
 from . import _files as files
 from . import _units as units
 from ._connectivity import layout_warnings
+from ._discretise import auto_elements
 from ._parameters import convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
 from ._types import Model
@@ -39,6 +40,10 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
                 model = convert_tuning(convert_ranges(model_from_dict(data)))
             nodes = validate(model)
             layout_warnings(model, nodes)
+            refined = auto_elements(model, nodes)
+            if refined is not model:
+                model = refined
+                validate(model)
         except ModelError as exc:
             raise exc.located(source=source, line=_line(data, exc.path)) from None
     for w in recorded:

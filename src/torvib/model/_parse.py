@@ -7,6 +7,7 @@ afterwards by :func:`torvib.validate.validate`, the same for file and Python-bui
 
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import re
 import warnings
@@ -124,11 +125,13 @@ def _section(data, path: Path) -> Section:
     data = _mapping(data, path)
     _keys(data, path, required=("length", "outer_diameter"),
           optional=("inner_diameter", "elements"))
+    auto = data.get("elements") == "auto"
     return Section(
         length=_value(data, "length", units.LENGTH, path),
         outer_diameter=_value(data, "outer_diameter", units.LENGTH, path),
         inner_diameter=_value(data, "inner_diameter", units.LENGTH, path, 0.0),
-        elements=_integer(data, "elements", path, 1),
+        elements=1 if auto else _integer(data, "elements", path, 1),
+        auto=auto or ("elements" not in data and _AUTO_DEFAULT.get()),
     )
 
 
@@ -336,7 +339,25 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning", "units")
+             "resonance", "tuning", "units", "discretisation")
+
+#: True while a model with a ``discretisation`` section is parsed: sections that give no
+#: ``elements`` are then ``auto``.
+_AUTO_DEFAULT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_auto",
+                                                                     default=False)
+
+DEFAULT_MAX_FREQUENCY_ERROR = 0.001
+"""The tolerance of ``elements: auto`` where no ``discretisation.max_frequency_error`` is
+given: 0.1 % relative frequency error at the analysis cut-off."""
+
+
+def _discretisation(data: dict) -> float | None:
+    if data.get("discretisation") is None:
+        return None
+    section = _mapping(data["discretisation"], ("discretisation",))
+    _keys(section, ("discretisation",), optional=("max_frequency_error",))
+    return _value(section, "max_frequency_error", units.FRACTION, ("discretisation",),
+                  DEFAULT_MAX_FREQUENCY_ERROR)
 
 
 def explicit_units(data: object) -> bool:
@@ -361,8 +382,13 @@ def model_from_dict(data: dict) -> Model:
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)
     with units.explicit(explicit_units(data)), units.recording() as written:
-        model = _model(data)
-    return dataclasses.replace(model, written_units=written)
+        tolerance = _discretisation(data)
+        token = _AUTO_DEFAULT.set(tolerance is not None)
+        try:
+            model = _model(data)
+        finally:
+            _AUTO_DEFAULT.reset(token)
+    return dataclasses.replace(model, written_units=written, max_frequency_error=tolerance)
 
 
 def _model(data: dict) -> Model:

@@ -32,6 +32,9 @@ class Section:
     outer_diameter: float
     inner_diameter: float = 0.0
     elements: int = 1
+    #: ``elements: auto``: the count is chosen on loading from the element's known error
+    #: (node references count the section as ``elements`` elements, 1 by default).
+    auto: bool = False
 
 
 @dataclass(frozen=True)
@@ -196,3 +199,6 @@ class Model:
     #: The unit each value was written in (key path -> unit such as ``"mm"``), for display
     #: only; the values themselves are SI.
     written_units: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
+    #: ``discretisation.max_frequency_error``: the relative frequency error allowed from the
+    #: shaft elements (None: not given).
+    max_frequency_error: float | None = None
