@@ -137,3 +137,27 @@ def test_bad_resonance_sections_name_the_key():
         two_stage(orders={"o": {"of": "nowhere", "order": 2}})
     with pytest.raises(torvib.ModelError, match="frequency"):
         two_stage(frequencies={"line": "50 kg"})
+
+
+def test_order_lists_harmonics_vfd_and_frequency_lists():
+    # Lines from the definitions: order o of a node turning at n rpm is o n / 60 Hz; a VFD of
+    # p poles feeds n p / 120 Hz, and its harmonic h is an order h p / 2 of the speed.
+    text = MILL.read_text() + """  orders:
+    crank: {of: motor, order: [0.5, 1, 1.5]}
+    half: {of: motor, order: 0.5, harmonics: 4}
+    vfd: {of: motor, poles: 4, harmonics: [6, 12]}
+  frequencies:
+    switching: {frequency: [300 Hz, 600 Hz]}
+"""
+    lines = torvib.excitations(torvib.assemble(torvib.loads(text)))
+    n = 990.0
+    got = {line.name: line.high_hz for line in lines if line.kind in ("order", "frequency")}
+    assert got == pytest.approx({
+        "crank 0.5x": 0.5 * n / 60, "crank 1x": n / 60, "crank 1.5x": 1.5 * n / 60,
+        "half 0.5x": 0.5 * n / 60, "half 1x": n / 60, "half 1.5x": 1.5 * n / 60,
+        "half 2x": 2 * n / 60, "vfd x6": 6 * n * 4 / 120, "vfd x12": 12 * n * 4 / 120,
+        "switching 300 Hz": 300.0, "switching 600 Hz": 600.0})
+    with pytest.raises(torvib.ModelError, match="give 'order'"):
+        torvib.loads(MILL.read_text() + "  orders:\n    x: {of: motor}\n")
+    with pytest.raises(torvib.ModelError, match="poles must be an even"):
+        torvib.loads(MILL.read_text() + "  orders:\n    x: {of: motor, poles: 3}\n")

@@ -251,6 +251,27 @@ def _operation(data, path: Path) -> Operation:
     return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm)
 
 
+def _frequencies(data, path: Path) -> dict[str, Excitation]:
+    """One fixed excitation, or several where ``frequency`` is a list (a VFD's fixed
+    switching lines): ``{frequency: [300 Hz, 600 Hz]}`` -> ``NAME 300 Hz``, ``NAME 600 Hz``."""
+    name = str(path[-1])
+    if isinstance(data, dict) and isinstance(data.get("frequency"), list):
+        _keys(data, path, required=("frequency",), optional=("harmonics",))
+        items = data["frequency"]
+        if not items:
+            raise ModelError("expected at least one frequency", path=dotted((*path, "frequency")))
+        harmonics = _integer(data, "harmonics", path, 1)
+        out = {}
+        for i, item in enumerate(items):
+            f = _value({"frequency": item}, "frequency", units.FREQUENCY, path)
+            if f"{name} {f:g} Hz" in out:
+                raise ModelError(f"{f:g} Hz is listed twice",
+                                 path=dotted((*path, "frequency", i)))
+            out[f"{name} {f:g} Hz"] = Excitation(frequency_hz=f, harmonics=harmonics)
+        return out
+    return {name: _excitation(data, path)}
+
+
 def _excitation(data, path: Path) -> Excitation:
     if isinstance(data, dict):
         _keys(data, path, required=("frequency",), optional=("harmonics",))
@@ -264,14 +285,77 @@ def _excitation(data, path: Path) -> Excitation:
     return Excitation(frequency_hz=value)
 
 
-def _order(data, path: Path) -> Order:
+def _number(value, path: Path) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(f"expected a number, got {_describe(value)}", path=dotted(path))
+    return float(value)
+
+
+def _orders(data, path: Path) -> dict[str, Order]:
+    """An order entry, expanded into one :class:`Order` per line.
+
+    - ``{of, order: 12}``: one line, named after the entry;
+    - ``{of, order: [0.5, 1, 1.5]}``: a line per order, ``NAME 0.5x``...;
+    - ``{of, order: 0.5, harmonics: 24}``: orders 0.5, 1, ... 12 (k x order, k = 1..24);
+    - ``{of, poles: 4, harmonics: [6, 12]}`` (a VFD): multiples h of the supply frequency
+      n p / 120, i.e. orders h p / 2 of the node's speed, ``NAME x6``...; ``harmonics: N``
+      for h = 1..N.
+    """
+    name = str(path[-1])
     data = _mapping(data, path, what="a mapping {of: NODE, order: NUMBER}")
-    _keys(data, path, required=("of", "order"))
+    _keys(data, path, required=("of",), optional=("order", "harmonics", "poles"))
+    of = _nodes(data["of"], (*path, "of"))[0]
+    if ("order" in data) == ("poles" in data):
+        raise ModelError("give 'order' (orders of the speed) or 'poles' (a VFD's supply "
+                         "harmonics), one of them", path=dotted((*path, "order")))
+    harmonics = data.get("harmonics")
+    if "poles" in data:
+        poles = _integer(data, "poles", path)
+        if poles is None or poles < 2 or poles % 2:
+            raise ModelError(f"poles must be an even whole number of 2 or more, got "
+                             f"{data['poles']!r}", path=dotted((*path, "poles")))
+        if isinstance(harmonics, list):
+            steps = [_number(h, (*path, "harmonics", i)) for i, h in enumerate(harmonics)]
+        else:
+            steps = [float(k) for k in range(1, (_integer(data, "harmonics", path, 1) or 1) + 1)]
+        return {f"{name} x{h:g}": Order(of=of, order=h * poles / 2.0) for h in steps}
     order = data["order"]
-    if isinstance(order, bool) or not isinstance(order, int | float):
-        raise ModelError(f"expected a number, got {_describe(order)}",
-                         path=dotted((*path, "order")))
-    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=float(order))
+    if isinstance(order, list):
+        if harmonics is not None:
+            raise ModelError("give a list of orders or 'harmonics', not both",
+                             path=dotted((*path, "harmonics")))
+        if not order:
+            raise ModelError("expected at least one order", path=dotted((*path, "order")))
+        values = [_number(o, (*path, "order", i)) for i, o in enumerate(order)]
+    else:
+        base = _number(order, (*path, "order"))
+        if harmonics is None:
+            return {name: Order(of=of, order=base)}
+        count = _integer(data, "harmonics", path)
+        if count is None or count < 1:
+            raise ModelError("harmonics must be 1 or more", path=dotted((*path, "harmonics")))
+        values = [k * base for k in range(1, count + 1)]
+    out = {}
+    for value in values:
+        key = f"{name} {value:g}x"
+        if key in out:
+            raise ModelError(f"order {value:g} is listed twice", path=dotted((*path, "order")))
+        out[key] = Order(of=of, order=value)
+    return out
+
+
+def _expanded(data: dict, key: str, path: Path, build: Callable) -> dict:
+    """As :func:`_named`, where ``build`` returns several named items per entry."""
+    if key not in data or data[key] is None:
+        return {}
+    section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
+    out: dict = {}
+    for name, item in section.items():
+        for sub, value in build(item, (*path, key, name)).items():
+            if sub in out:
+                raise ModelError(f"'{sub}' is named twice", path=dotted((*path, key, name)))
+            out[sub] = value
+    return out
 
 
 def _resonance(data, path: Path) -> ResonanceSpec:
@@ -299,8 +383,8 @@ def _resonance(data, path: Path) -> ResonanceSpec:
         separation_margin=_value(data, "separation_margin", units.FRACTION, path,
                                  ResonanceSpec.separation_margin),
         running_orders=tuple(float(o) for o in orders),
-        frequencies=_named(data, "frequencies", path, _excitation),
-        orders=_named(data, "orders", path, _order),
+        frequencies=_expanded(data, "frequencies", path, _frequencies),
+        orders=_expanded(data, "orders", path, _orders),
         max_frequency_hz=_value(data, "max_frequency", units.FREQUENCY, path),
         ranges=ranges,
     )
