@@ -98,8 +98,10 @@ def tune_text(result, model_name: str, model=None) -> str:
              f"(margin {100 * result.before.separation_margin:g} %)", "",
              f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
     for c in result.changes:
-        kind = FIELD_KINDS[c.field]
-        p = shown.get(c.path) or Parameter(c.path, c.initial, kind, kind.display)
+        p = shown.get(c.path)
+        if p is None:
+            kind = FIELD_KINDS[c.field]
+            p = Parameter(c.path, c.initial, kind, kind.display)
         bound = f"  (at its {c.at_bound} bound)" if c.at_bound else ""
         step = f", step {_value(c.step, p)}" if c.step else ""
         lines.append(f"{c.path:<40} {_value(c.initial, p):>14} {_value(c.tuned, p):>14} "
@@ -178,6 +180,7 @@ def tune_json(result, tuned_file: str | None, model=None) -> dict:
 
 def run_tune(args) -> int:
     from .. import load
+    from ..model._parameters import expand_groups
     from ..model._units import FRACTION
     from ..model._writer import write_model, written_values
     from ..tuning._tune import tune
@@ -193,8 +196,9 @@ def run_tune(args) -> int:
     result = tune(model, vary=_vary(model, args.vary, args.weight), modes=_modes(args.modes),
                   margin=margin, progress=progress)
     if args.output:
-        values = {c.path: c.tuned for c in result.changes}
-        steps = {c.path: c.step for c in result.changes if c.step}
+        # a parameter group is written as its members' values
+        values = expand_groups(model, {c.path: c.tuned for c in result.changes})
+        steps = {c.path: c.step for c in result.changes if c.step and c.path in values}
         written = written_values(args.model, values, steps)
         header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"
                   f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"

@@ -10,7 +10,7 @@ from . import _files as files
 from . import _units as units
 from ._connectivity import layout_warnings
 from ._discretise import auto_elements
-from ._parameters import convert_ranges, convert_tuning
+from ._parameters import convert_groups, convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
 from ._types import Model
 from ._validate import validate
@@ -37,7 +37,7 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
         warnings.simplefilter("always", ModelWarning)
         try:
             with units.explicit(explicit_units(data)):
-                model = convert_tuning(convert_ranges(model_from_dict(data)))
+                model = convert_tuning(convert_ranges(convert_groups(model_from_dict(data))))
             nodes = validate(model)
             layout_warnings(model, nodes)
             refined = auto_elements(model, nodes)

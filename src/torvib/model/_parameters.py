@@ -104,7 +104,81 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
     if written:
         out = [dataclasses.replace(p, display=written[p.path]) if p.path in written else p
                for p in out]
+    if model.parameter_groups:
+        by_path = {p.path: p for p in out}
+        for name, members in model.parameter_groups.items():
+            first = by_path.get(members[0]) if members else None
+            if first is not None:
+                out.append(dataclasses.replace(first, path=f"{GROUPS}.{name}"))
     return tuple(out)
+
+
+GROUPS = "parameter_groups"
+
+
+def group_members(model: Model, parameter: Parameter) -> list[tuple[Parameter, float]]:
+    """(member, d p_member / d v) of a parameter: itself with 1, or for a group (value v, its
+    first member's) each member with weight p_i / v (every member scales alike)."""
+    if not parameter.path.startswith(GROUPS + "."):
+        return [(parameter, 1.0)]
+    name = parameter.path[len(GROUPS) + 1:]
+    by_path = {p.path: p for p in parameters(dataclasses.replace(model, parameter_groups={}))}
+    members = [by_path[m] for m in model.parameter_groups[name]]
+    return [(m, m.value / parameter.value) for m in members]
+
+
+def convert_groups(model: Model) -> Model:
+    """Resolve ``parameter_groups``: globs and short paths -> full member paths.
+
+    Raises
+    ------
+    ModelError
+        A glob that matches nothing, a path that is no parameter, members of different
+        kinds (a length and a stiffness cannot scale as one), or a group named like a
+        parameter.
+    """
+    if not model.parameter_groups:
+        return model
+    import fnmatch
+
+    plain = dataclasses.replace(model, parameter_groups={})
+    catalogue = parameters(plain)
+    groups = {}
+    for name, items in model.parameter_groups.items():
+        where = f"{GROUPS}.{name}"
+        members: list[str] = []
+        for item in items:
+            if any(ch in item for ch in "*?["):
+                found = [p.path for p in catalogue if fnmatch.fnmatchcase(p.path, item)]
+                if not found:
+                    raise ModelError(f"'{item}' matches no parameter of this model (see "
+                                     f"'torvib sensitivity MODEL --list')", path=where)
+            else:
+                found = [resolve(plain, item, path=where).path]
+            members += [f for f in found if f not in members]
+        kinds = {p.kind.name for p in catalogue if p.path in members}
+        if len(kinds) > 1:
+            raise ModelError(f"the members of a group scale as one and must be of one kind, "
+                             f"got {', '.join(sorted(kinds))}", path=where)
+        values = [p.value for p in catalogue if p.path in members]
+        if any(v == 0 for v in values):
+            raise ModelError("a member at 0 cannot be scaled", path=where)
+        groups[name] = tuple(members)
+    return dataclasses.replace(model, parameter_groups=groups)
+
+
+def expand_groups(model: Model, values: dict[str, float]) -> dict[str, float]:
+    """Values [SI] by full path with each group's value turned into its members' values."""
+    out: dict[str, float] = {}
+    catalogue = {p.path: p for p in parameters(model)}
+    for path, value in values.items():
+        if path.startswith(GROUPS + "."):
+            group = catalogue[path]
+            for member, weight in group_members(model, group):
+                out[member.path] = weight * value
+        else:
+            out[path] = value
+    return out
 
 
 def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
@@ -159,7 +233,10 @@ def _replace(obj, segments: list[str], value: float):
 
 
 def with_values(model: Model, values: dict[str, float]) -> Model:
-    """A copy of ``model`` with the parameters at the given full paths set [SI]."""
+    """A copy of ``model`` with the parameters at the given full paths set [SI]; a group
+    (``parameter_groups.NAME``) scales its members by value / its first member's value."""
+    if model.parameter_groups and any(p.startswith(GROUPS + ".") for p in values):
+        values = expand_groups(model, values)
     for path, value in values.items():
         model = _replace(model, path.split("."), value)
     return model

@@ -423,7 +423,7 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning", "units", "discretisation")
+             "resonance", "tuning", "units", "discretisation", "parameter_groups")
 
 #: True while a model with a ``discretisation`` section is parsed: sections that give no
 #: ``elements`` are then ``auto``.
@@ -475,6 +475,24 @@ def model_from_dict(data: dict) -> Model:
     return dataclasses.replace(model, written_units=written, max_frequency_error=tolerance)
 
 
+def _groups(data: dict) -> dict[str, tuple[str, ...]]:
+    """``parameter_groups``: NAME -> a glob (``"springs.crank_*.stiffness"``) or a list of
+    paths and globs; matched against the parameters once the model is built."""
+    if data.get("parameter_groups") is None:
+        return {}
+    raw = _mapping(data["parameter_groups"], ("parameter_groups",),
+                   what="a mapping of group names to a glob or a list of parameter paths")
+    out = {}
+    for name, value in raw.items():
+        path = ("parameter_groups", name)
+        items = value if isinstance(value, list) else [value]
+        if not items or any(not isinstance(i, str) or not i.strip() for i in items):
+            raise ModelError(f"expected a parameter path or glob, or a list of them, got "
+                             f"{_describe(value)}", path=dotted(path))
+        out[str(name)] = tuple(i.strip() for i in items)
+    return out
+
+
 def _model(data: dict) -> Model:
     name = data["name"]
     if not isinstance(name, str) or not name.strip():
@@ -492,5 +510,6 @@ def _model(data: dict) -> Model:
         if data.get("resonance") is not None else ResonanceSpec(),
         tuning=_tuning(data["tuning"], ("tuning",))
         if data.get("tuning") is not None else TuningSpec(),
+        parameter_groups=_groups(data),
     )
     return model

@@ -202,3 +202,6 @@ class Model:
     #: ``discretisation.max_frequency_error``: the relative frequency error allowed from the
     #: shaft elements (None: not given).
     max_frequency_error: float | None = None
+    #: ``parameter_groups``: a group's name -> its members' full parameter paths; a group is
+    #: one design variable (``parameter_groups.NAME``) that scales every member alike.
+    parameter_groups: dict[str, tuple[str, ...]] = field(default_factory=dict)

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 
 from ..fe._assembly import System
-from ..model._parameters import Parameter, parameters
+from ..model._parameters import Parameter, group_members, parameters
 from ..model._types import GearMesh, Model
 
 
@@ -210,20 +210,23 @@ def parameter_derivatives(system: System,
     param, element, g_k, g_m = [], [], [], []
     mesh = ([], [], [])
     meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
-    for j, parameter in enumerate(chosen):
-        if parameter.path.startswith("gear_meshes."):
-            name = parameter.path.split(".")[1]
-            if name not in meshes:
-                meshes[name] = _mesh_triplets(system, index, name)
-            mesh[0].extend([j] * len(meshes[name][0]))
-            mesh[1].extend(meshes[name][0])
-            mesh[2].extend(_mesh_entries(model, parameter, meshes[name]))
-            continue
-        for name, d_k, d_m in _terms(model, parameter):
-            param.append(j)
-            element.append(index[name])
-            g_k.append(d_k)
-            g_m.append(d_m)
+    for j, chosen_parameter in enumerate(chosen):
+        # a parameter group scales its members alike: d/dv = sum_i (p_i / v) d/dp_i
+        for parameter, weight in group_members(model, chosen_parameter):
+            if parameter.path.startswith("gear_meshes."):
+                name = parameter.path.split(".")[1]
+                if name not in meshes:
+                    meshes[name] = _mesh_triplets(system, index, name)
+                mesh[0].extend([j] * len(meshes[name][0]))
+                mesh[1].extend(meshes[name][0])
+                mesh[2].extend(weight * np.asarray(_mesh_entries(model, parameter,
+                                                                 meshes[name])))
+                continue
+            for name, d_k, d_m in _terms(model, parameter):
+                param.append(j)
+                element.append(index[name])
+                g_k.append(weight * d_k)
+                g_m.append(weight * d_m)
     n = len(chosen)
     k, m = layout.k, layout.m
     return ParameterDerivatives(
