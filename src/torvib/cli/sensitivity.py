@@ -131,7 +131,28 @@ def sensitivity_table(result, top: int) -> str:
                          f"{per_unit:>+15.4e}  {result.relative[row, j]:>+9.4f}")
         if top < len(result.parameters):
             lines.append(f"  ({top} of {len(result.parameters)} parameters; --top N for more)")
+    note = fixed_gears_note(model, result.names)
+    if note:
+        lines += ["", note]
     return "\n".join(lines)
+
+
+_GEOMETRY = ("normal_module", "face_width", "helix_angle", "radius")
+
+
+def fixed_gears_note(model, names) -> str:
+    """A footnote where gear inertias are fixed disks but the mesh geometry is a parameter."""
+    fixed = [f"{n}.{role}" for n, mesh in model.gear_meshes.items()
+             for role in ("pinion", "wheel")
+             if not getattr(mesh, role).ground and getattr(mesh, role).rim is None]
+    moved = any(name.startswith("gear_meshes.") and name.rpartition(".")[2] in _GEOMETRY
+                for name in names)
+    if not fixed or not moved:
+        return ""
+    return ("note: the gears' inertias are fixed disks, so the sensitivities to normal_module, "
+            "face_width, helix_angle and radius move the pitch radii and the mesh stiffness "
+            "only, not the inertias (give a gear 'inertia: auto' to derive its inertia from "
+            "its geometry)")
 
 
 def sensitivity_json(result, top: int | None) -> dict:

@@ -8,6 +8,7 @@ from pathlib import Path
 from ..errors import ModelError, ModelWarning
 from . import _files as files
 from . import _units as units
+from ._blanks import with_blanks
 from ._connectivity import layout_warnings
 from ._discretise import auto_elements
 from ._parameters import convert_groups, convert_ranges, convert_tuning
@@ -40,7 +41,7 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
                 model = convert_tuning(convert_ranges(convert_groups(model_from_dict(data))))
             nodes = validate(model)
             layout_warnings(model, nodes)
-            refined = auto_elements(model, nodes)
+            refined = with_blanks(auto_elements(model, nodes))
             if refined is not model:
                 model = refined
                 validate(model)

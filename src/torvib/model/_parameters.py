@@ -95,6 +95,8 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
             out.extend(_numeric_fields(section, f"shafts.{name}.sections.{i}"))
     for group in ("disks", "springs"):
         for name, item in getattr(model, group).items():
+            if group == "disks" and name in model.gear_blanks:
+                continue  # a gear blank's inertia follows its gear's geometry
             out.extend(_numeric_fields(item, f"{group}.{name}"))
     for name, mesh in model.gear_meshes.items():
         out.extend(_numeric_fields(mesh, f"gear_meshes.{name}"))
@@ -239,6 +241,10 @@ def with_values(model: Model, values: dict[str, float]) -> Model:
         values = expand_groups(model, values)
     for path, value in values.items():
         model = _replace(model, path.split("."), value)
+    if model.gear_blanks and values:
+        from ._blanks import update_blanks
+
+        model = update_blanks(model)
     return model
 
 

@@ -189,7 +189,23 @@ def _spring(data, path: Path) -> Spring:
 
 def _gear(data, path: Path) -> Gear:
     data = _mapping(data, path)
-    _keys(data, path, required=("teeth",), optional=("at", "radius", "ground"))
+    _keys(data, path, required=("teeth",),
+          optional=("at", "radius", "ground", "inertia", "rim", "material"))
+    rim = None
+    if "inertia" in data:
+        if data["inertia"] != "auto":
+            raise ModelError(f"a gear's inertia is 'auto' (from its geometry), got "
+                             f"{_describe(data['inertia'])}; give a fixed inertia as a disk at "
+                             f"the gear's node", path=dotted((*path, "inertia")))
+        rim = 1.0
+        if "rim" in data:
+            rim = _number(data["rim"], (*path, "rim"))
+            if not 0 < rim <= 1:
+                raise ModelError(f"the rim factor (the blank's inertia over a solid disk's) "
+                                 f"lies in (0, 1], got {rim:g}", path=dotted((*path, "rim")))
+    elif "rim" in data or "material" in data:
+        raise ModelError("'rim' and 'material' belong to a gear with 'inertia: auto'",
+                         path=dotted((*path, "inertia")))
     ground = data.get("ground", False)
     if not isinstance(ground, bool):
         raise ModelError(f"expected true or false, got {_describe(ground)}",
@@ -203,11 +219,16 @@ def _gear(data, path: Path) -> Gear:
     at = _nodes(data["at"], (*path, "at")) if "at" in data else None
     if at is not None and len(at) != 1:
         raise ModelError("a gear sits at one node", path=dotted((*path, "at")))
+    if rim is not None and ground:
+        raise ModelError("a gear on the ground has no node to carry an inertia",
+                         path=dotted((*path, "inertia")))
     return Gear(
         teeth=_integer(data, "teeth", path),
         at=at[0] if at else None,
         radius=_value(data, "radius", units.LENGTH, path),
         ground=ground,
+        rim=rim,
+        material=_string(data, "material", path),
     )
 
 

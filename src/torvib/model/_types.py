@@ -78,6 +78,11 @@ class Gear:
     at: str | None = None
     radius: float | None = None
     ground: bool = False
+    #: ``inertia: auto``: the rim factor of a blank whose inertia follows from the geometry,
+    #: J = rim pi rho b r^4 / 2 (None: the gear's inertia is a disk of the model, if any).
+    rim: float | None = None
+    #: The material whose density the blank has (default: the model's only material).
+    material: str | None = None
 
 
 @dataclass(frozen=True)
@@ -205,3 +210,6 @@ class Model:
     #: ``parameter_groups``: a group's name -> its members' full parameter paths; a group is
     #: one design variable (``parameter_groups.NAME``) that scales every member alike.
     parameter_groups: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: Disks that are gear blanks (``inertia: auto``): disk name -> (mesh, "pinion"/"wheel");
+    #: their inertia follows the mesh's geometry whenever it changes.
+    gear_blanks: dict[str, tuple[str, str]] = field(default_factory=dict)

@@ -23,6 +23,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 
 from ..fe._assembly import System
+from ..model._blanks import log_derivatives
 from ..model._parameters import Parameter, group_members, parameters
 from ..model._types import GearMesh, Model
 
@@ -221,8 +222,17 @@ def parameter_derivatives(system: System,
                 mesh[1].extend(meshes[name][0])
                 mesh[2].extend(weight * np.asarray(_mesh_entries(model, parameter,
                                                                  meshes[name])))
+                for disk, g in log_derivatives(model, parameter.path, parameter.value):
+                    param.append(j)  # a gear blank's inertia moves with the geometry
+                    element.append(index[disk])
+                    g_k.append(0.0)
+                    g_m.append(weight * g)
                 continue
-            for name, d_k, d_m in _terms(model, parameter):
+            terms = list(_terms(model, parameter))
+            if model.gear_blanks and parameter.path.startswith("materials."):
+                terms += [(disk, 0.0, g) for disk, g in
+                          log_derivatives(model, parameter.path, parameter.value)]
+            for name, d_k, d_m in terms:
                 param.append(j)
                 element.append(index[name])
                 g_k.append(weight * d_k)
