@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import ModelWarning
 from ..fe._assembly import System, assemble
 from ..model._discretise import doubled
+from ..model._records import Tabular
 from ._modal import Modes, modal
 from ._pairing import mac
 
@@ -32,7 +33,7 @@ A mode whose verdict changes at the converged frequency gets a warning at any er
 
 
 @dataclass(frozen=True, eq=False)
-class Convergence:
+class Convergence(Tabular):
     """Estimated discretisation error of some modes.
 
     Attributes
@@ -75,9 +76,20 @@ class Convergence:
         return float(self.relative_error[self.modes.index(mode)])
 
     def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
         worst = float(np.max(np.abs(self.relative_error))) if self.modes else 0.0
-        return (f"<Convergence: {len(self.modes)} modes, worst error {100 * worst:.3g} %, "
-                f"{len(self.exceeded)} above {100 * self.tolerance:g} %>")
+        return (f"{len(self.modes)} modes, worst error {100 * worst:.3g} %, "
+                f"{len(self.exceeded)} above {100 * self.tolerance:g} %")
+
+    def records(self) -> list[dict]:
+        """One row a mode."""
+        return [{"mode": n, "frequency_hz": float(self.frequencies_hz[k]),
+                 "halved_hz": float(self.refined_hz[k]),
+                 "extrapolated_hz": float(self.extrapolated_hz[k]),
+                 "relative_error": float(self.relative_error[k]),
+                 "sections": ", ".join(self.sections[k])} for k, n in enumerate(self.modes)]
 
 
 def _shared_rows(system: System, refined: System) -> np.ndarray:

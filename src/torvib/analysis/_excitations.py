@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
+from ..model._records import Tabular
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -71,7 +72,7 @@ class ExcitationLine:
 
 
 @dataclass(frozen=True)
-class Excitations:
+class Excitations(Tabular):
     """The excitation lines of a model over its operating speed(s).
 
     Attributes
@@ -90,6 +91,19 @@ class Excitations:
 
     def __len__(self) -> int:
         return len(self.lines)
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        low, high = self.speed_range_rpm
+        speed = f"{low:g} rpm" if low == high else f"{low:g}..{high:g} rpm"
+        return f"{len(self.lines)} lines, driver {self.driver} at {speed}"
+
+    def records(self) -> list[dict]:
+        """One row an excitation line."""
+        return [{"name": x.name, "kind": x.kind, "low_hz": x.low_hz, "high_hz": x.high_hz,
+                 "hz_per_rpm": x.hz_per_rpm} for x in self.lines]
 
     def __iter__(self):
         return iter(self.lines)

@@ -16,6 +16,7 @@ import scipy.linalg
 from scipy.sparse.linalg import eigsh
 
 from ..fe._assembly import System
+from ..model._records import Tabular
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -28,7 +29,7 @@ SPARSE_DEFAULT_MODES = 20
 
 
 @dataclass(frozen=True, eq=False)
-class Modes:
+class Modes(Tabular):
     """Eigen-solution of a model. Modes are numbered from 1, rigid-body modes included.
 
     Attributes
@@ -54,6 +55,25 @@ class Modes:
     shapes: np.ndarray
     rigid: np.ndarray
     solver: str
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        f = self.frequencies_hz
+        return (f"{len(f)} modes of {self.system.model.name!r} ({self.system.n_dof} DOF), "
+                f"{f[0]:.4g} .. {f[-1]:.4g} Hz, {self.solver} solver")
+
+    def records(self) -> list[dict]:
+        """One row a mode: number, frequency, rigid, the largest strain and kinetic shares."""
+        out = []
+        for i, f in enumerate(self.frequencies_hz):
+            strain = self.dominant(i + 1, count=1)
+            kinetic = self.dominant(i + 1, energy="kinetic", count=1)
+            out.append({"mode": i + 1, "frequency_hz": float(f), "rigid": bool(self.rigid[i]),
+                        "strain_energy_largest": strain[0][0] if strain else "",
+                        "kinetic_energy_largest": kinetic[0][0] if kinetic else ""})
+        return out
 
     @cached_property
     def strain_energy(self) -> np.ndarray:

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..fe._assembly import System, assemble
+from ..model._records import Tabular
 from ..model._types import Model
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
@@ -130,7 +131,7 @@ class LeftOut:
 
 
 @dataclass(frozen=True, eq=False)
-class Resonance:
+class Resonance(Tabular):
     """Result of a resonance check.
 
     Attributes
@@ -171,6 +172,20 @@ class Resonance:
     complete: bool
 
     definition = MARGIN_DEFINITION
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.violations)} of {len(self.checks)} checked modes violate the "
+                f"{100 * self.separation_margin:g} % margin "
+                f"({len(self.excitations)} excitations, cut-off {self.max_frequency_hz:.4g} Hz)")
+
+    def records(self) -> list[dict]:
+        """One row a checked mode, in mode order."""
+        return [{"mode": c.mode, "frequency_hz": c.frequency_hz,
+                 "nearest_excitation": c.nearest_excitation, "excitation_hz": c.excitation_hz,
+                 "margin": c.margin, "ok": c.ok} for c in self.checks]
 
     @property
     def violations(self) -> tuple[ModeCheck, ...]:

@@ -35,6 +35,7 @@ import numpy as np
 from ..analysis._modal import Modes
 from ..errors import ModelError
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._records import Tabular
 from . import _numerical as numerical
 from ._clusters import (
     CLUSTER_TOL,
@@ -58,7 +59,7 @@ step subtracts nothing and takes any tiny step.
 
 
 @dataclass(frozen=True, eq=False)
-class Sensitivity(ParameterColumns):
+class Sensitivity(ParameterColumns, Tabular):
     """Sensitivities of chosen modes to chosen parameters.
 
     Attributes
@@ -89,6 +90,25 @@ class Sensitivity(ParameterColumns):
     method: str
     step: float | None
     cluster_tol: float
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.numbers)} modes x {len(self.parameters)} parameters, "
+                f"{self.method}")
+
+    def records(self) -> list[dict]:
+        """One row a (mode, parameter), each mode's largest |relative| first."""
+        out = []
+        for row, number in enumerate(self.numbers):
+            for j in self.ranked(int(number)):
+                p = self.parameters[j]
+                out.append({"mode": int(number), "frequency_hz": float(self.frequencies_hz[row]),
+                            "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(), "derivative": float(self.derivatives[row, j]),
+                            "relative": float(self.relative[row, j])})
+        return out
 
     @property
     def units(self) -> tuple[str, ...]:

@@ -35,6 +35,7 @@ from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
 from ..errors import ModelError
 from ..model._parameters import check_start, resolve, with_values
+from ..model._records import Tabular
 from ..model._types import Model, Variable
 from ._problem import Gaps, Problem, exclusion_gaps
 
@@ -95,7 +96,7 @@ class Uncleared:
 
 
 @dataclass(frozen=True, eq=False)
-class Tuning:
+class Tuning(Tabular):
     """The outcome of :func:`tune`.
 
     Attributes
@@ -136,6 +137,20 @@ class Tuning:
     objective: float
     problems: int
     evaluations: int
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        state = "feasible" if self.feasible else "not feasible"
+        return (f"{state}, {len(self.changes)} parameter(s), modes "
+                f"{', '.join(map(str, self.targets)) or 'none'} to clear")
+
+    def records(self) -> list[dict]:
+        """One row a changed parameter."""
+        return [{"parameter": c.path, "initial": c.initial, "tuned": c.tuned, "unit": c.unit,
+                 "relative_change": c.relative, "low": c.low, "high": c.high,
+                 "at_bound": c.at_bound} for c in self.changes]
 
     def after_of(self, mode: int):
         """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""
