@@ -47,8 +47,14 @@ def test_to_frame(results):
     assert isinstance(frame, pandas.DataFrame) and len(frame) == 13
 
 
-def test_tuning_repr(mill_model):
-    result = torvib.tune(mill_model, vary={"stage_1.face_width": torvib.Variable(0.15, 0.32)},
-                         modes=[13])
-    assert repr(result).startswith("<Tuning: ") and len(repr(result)) < 200
-    assert result.records()[0]["parameter"] == "gear_meshes.stage_1.face_width"
+def test_tuning_repr():
+    model = torvib.loads("""
+name: two
+disks: {a: {inertia: 2 kg*m^2}, b: {inertia: 3 kg*m^2}}
+springs: {k: {between: [a, b], stiffness: 522 kN*m/rad}}   # mode 2 at 105 Hz
+operation: {driver: a, speed: 60 rpm}
+resonance: {frequencies: {exc: 100 Hz}}
+""")
+    result = torvib.tune(model, vary={"k.stiffness": torvib.Variable(3e5, 9e5)})
+    assert repr(result).startswith("<Tuning: feasible, 1 parameter(s)") and len(repr(result)) < 200
+    assert result.records()[0]["parameter"] == "springs.k.stiffness"

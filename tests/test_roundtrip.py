@@ -143,15 +143,30 @@ def test_values_in_the_files_unit(value, kind, written, step, expected):
     assert format_value(value, kind, written, step)[0] == expected
 
 
+TWO = """\
+# two inertias on a coupling
+name: two
+disks: {a: {inertia: 2 kg*m^2}, b: {inertia: 3 kg*m^2}}
+springs:
+  k: {between: [a, b], stiffness: 522 kN*m/rad}   # mode 2 at 105 Hz
+operation: {driver: a, speed: 60 rpm}
+resonance: {frequencies: {exc: 100 Hz}}
+"""
+
+
 def test_cli_tuned_file_header_states_the_changes_in_the_files_units(tmp_path, capsys):
+    source = tmp_path / "two.yaml"
+    source.write_text(TWO)
     target = tmp_path / "tuned.yaml"
-    code = main(["tune", str(MILL), "--quiet", "--modes", "13",
-                 "--vary", "gear_meshes.stage_1.face_width=150mm:320mm:5mm", "-o", str(target)])
+    code = main(["tune", str(source), "--quiet", "--vary",
+                 "k.stiffness=300kN*m/rad:900kN*m/rad:5kN*m/rad", "-o", str(target)])
     assert code == 0
     text = target.read_text()
     header = [line for line in text.splitlines() if line.startswith("#")][:2]
-    assert header[1].startswith("#   gear_meshes.stage_1.face_width: 190 mm -> ")
-    assert header[1].endswith(" mm") and "." not in header[1].rsplit("-> ", 1)[1]  # step 5 mm
-    body = text[text.index("# Representative"):]
-    diff = _diff(MILL.read_text(), body)
-    assert len(diff) == 2 and diff[0] == "-    face_width: 190 mm"
+    assert header[1].startswith("#   springs.k.stiffness: 522 kN*m/rad -> ")
+    tuned = header[1].rsplit("-> ", 1)[1]
+    assert tuned.endswith(" kN*m/rad") and float(tuned.split()[0]) % 5 == 0  # on the step
+    body = text[text.index("# two inertias"):]
+    assert _diff(TWO, body) == [
+        "-  k: {between: [a, b], stiffness: 522 kN*m/rad}   # mode 2 at 105 Hz",
+        f"+  k: {{between: [a, b], stiffness: {tuned}}}   # mode 2 at 105 Hz"]

@@ -132,7 +132,7 @@ gear_meshes:
     mesh_stiffness: 1 GN/m
 operation: {driver: a, speed: 600 rpm}
 """
-    with pytest.warns(ModelWarning, match=r"disk 'c' and disk 'd' \(with gear mesh m\) is "
+    with pytest.warns(ModelWarning, match=r"disk 'c' and disk 'd' \(with gear mesh m\) are "
                                           r"not connected to the driver 'a'"):
         model, _ = _load(tmp_path, text)
     lines = torvib.excitations(torvib.assemble(model))

@@ -74,7 +74,7 @@ def parts(model: Model, nodes: Nodes) -> tuple[list[list[int]], set[int]]:
                                    for d in g}
 
 
-def _describe(model: Model, nodes: Nodes, part: list[int]) -> tuple[str, str]:
+def _describe(model: Model, nodes: Nodes, part: list[int]) -> tuple[str, str, bool]:
     """Readable names of a part's shafts, rigid bodies and meshes, and a key path."""
     members = set(part)
     shafts = [n for n, first in nodes.shaft_offsets.items() if first in members]
@@ -86,7 +86,7 @@ def _describe(model: Model, nodes: Nodes, part: list[int]) -> tuple[str, str]:
     if meshes:
         text += f" (with gear mesh{'es' if len(meshes) > 1 else ''} {', '.join(meshes)})"
     path = f"shafts.{shafts[0]}" if shafts else f"disks.{bodies[0]}"
-    return text, path
+    return text, path, len(names) > 1
 
 
 def layout_warnings(model: Model, nodes: Nodes) -> None:
@@ -105,13 +105,16 @@ def layout_warnings(model: Model, nodes: Nodes) -> None:
     for part in groups:
         if part is main:
             continue
-        text, path = _describe(model, nodes, part)
+        text, path, several = _describe(model, nodes, part)
         held = part[0] in grounded
-        how = ("it hangs on the frame alone" if held
-               else "it turns freely (a rigid-body mode of its own)")
-        driven = ", and the driver does not turn it: no running or mesh line" \
-            if driver is not None else ""
+        it, its, is_ = ("they", "their", "are") if several else ("it", "its", "is")
+        how = (f"{it} {'hang' if several else 'hangs'} on the frame alone" if held
+               else f"{it} {'turn' if several else 'turns'} freely (a rigid-body mode of "
+                    f"{its} own)")
+        driven = (f", and the driver does not turn {'them' if several else 'it'}: no running "
+                  f"or mesh line" if driver is not None else "")
         warnings.warn(ModelWarning(
-            f"{text} is not connected to {against}: no shaft, spring or gear mesh joins it, "
-            f"so {how}{driven}; connect it (a disk on a shaft needs 'at', a coupling a "
+            f"{text} {is_} not connected to {against}: no shaft, spring or gear mesh joins "
+            f"{'them' if several else 'it'} to it, so {how}{driven}; connect "
+            f"{'them' if several else 'it'} (a disk on a shaft needs 'at', a coupling a "
             f"spring)", path=path), stacklevel=2)
