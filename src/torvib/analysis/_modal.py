@@ -8,14 +8,17 @@ the round-off of a zero eigenvalue, so their count is exact and K may be singula
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.linalg
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
+from ..model._records import Tabular
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -45,7 +48,7 @@ def max_modes(n_dof: int) -> int:
 
 
 @dataclass(frozen=True, eq=False)
-class Modes:
+class Modes(Tabular):
     """Eigen-solution of a model. Modes are numbered from 1, rigid-body modes included.
 
     Attributes
@@ -71,6 +74,25 @@ class Modes:
     shapes: np.ndarray
     rigid: np.ndarray
     solver: str
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        f = self.frequencies_hz
+        return (f"{len(f)} modes of {self.system.model.name!r} ({self.system.n_dof} DOF), "
+                f"{f[0]:.4g} .. {f[-1]:.4g} Hz, {self.solver} solver")
+
+    def records(self) -> list[dict]:
+        """One row a mode: number, frequency, rigid, the largest strain and kinetic shares."""
+        out = []
+        for i, f in enumerate(self.frequencies_hz):
+            strain = self.dominant(i + 1, count=1)
+            kinetic = self.dominant(i + 1, energy="kinetic", count=1)
+            out.append({"mode": i + 1, "frequency_hz": float(f), "rigid": bool(self.rigid[i]),
+                        "strain_energy_largest": strain[0][0] if strain else "",
+                        "kinetic_energy_largest": kinetic[0][0] if kinetic else ""})
+        return out
 
     @cached_property
     def strain_energy(self) -> np.ndarray:
@@ -108,8 +130,18 @@ class Modes:
         Returns ``[(element name, share), ...]``, largest first, zero shares left out.
         """
         shares = (self.strain_energy if energy == "strain" else self.kinetic_energy)[mode - 1]
-        order = np.argsort(shares)[::-1][:count]
+        order = ranked_by_share(shares, self.element_names)[:count]
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
+
+
+def ranked_by_share(shares: ArrayLike, names: Sequence[str]) -> list[int]:
+    """Indices of ``shares`` largest first; shares equal to 1e-9 (twins such as girth_a and
+    girth_b, equal but for round-off) in the order of their names, so that every run lists
+    them alike."""
+    shares = np.asarray(shares, dtype=float)
+    scale = float(np.max(np.abs(shares))) if shares.size else 0.0
+    key = np.round(shares / scale, 9) if scale > 0 else shares
+    return sorted(range(len(shares)), key=lambda i: (-key[i], names[i]))
 
 
 def _rigid_basis(system: System, mass=None) -> np.ndarray:

@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
+from ..model._records import Tabular
 from ..model._types import Model
 from ..model._validate import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
@@ -133,7 +134,7 @@ class LeftOut:
 
 
 @dataclass(frozen=True, eq=False)
-class Resonance:
+class Resonance(Tabular):
     """Result of a resonance check.
 
     Attributes
@@ -174,6 +175,20 @@ class Resonance:
     complete: bool
 
     definition = MARGIN_DEFINITION
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.violations)} of {len(self.checks)} checked modes violate the "
+                f"{100 * self.separation_margin:g} % margin "
+                f"({len(self.excitations)} excitations, cut-off {self.max_frequency_hz:.4g} Hz)")
+
+    def records(self) -> list[dict]:
+        """One row a checked mode, in mode order."""
+        return [{"mode": c.mode, "frequency_hz": c.frequency_hz,
+                 "nearest_excitation": c.nearest_excitation, "excitation_hz": c.excitation_hz,
+                 "margin": c.margin, "ok": c.ok} for c in self.checks]
 
     @property
     def violations(self) -> tuple[ModeCheck, ...]:
@@ -406,4 +421,4 @@ def crossings(result: Resonance, *, max_speed_rpm: float | None = None) -> tuple
             if 0 < speed <= top:
                 out.append(Crossing(c.mode, line.name, float(speed), c.frequency_hz,
                                     bool(low <= speed <= high)))
-    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode)))
+    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode, x.excitation)))

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -11,7 +11,7 @@ import numpy as np
 from .common import mode_list, out, positive_int, save_figure, write_json
 
 if TYPE_CHECKING:
-    from ..model import Parameter
+    from ..model import Model, Parameter
     from ..sensitivities import Sensitivity, StepStudy
 
 TABLE_TOP = 10
@@ -77,8 +77,8 @@ def add_parsers(subparsers: Any) -> None:
 
 def list_table(chosen: Sequence[Parameter]) -> str:
     width = max([len(p.path) for p in chosen] + [9])
-    lines = [f"{'parameter':<{width}}  {'value':>12}  unit"]
-    lines += [f"{p.path:<{width}}  {p.value:>12.6g}  {p.unit}" for p in chosen]
+    lines = [f"{'parameter':<{width}}  {'value':>12}  unit (as the file writes it)"]
+    lines += [f"{p.path:<{width}}  {p.shown():>12.6g}  {p.display_unit}" for p in chosen]
     return "\n".join(lines)
 
 
@@ -111,15 +111,38 @@ def sensitivity_table(result: Sensitivity, top: int) -> str:
         lines.append(_mode_heading(result, row))
         if result.rigid[row]:
             continue
-        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<8}  "
+        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<9}  "
                      f"{'df/dp [Hz/unit]':>15}  {'relative':>9}")
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
-            lines.append(f"  {p.path:<{width}}  {p.value:>10.4g}  {p.unit:<8}  "
-                         f"{result.derivatives[row, j]:>+15.4e}  {result.relative[row, j]:>+9.4f}")
+            # df/dp per the unit shown: df/dp [Hz/SI] / (display units per SI unit)
+            per_unit = result.derivatives[row, j] / p.shown(1.0)
+            lines.append(f"  {p.path:<{width}}  {p.shown():>10.4g}  {p.display_unit:<9}  "
+                         f"{per_unit:>+15.4e}  {result.relative[row, j]:>+9.4f}")
         if top < len(result.parameters):
             lines.append(f"  ({top} of {len(result.parameters)} parameters; --top N for more)")
+    note = fixed_gears_note(model, result.names)
+    if note:
+        lines += ["", note]
     return "\n".join(lines)
+
+
+_GEOMETRY = ("normal_module", "face_width", "helix_angle", "radius")
+
+
+def fixed_gears_note(model: Model, names: Iterable[str]) -> str:
+    """A footnote where gear inertias are fixed disks but the mesh geometry is a parameter."""
+    fixed = [f"{n}.{role}" for n, mesh in model.gear_meshes.items()
+             for role in ("pinion", "wheel")
+             if not getattr(mesh, role).ground and getattr(mesh, role).rim is None]
+    moved = any(name.startswith("gear_meshes.") and name.rpartition(".")[2] in _GEOMETRY
+                for name in names)
+    if not fixed or not moved:
+        return ""
+    return ("note: the gears' inertias are fixed disks, so the sensitivities to normal_module, "
+            "face_width, helix_angle and radius move the pitch radii and the mesh stiffness "
+            "only, not the inertias (give a gear 'inertia: auto' to derive its inertia from "
+            "its geometry)")
 
 
 def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
@@ -129,6 +152,7 @@ def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
             p = result.parameters[j]
             entries.append({"mode": int(number), "frequency_hz": float(result.frequencies_hz[row]),
                             "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(),
                             "derivative": float(result.derivatives[row, j]),
                             "relative": float(result.relative[row, j]),
                             "clustered": bool(result.clustered[row])})
@@ -142,8 +166,8 @@ def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
                    "rigid": bool(result.rigid[i]),
                    "cluster": list(c.numbers) if (c := result.cluster_of(int(n))) else None}
                   for i, n in enumerate(result.numbers)],
-        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                       for p in result.parameters],
+        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                        "display": p.text()} for p in result.parameters],
         "sensitivities": entries,
     }
 
@@ -255,8 +279,8 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     chosen = choose_parameters(model, args.parameters)
     if args.list:
         if args.json:
-            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                                       for p in chosen]}, args.json)
+            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                                        "display": p.text()} for p in chosen]}, args.json)
         if args.json != "-":
             out(list_table(chosen), args)
         return 0

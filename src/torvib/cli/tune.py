@@ -18,6 +18,7 @@ from .common import (
 )
 
 if TYPE_CHECKING:
+    from ..model import Model
     from ..tuning import Tuning
 
 
@@ -91,11 +92,9 @@ def _vary(model, items: list[str], weights: list[str]):
     return vary
 
 
-def _value(value: float, kind) -> str:
-    from ..model._units import in_display_unit
-
-    number, unit = in_display_unit(value, kind)
-    return f"{number:.5g} {unit}"
+def _value(value: float, parameter) -> str:
+    """A value [SI] in the unit the model file wrote the parameter in."""
+    return parameter.text(value, digits=6)
 
 
 def _margin(x: float) -> str:
@@ -103,21 +102,26 @@ def _margin(x: float) -> str:
     return "above the cut-off" if x == float("inf") else signed_percent(x)
 
 
-def tune_text(result: Tuning, model_name: str) -> str:
-    from ..model._parameters import FIELD_KINDS
+def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> str:
+    from ..model._parameters import FIELD_KINDS, Parameter, parameters
     from ..tuning._tune import MAC_CLEARED
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
              f"(margin {margin_percent(result.before.separation_margin)})", "",
              f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
     for c in result.changes:
-        kind = FIELD_KINDS[c.field]
+        p = shown.get(c.path)
+        if p is None:
+            kind = FIELD_KINDS[c.field]
+            p = Parameter(c.path, c.initial, kind, kind.display)
         bound = f"  (at its {c.at_bound} bound)" if c.at_bound else ""
-        step = f", step {_value(c.step, kind)}" if c.step else ""
-        lines.append(f"{c.path:<40} {_value(c.initial, kind):>14} {_value(c.tuned, kind):>14} "
-                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, kind)} .. "
-                     f"{_value(c.high, kind)}{step}{bound}")
+        step = f", step {_value(c.step, p)}" if c.step else ""
+        lines.append(f"{c.path:<40} {_value(c.initial, p):>14} {_value(c.tuned, p):>14} "
+                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, p)} .. "
+                     f"{_value(c.high, p)}{step}{bound}")
     lines += ["", "modes before and after (paired by shape, MAC):",
               f"{'mode':>4} {'before [Hz]':>12} {'margin':>8}   {'mode':>4} {'after [Hz]':>11} "
               f"{'margin':>18} {'MAC':>5}  nearest excitation after   result"]
@@ -154,8 +158,12 @@ def tune_text(result: Tuning, model_name: str) -> str:
     return "\n".join(lines)
 
 
-def tune_json(result: Tuning, tuned_file: str | None) -> dict[str, Any]:
+def tune_json(result: Tuning, tuned_file: str | None,
+              model: Model | None = None) -> dict[str, Any]:
+    from ..model._parameters import parameters
     from .resonance import check_json
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     def checks(res):
         return [check_json(res, k, c) for k, c in enumerate(res.checks)]
@@ -167,7 +175,12 @@ def tune_json(result: Tuning, tuned_file: str | None) -> dict[str, Any]:
         "parameters": {c.path: {"initial": c.initial, "tuned": c.tuned, "low": c.low,
                                 "high": c.high, "unit": c.unit, "step": c.step,
                                 "weight": c.weight, "relative_change": c.relative,
-                                "at_bound": c.at_bound} for c in result.changes},
+                                "at_bound": c.at_bound,
+                                **({"display": {"initial": shown[c.path].text(c.initial),
+                                                "tuned": shown[c.path].text(c.tuned),
+                                                "unit": shown[c.path].display_unit}}
+                                   if c.path in shown else {})}
+                       for c in result.changes},
         "before": checks(result.before),
         "after": checks(result.after),
         "pairs": [{"before": i + 1, "after": int(j) + 1, "mac": float(result.pairing_mac[i])}
@@ -183,8 +196,9 @@ def tune_json(result: Tuning, tuned_file: str | None) -> dict[str, Any]:
 
 def run_tune(args: argparse.Namespace) -> int:
     from .. import load
+    from ..model._parameters import expand_groups
     from ..model._units import FRACTION
-    from ..model._writer import write_model
+    from ..model._writer import write_model, written_values
     from ..tuning._tune import tune
     model = load(args.model)
 
@@ -196,16 +210,19 @@ def run_tune(args: argparse.Namespace) -> int:
     result = tune(model, vary=_vary(model, args.vary, args.weight), modes=args.modes,
                   margin=margin, progress=progress)
     if args.output:
+        # a parameter group is written as its members' values
+        values = expand_groups(model, {c.path: c.tuned for c in result.changes})
+        steps = {c.path: c.step for c in result.changes if c.step and c.path in values}
+        written = written_values(args.model, values, steps)
         header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"
                   f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"
-                  + "\n".join(f"  {c.path}: {c.initial:.6g} -> {c.tuned:.12g} {c.unit}"
-                              for c in result.changes))
-        write_model(args.model, {c.path: c.tuned for c in result.changes}, args.output,
-                    header=header)
+                  + "\n".join(f"  {path}: {old} -> {new}"
+                              for path, (old, new) in written.items()))
+        write_model(args.model, values, args.output, header=header, steps=steps)
     if args.json:
-        write_json(tune_json(result, args.output), args.json)
+        write_json(tune_json(result, args.output, model), args.json)
     if args.json != "-":
-        out(tune_text(result, model.name), args)
+        out(tune_text(result, model.name, model), args)
     if args.plot:
         from ..plot import frequency_chart
 

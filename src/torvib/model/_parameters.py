@@ -48,10 +48,25 @@ class Parameter:
     path: str
     value: float
     kind: units.Kind
+    display: str = ""
 
     @property
     def unit(self) -> str:
         return self.kind.si_unit
+
+    @property
+    def display_unit(self) -> str:
+        """The unit the model file wrote the value in (SI where it gave a plain number)."""
+        return self.display or self.kind.si_unit
+
+    def shown(self, value: float | None = None) -> float:
+        """A value of this parameter [SI] (default its own) in :attr:`display_unit`."""
+        return units.convert(self.value if value is None else value, self.kind,
+                             self.display_unit)
+
+    def text(self, value: float | None = None, digits: int = 6) -> str:
+        """``"190 mm"``: a value [SI] (default its own) in the file's unit."""
+        return f"{self.shown(value):.{digits}g} {self.display_unit}"
 
     @property
     def field(self) -> str:
@@ -80,7 +95,9 @@ def _runs(model: Model) -> list:
         ([x for shaft in model.shafts.values() for x in shaft.sections],
          lambda: [f"shafts.{n}.sections.{i}" for n, shaft in model.shafts.items()
                   for i in range(len(shaft.sections))]),
-        (list(model.disks.values()), lambda: [f"disks.{n}" for n in model.disks]),
+        # a gear blank's inertia (inertia: auto) follows its gear's geometry: no parameter
+        ([d for n, d in model.disks.items() if n not in model.gear_blanks],
+         lambda: [f"disks.{n}" for n in model.disks if n not in model.gear_blanks]),
         (list(model.springs.values()), lambda: [f"springs.{n}" for n in model.springs]),
         ([x for mesh in meshes.values() for x in (mesh, mesh.pinion, mesh.wheel)],
          lambda: [f"gear_meshes.{n}{role}" for n in meshes for role in ("", ".pinion", ".wheel")]),
@@ -134,11 +151,12 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
     their order, the classes of the parts and which of their fields hold parameters (a gear
     radius may be None, an inner diameter 0) - exactly what the paths depend on. The values
     are read afresh on every call; a remembered :class:`Parameter` is reused only where its
-    value is the same to the bit.
+    value is the same to the bit. A gear blank's inertia (``inertia: auto``) follows its gear's
+    geometry and is no parameter; groups (``parameter_groups``) come last.
     """
     key: list = [tuple(model.materials), tuple(len(x.sections) for x in model.shafts.values()),
-                 tuple(model.shafts), tuple(model.disks), tuple(model.springs),
-                 tuple(model.gear_meshes)]
+                 tuple(model.shafts), tuple(model.disks), tuple(model.gear_blanks),
+                 tuple(model.springs), tuple(model.gear_meshes)]
     runs = _runs(model)
     values: list[float] = []
     kept = []
@@ -176,7 +194,7 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
         _CATALOGUES[tuple(key)] = _Catalogue(tuple(out), bits)
         if len(_CATALOGUES) > _CATALOGUES_SIZE:
             _CATALOGUES.popitem(last=False)
-        return tuple(out)
+        return _shown(model, tuple(out))
     _CATALOGUES.move_to_end(tuple(key))
     changed = np.flatnonzero(bits != hit.bits)
     if len(changed):
@@ -184,7 +202,92 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
         for i in changed.tolist():
             out[i] = dataclasses.replace(out[i], value=values[i])
         hit.parameters, hit.bits = tuple(out), bits
-    return hit.parameters
+    return _shown(model, hit.parameters)
+
+
+def _shown(model: Model, catalogue: tuple[Parameter, ...]) -> tuple[Parameter, ...]:
+    """The catalogue with the units the file wrote and the parameter groups (not cached:
+    they depend on more than the catalogue layout)."""
+    out = list(catalogue)
+    written = model.written_units
+    if written:
+        out = [dataclasses.replace(p, display=written[p.path]) if p.path in written else p
+               for p in out]
+    if model.parameter_groups:
+        by_path = {p.path: p for p in out}
+        for name, members in model.parameter_groups.items():
+            first = by_path.get(members[0]) if members else None
+            if first is not None:
+                out.append(dataclasses.replace(first, path=f"{GROUPS}.{name}"))
+    return tuple(out)
+
+
+GROUPS = "parameter_groups"
+
+
+def group_members(model: Model, parameter: Parameter) -> list[tuple[Parameter, float]]:
+    """(member, d p_member / d v) of a parameter: itself with 1, or for a group (value v, its
+    first member's) each member with weight p_i / v (every member scales alike)."""
+    if not parameter.path.startswith(GROUPS + "."):
+        return [(parameter, 1.0)]
+    name = parameter.path[len(GROUPS) + 1:]
+    by_path = {p.path: p for p in parameters(dataclasses.replace(model, parameter_groups={}))}
+    members = [by_path[m] for m in model.parameter_groups[name]]
+    return [(m, m.value / parameter.value) for m in members]
+
+
+def convert_groups(model: Model) -> Model:
+    """Resolve ``parameter_groups``: globs and short paths -> full member paths.
+
+    Raises
+    ------
+    ModelError
+        A glob that matches nothing, a path that is no parameter, members of different
+        kinds (a length and a stiffness cannot scale as one), or a group named like a
+        parameter.
+    """
+    if not model.parameter_groups:
+        return model
+    import fnmatch
+
+    plain = dataclasses.replace(model, parameter_groups={})
+    catalogue = parameters(plain)
+    groups = {}
+    for name, items in model.parameter_groups.items():
+        where = f"{GROUPS}.{name}"
+        members: list[str] = []
+        for item in items:
+            if any(ch in item for ch in "*?["):
+                found = [p.path for p in catalogue if fnmatch.fnmatchcase(p.path, item)]
+                if not found:
+                    raise ModelError(f"'{item}' matches no parameter of this model (see "
+                                     f"'torvib sensitivity MODEL --list')", path=where)
+            else:
+                found = [resolve(plain, item, path=where).path]
+            members += [f for f in found if f not in members]
+        kinds = {p.kind.name for p in catalogue if p.path in members}
+        if len(kinds) > 1:
+            raise ModelError(f"the members of a group scale as one and must be of one kind, "
+                             f"got {', '.join(sorted(kinds))}", path=where)
+        values = [p.value for p in catalogue if p.path in members]
+        if any(v == 0 for v in values):
+            raise ModelError("a member at 0 cannot be scaled", path=where)
+        groups[name] = tuple(members)
+    return dataclasses.replace(model, parameter_groups=groups)
+
+
+def expand_groups(model: Model, values: dict[str, float]) -> dict[str, float]:
+    """Values [SI] by full path with each group's value turned into its members' values."""
+    out: dict[str, float] = {}
+    catalogue = {p.path: p for p in parameters(model)}
+    for path, value in values.items():
+        if path.startswith(GROUPS + "."):
+            group = catalogue[path]
+            for member, weight in group_members(model, group):
+                out[member.path] = weight * value
+        else:
+            out[path] = value
+    return out
 
 
 def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
@@ -246,9 +349,16 @@ def _replace(obj: Any, segments: list[str], value: float | complex) -> Any:
 
 def with_values(model: Model, values: Mapping[str, float | complex]) -> Model:
     """A copy of ``model`` with the parameters at the given full paths set [SI] (complex
-    values for the complex-step derivatives)."""
+    values for the complex-step derivatives); a group
+    (``parameter_groups.NAME``) scales its members by value / its first member's value."""
+    if model.parameter_groups and any(p.startswith(GROUPS + ".") for p in values):
+        values = expand_groups(model, values)
     for path, value in values.items():
         model = _replace(model, path.split("."), value)
+    if model.gear_blanks and values:
+        from ._blanks import update_blanks
+
+        model = update_blanks(model)
     return model
 
 
