@@ -33,7 +33,8 @@ def test_table_lists_violations_first(capsys):
     assert main(["resonance", str(MILL)]) == 0
     text = capsys.readouterr().out
     table = rows(text)
-    # The modes the Python API finds violating (independent path), in mode order, first.
+    # The modes the Python API finds violating, in mode order, first (the same functions
+    # compute both: this checks the command's table, not the numbers).
     violating = [c.mode for c in torvib.resonance(torvib.load(MILL)).violations]
     assert [int(r[0]) for r in table[:len(violating)]] == violating
     assert all("FAIL" in r for r in table[:len(violating)])
@@ -82,7 +83,7 @@ def test_json_contract(capsys):
         assert {"mode", "frequency_hz", "nearest_excitation", "excitation_hz", "margin",
                 "ok"} <= set(c)
         assert len(c["margins"]) == len(data["excitations"])
-    # Checked against the Python API (independent path).
+    # Against the Python API (the same functions: this checks the JSON, not the numbers).
     result = torvib.resonance(torvib.load(MILL))
     assert [c["mode"] for c in data["checks"]] == [c.mode for c in result.checks]
     assert_allclose([c["margin"] for c in data["checks"]], [c.margin for c in result.checks],
@@ -131,7 +132,8 @@ def test_examples_run_with_a_plot(path, tmp_path, capsys):
 def test_conveyor_table_shows_bands_and_ranges(capsys):
     assert main(["resonance", str(CONVEYOR)]) == 0
     text = capsys.readouterr().out
-    assert "springs.tyre_coupling.stiffness: 45000 .. 85000 N*m/rad" in text
+    # in the unit the file wrote the parameter in (issue 12)
+    assert "springs.tyre_coupling.stiffness: 45 kN*m/rad .. 85 kN*m/rad" in text
     assert "left out: mode 1 (rigid-body, never checked)" in text
     assert [int(r[0]) for r in rows(text)[:2]] == [4, 7]
 

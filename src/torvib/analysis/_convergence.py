@@ -13,6 +13,12 @@ energy share times (omega h / c)^2 / 24, with c = sqrt(G / rho).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._resonance import Resonance
+
 import math
 import warnings
 from dataclasses import dataclass
@@ -22,6 +28,7 @@ import numpy as np
 from ..errors import ModelWarning
 from ..fe._assembly import System, assemble
 from ..model._discretise import doubled
+from ..model._records import Tabular
 from ._modal import Modes, modal
 from ._pairing import mac
 
@@ -32,7 +39,7 @@ A mode whose verdict changes at the converged frequency gets a warning at any er
 
 
 @dataclass(frozen=True, eq=False)
-class Convergence:
+class Convergence(Tabular):
     """Estimated discretisation error of some modes.
 
     Attributes
@@ -75,9 +82,20 @@ class Convergence:
         return float(self.relative_error[self.modes.index(mode)])
 
     def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
         worst = float(np.max(np.abs(self.relative_error))) if self.modes else 0.0
-        return (f"<Convergence: {len(self.modes)} modes, worst error {100 * worst:.3g} %, "
-                f"{len(self.exceeded)} above {100 * self.tolerance:g} %>")
+        return (f"{len(self.modes)} modes, worst error {100 * worst:.3g} %, "
+                f"{len(self.exceeded)} above {100 * self.tolerance:g} %")
+
+    def records(self) -> list[dict]:
+        """One row a mode."""
+        return [{"mode": n, "frequency_hz": float(self.frequencies_hz[k]),
+                 "halved_hz": float(self.refined_hz[k]),
+                 "extrapolated_hz": float(self.extrapolated_hz[k]),
+                 "relative_error": float(self.relative_error[k]),
+                 "sections": ", ".join(self.sections[k])} for k, n in enumerate(self.modes)]
 
 
 def _shared_rows(system: System, refined: System) -> np.ndarray:
@@ -143,7 +161,8 @@ def _greedy_pairs(score: np.ndarray) -> np.ndarray:
     return counterpart
 
 
-def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -> Convergence:
+def convergence(modes: Modes, *, numbers: Iterable[int] | None = None,
+                tolerance: float | None = None) -> Convergence:
     """Estimate the discretisation error of modes by re-solving with elements doubled.
 
     Parameters
@@ -162,7 +181,7 @@ def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -
     """
     system = modes.system
     if tolerance is None:
-        tolerance = getattr(system.model, "max_frequency_error", None) or DEFAULT_TOLERANCE
+        tolerance = system.model.max_frequency_error or DEFAULT_TOLERANCE
     if numbers is None:
         numbers = [int(n) for n in modes.numbers if not modes.rigid[n - 1]]
     numbers = tuple(int(n) for n in numbers)
@@ -211,7 +230,7 @@ def _verdict_changes(resonance, mode: int, frequency_hz: float) -> bool:
     return ok != check.ok
 
 
-def convergence_warnings(result: Convergence, *, resonance=None,
+def convergence_warnings(result: Convergence, *, resonance: Resonance | None = None,
                          source: str | None = None) -> None:
     """Issue a :class:`~torvib.errors.ModelWarning` per mode whose estimated error exceeds
     the tolerance, or (given the ``resonance`` check) whose verdict changes at the converged

@@ -13,7 +13,9 @@ Files are sacred:
 
 from __future__ import annotations
 
+import argparse
 import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,7 +61,10 @@ def _same_file(a: Path, b: Path) -> bool:
     return os.path.realpath(a) == os.path.realpath(b)
 
 
-def check_output(text: str | None, *, flag: str, what: str, suffixes, inputs=(), others=(),
+def check_output(text: str | None, *, flag: str, what: str,
+                 suffixes: Sequence[str] | None,
+                 inputs: Iterable[str | None] = (),
+                 others: Iterable[tuple[str, Path | None]] = (),
                  force: bool = False, stdout: bool = True) -> Output | None:
     """Check one output target before any work; return it (None where not asked for).
 
@@ -104,7 +109,7 @@ def check_output(text: str | None, *, flag: str, what: str, suffixes, inputs=(),
     return Output(flag, path, force)
 
 
-def check_outputs(args) -> None:
+def check_outputs(args: argparse.Namespace) -> None:
     """Check every output option of parsed arguments (``args.model`` is the input)."""
     _APPROVED.clear()
     force = bool(getattr(args, "force", False))

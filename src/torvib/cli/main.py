@@ -127,7 +127,7 @@ def _print_warnings(recorded) -> None:
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     """Check the outputs, run the command, print its warnings; exceptions propagate.
 
     The unguarded core of :func:`main` (the fuzz tests call it to tell expected errors from

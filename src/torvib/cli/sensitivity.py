@@ -3,29 +3,19 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .common import out, positive_int, save_figure, write_json
+from .common import mode_list, out, positive_int, save_figure, write_json
+
+if TYPE_CHECKING:
+    from ..model import Model, Parameter
+    from ..sensitivities import Sensitivity, StepStudy
 
 TABLE_TOP = 10
 """Parameters per mode in the table and the plot unless ``--top`` says otherwise."""
-
-
-def _mode_list(text: str) -> list[int]:
-    """'3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
-    numbers = []
-    for part in text.split(","):
-        low, dash, high = part.strip().partition("-")
-        try:
-            first, last = int(low), int(high) if dash else int(low)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
-        if first < 1 or last < first:
-            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
-        numbers.extend(range(first, last + 1))
-    return numbers
 
 
 def _name_list(text: str) -> list[str]:
@@ -43,7 +33,7 @@ def _number(text: str, *, allow_zero: bool) -> float:
     return value
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     from ..sensitivities._analytic import METHODS
     from ..sensitivities._clusters import CLUSTER_TOL
 
@@ -54,7 +44,7 @@ def add_parsers(subparsers) -> None:
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("--list", action="store_true",
                    help="list the design parameters with their values and units, and stop")
-    p.add_argument("--modes", type=_mode_list, metavar="LIST",
+    p.add_argument("--modes", type=mode_list, metavar="LIST",
                    help="1-based mode numbers, e.g. 3,10 or 2-5 (default: all)")
     p.add_argument("--parameters", type=_name_list, metavar="P,...",
                    help="parameter paths, full or short (stage_1.face_width); default: all")
@@ -85,10 +75,10 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_sensitivity)
 
 
-def list_table(chosen) -> str:
+def list_table(chosen: Sequence[Parameter]) -> str:
     width = max([len(p.path) for p in chosen] + [9])
-    lines = [f"{'parameter':<{width}}  {'value':>12}  unit"]
-    lines += [f"{p.path:<{width}}  {p.value:>12.6g}  {p.unit}" for p in chosen]
+    lines = [f"{'parameter':<{width}}  {'value':>12}  unit (as the file writes it)"]
+    lines += [f"{p.path:<{width}}  {p.shown():>12.6g}  {p.display_unit}" for p in chosen]
     return "\n".join(lines)
 
 
@@ -105,7 +95,7 @@ def _mode_heading(result, row: int) -> str:
     return text
 
 
-def sensitivity_table(result, top: int) -> str:
+def sensitivity_table(result: Sensitivity, top: int) -> str:
     model = result.modes.system.model
     method = {"analytic": "analytic (eq. 23-25)", "forward": "forward differences (eq. 18)",
               "central": "central differences", "complex-step": "complex step"}[result.method]
@@ -121,24 +111,48 @@ def sensitivity_table(result, top: int) -> str:
         lines.append(_mode_heading(result, row))
         if result.rigid[row]:
             continue
-        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<8}  "
+        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<9}  "
                      f"{'df/dp [Hz/unit]':>15}  {'relative':>9}")
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
-            lines.append(f"  {p.path:<{width}}  {p.value:>10.4g}  {p.unit:<8}  "
-                         f"{result.derivatives[row, j]:>+15.4e}  {result.relative[row, j]:>+9.4f}")
+            # df/dp per the unit shown: df/dp [Hz/SI] / (display units per SI unit)
+            per_unit = result.derivatives[row, j] / p.shown(1.0)
+            lines.append(f"  {p.path:<{width}}  {p.shown():>10.4g}  {p.display_unit:<9}  "
+                         f"{per_unit:>+15.4e}  {result.relative[row, j]:>+9.4f}")
         if top < len(result.parameters):
             lines.append(f"  ({top} of {len(result.parameters)} parameters; --top N for more)")
+    note = fixed_gears_note(model, result.names)
+    if note:
+        lines += ["", note]
     return "\n".join(lines)
 
 
-def sensitivity_json(result, top: int | None) -> dict:
+_GEOMETRY = ("normal_module", "face_width", "helix_angle", "radius")
+
+
+def fixed_gears_note(model: Model, names: Iterable[str]) -> str:
+    """A footnote where gear inertias are fixed disks but the mesh geometry is a parameter."""
+    fixed = [f"{n}.{role}" for n, mesh in model.gear_meshes.items()
+             for role in ("pinion", "wheel")
+             if not getattr(mesh, role).ground and getattr(mesh, role).rim is None]
+    moved = any(name.startswith("gear_meshes.") and name.rpartition(".")[2] in _GEOMETRY
+                for name in names)
+    if not fixed or not moved:
+        return ""
+    return ("note: the gears' inertias are fixed disks, so the sensitivities to normal_module, "
+            "face_width, helix_angle and radius move the pitch radii and the mesh stiffness "
+            "only, not the inertias (give a gear 'inertia: auto' to derive its inertia from "
+            "its geometry)")
+
+
+def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
     entries = []
     for row, number in enumerate(result.numbers):
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
             entries.append({"mode": int(number), "frequency_hz": float(result.frequencies_hz[row]),
                             "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(),
                             "derivative": float(result.derivatives[row, j]),
                             "relative": float(result.relative[row, j]),
                             "clustered": bool(result.clustered[row])})
@@ -152,13 +166,14 @@ def sensitivity_json(result, top: int | None) -> dict:
                    "rigid": bool(result.rigid[i]),
                    "cluster": list(c.numbers) if (c := result.cluster_of(int(n))) else None}
                   for i, n in enumerate(result.numbers)],
-        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                       for p in result.parameters],
+        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                        "display": p.text()} for p in result.parameters],
         "sensitivities": entries,
     }
 
 
-def compare(analytic, others: dict, top: int) -> tuple[str, list]:
+def compare(analytic: Sensitivity, others: dict[str, Sensitivity],
+            top: int) -> tuple[str, list[dict[str, Any]]]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
     from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
@@ -199,7 +214,7 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     return "\n".join(lines), rows
 
 
-def study_table(study) -> str:
+def study_table(study: StepStudy) -> str:
     p = study.parameter
     lines = [f"step study: mode {study.number} ({study.frequency_hz:.3f} Hz), {p.path} = "
              f"{p.value:g} {p.unit}; analytic S = {study.analytic:+.10f}"
@@ -213,7 +228,7 @@ def study_table(study) -> str:
     return "\n".join(lines)
 
 
-def study_json(study) -> dict:
+def study_json(study: StepStudy) -> dict[str, Any]:
     return {"mode": study.number, "parameter": study.parameter.path,
             "analytic": study.analytic, "steps": study.steps.tolist(),
             **{m: getattr(study, m.replace("-", "_")).tolist()
@@ -222,7 +237,8 @@ def study_json(study) -> dict:
                for m in ("forward", "central", "complex-step")}}
 
 
-def shapes_report(result, top: int, cluster_tol: float) -> tuple[str, list]:
+def shapes_report(result: Sensitivity, top: int,
+                  cluster_tol: float) -> tuple[str, list[dict[str, Any]]]:
     """Nelson's mode-shape sensitivities of the simple flexible modes of ``result``."""
     from ..sensitivities._nelson import shape_sensitivity
 
@@ -255,7 +271,7 @@ def _modes(args, system):
     return modal(system, n_modes=n_modes)
 
 
-def run_sensitivity(args) -> int:
+def run_sensitivity(args: argparse.Namespace) -> int:
     from .. import assemble, load
     from ..sensitivities._analytic import choose_parameters, sensitivity
 
@@ -263,8 +279,8 @@ def run_sensitivity(args) -> int:
     chosen = choose_parameters(model, args.parameters)
     if args.list:
         if args.json:
-            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                                       for p in chosen]}, args.json)
+            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                                        "display": p.text()} for p in chosen]}, args.json)
         if args.json != "-":
             out(list_table(chosen), args)
         return 0

@@ -7,8 +7,12 @@ import csv
 import math
 import sys
 import time
+from typing import TYPE_CHECKING
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from ..transients import Transient
 from .common import out, save_figure, write_json
 
 
@@ -34,7 +38,7 @@ def _rtol(text: str) -> float:
     return value
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "transient", help="start-up, short circuit, load steps: peak torques and fatigue",
         description="Integrate the model's transient section in time: peak torque of every "
@@ -92,7 +96,7 @@ def _events(value) -> str:
     return f"{value:.3g}" if math.isfinite(value) else "inf"
 
 
-def peak_table(result) -> str:
+def peak_table(result: Transient) -> str:
     """The peak table: one line per element."""
     head = (f"{'element':<26} {'kind':<13} {'max [kN*m]':>10} {'t [s]':>7} {'n [rpm]':>8} "
             f"{'min [kN*m]':>10} {'t [s]':>7} {'rev':>4} {'tau [MPa]':>9} {'damage':>9} "
@@ -108,7 +112,7 @@ def peak_table(result) -> str:
     return "\n".join(lines)
 
 
-def summary(result) -> str:
+def summary(result: Transient) -> str:
     case = f" (case {result.case})" if result.case else ""
     lines = [f"{result.model.name}{case}: transient to t = {result.final_time_s:.4g} s, "
              f"stopped by {result.stopped_by}"
@@ -136,7 +140,7 @@ def _number(value):
     return value if math.isfinite(value) else None
 
 
-def transient_json(result) -> dict:
+def transient_json(result: Transient) -> dict:
     last = result.node_speeds_rpm[-1]
     return {
         "model": result.model.name,
@@ -174,7 +178,7 @@ def transient_json(result) -> dict:
     }
 
 
-def write_history(result, target: str) -> None:
+def write_history(result: Transient, target: str) -> None:
     """Every element torque [N m] and node speed [rpm] against time, one row per sample
     (written atomically to the target checked before the run)."""
     from ._files import approved, write_atomic
@@ -196,7 +200,7 @@ def write_history(result, target: str) -> None:
     write_atomic(output.path, write)
 
 
-def run_transient(args) -> int:
+def run_transient(args: argparse.Namespace) -> int:
     from .. import load, transient
 
     model = load(args.model)

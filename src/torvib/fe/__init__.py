@@ -1,7 +1,7 @@
 """The finite-element model: element coefficients, layout, assembly of M and K, damping
 matrices C and H, element torques, kinematics, static torques."""
 
-from ._assembly import Element, System, assemble, coefficients
+from ._assembly import Element, System, Triplets, assemble, coefficients
 from ._damping import (
     DampingMatrices,
     TorqueRows,
@@ -10,15 +10,19 @@ from ._damping import (
     torque_rows,
 )
 from ._kinematics import Kinematics, kinematics
+from ._layout import Pattern, Structure
 from ._static import StaticTorques, static_torques
 
 __all__ = [
     "DampingMatrices",
     "Element",
     "Kinematics",
+    "Pattern",
     "StaticTorques",
+    "Structure",
     "System",
     "TorqueRows",
+    "Triplets",
     "assemble",
     "coefficients",
     "damping_coefficients",

@@ -4,6 +4,7 @@ The lowest stage: imports nothing from the rest of torvib but :mod:`torvib.error
 """
 
 from ._load import load, loads
+from ._nodes import Nodes
 from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
 from ._transient import (
@@ -38,6 +39,7 @@ from ._types import (
     TuningSpec,
     Variable,
 )
+from ._units import Kind
 from ._validate import validate
 from ._writer import model_text, write_model
 
@@ -51,9 +53,11 @@ __all__ = [
     "Gear",
     "GearMesh",
     "GroundGears",
+    "Kind",
     "Material",
     "Model",
     "Motor",
+    "Nodes",
     "Operation",
     "Order",
     "Parameter",

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +19,9 @@ from ..errors import ModelError
 from . import _units as units
 from ._frozen import freeze_fields
 from ._types import SpeedTorque
+
+if TYPE_CHECKING:
+    from ._types import Model
 
 TORQUE = units.TORQUE
 TIME = units.TIME
@@ -47,7 +52,7 @@ class SlipTable:
     slip: tuple[float, ...]
     torque: tuple[float, ...]
 
-    def at(self, slip):
+    def at(self, slip: float | np.ndarray) -> np.ndarray:
         """T(s); beyond the table, held at its end values (standstill side, s > 1) or
         continued along its last segment (s below the smallest tabulated slip)."""
         order = np.argsort(self.slip)
@@ -239,7 +244,7 @@ def _list(data: dict, key: str, kind, path, *, least: int = 1) -> tuple[float, .
     return tuple(units.parse(v, kind, path=_dotted((*path, key, i))) for i, v in enumerate(raw))
 
 
-def fatigue(data, path) -> Fatigue:
+def fatigue(data: object, path: tuple) -> Fatigue:
     """A material's ``fatigue`` mapping."""
     data = _mapping(data, path, what="{stress_amplitude, cycles, exponent, ultimate_strength}")
     _keys(data, path, required=("stress_amplitude", "cycles", "exponent", "ultimate_strength"))
@@ -344,7 +349,7 @@ TRANSIENT_KEYS = ("start", "duration", "until", "motor", "resisting", "events", 
                   "loads", "integrator", "cases")
 
 
-def transient(data, path=("transient",)) -> TransientSpec:
+def transient(data: object, path: tuple = ("transient",)) -> TransientSpec:
     """Parse the ``transient`` section.
 
     ``cases`` maps names to further runs of the same train: each case is the section with
@@ -468,7 +473,8 @@ def _check_slip_table(table: SlipTable, path: str) -> None:
         raise ModelError("a slip is listed twice", path=f"{path}.slip")
 
 
-def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -> None:
+def check_transient(spec: TransientSpec, model: Model, resolve: Callable[[str, str], int],
+                    p: str = "transient") -> None:
     """Check the transient section's values and references (and those of its cases).
 
     ``resolve(ref, path)`` resolves a node reference of the model (raising ModelError);
@@ -567,3 +573,12 @@ def check_transient(spec: TransientSpec, model, resolve, p: str = "transient") -
                              path=f"{p}.loads.{i}")
     for name, case in spec.cases.items():
         check_transient(case, model, resolve, f"transient.cases.{name}")
+
+
+# The model's own dataclasses name these types in their annotations (Material.fatigue,
+# Model.transient); _types cannot import this module (it imports _types), so the names are
+# bound there once both exist, for typing.get_type_hints and the API's type checks.
+from . import _types as _model_types  # noqa: E402
+
+_model_types.Fatigue = Fatigue  # type: ignore[misc]
+_model_types.TransientSpec = TransientSpec  # type: ignore[misc]

@@ -3,12 +3,19 @@ and against the driver's speed."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import pyplot
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def most_loaded(result, count: int = 4) -> list[tuple[int, list[str]]]:
+    from ..transients import Transient
+
+
+def most_loaded(result: Transient, count: int = 4) -> list[tuple[int, list[str]]]:
     """The ``count`` elements of largest peak torque, each with the elements whose history
     is within 2 % of its own (symmetric branches, elements in series), as (index, [names])
     pairs."""
@@ -28,7 +35,7 @@ def most_loaded(result, count: int = 4) -> list[tuple[int, list[str]]]:
     return chosen
 
 
-def transient_history(result, *, count: int = 4):
+def transient_history(result: Transient, *, count: int = 4) -> Figure:
     """Driver speed against time; the torques of the ``count`` most loaded elements against
     time and against the driver's speed (kN m, in the driving sense)."""
     plt = pyplot()

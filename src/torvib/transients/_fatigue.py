@@ -45,7 +45,7 @@ def cycles(stress: np.ndarray, *, refine: bool = True) -> np.ndarray:
     between samples (:func:`turning_points`); off, the values are taken as they are (a
     sequence of reversals, as in ASTM E1049's examples).
     """
-    import rainflow
+    import rainflow  # type: ignore[import-untyped]
 
     points = turning_points(stress) if refine else np.asarray(stress, dtype=float)
     out = [(rng, mean, count) for rng, mean, count, _, _ in rainflow.extract_cycles(points)]

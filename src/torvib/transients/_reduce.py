@@ -19,12 +19,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..fe._assembly import System, assemble
 from ..model._types import Disk, Model
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 
 def turning_ground(model: Model) -> Model:
@@ -168,7 +172,8 @@ def dominant_omega(modes: Modes) -> np.ndarray:
     return out
 
 
-def equivalent_viscous(system: System, h_values: np.ndarray, omega_e: np.ndarray):
+def equivalent_viscous(system: System, h_values: np.ndarray,
+                       omega_e: np.ndarray) -> csr_matrix:
     """sum_e (eta_e / omega_e) K_e: the equivalent viscous form of the hysteretic triplets
     ``h_values`` (eta K on the K pattern), each element at its own frequency ``omega_e``."""
     from scipy.sparse import csr_matrix

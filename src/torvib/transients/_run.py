@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 
@@ -217,7 +218,8 @@ def _nice_step(step: float) -> float:
 
 
 def transient(model: Model, *, case: str | None = None, duration: float | None = None,
-              rtol: float | None = None, progress=None) -> Transient:
+              rtol: float | None = None,
+              progress: Callable[[float], None] | None = None) -> Transient:
     """Integrate the model's ``transient`` section (or one of its ``cases``).
 
     Parameters

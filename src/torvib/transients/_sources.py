@@ -17,13 +17,14 @@ from the angles and speeds of the forced nodes (dynamics.md 5):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from ..model._transient import Motor, TransientSpec
-from ..model._types import TorqueLoad
+from ..model._transient import Motor, SlipTable, TransientSpec
+from ..model._types import Model, SpeedTorque, TorqueLoad
 
 RPM = np.pi / 30.0
 """rad/s per rpm."""
@@ -52,11 +53,12 @@ def _interp(xs: list, ys: list):
     return at
 
 
-def speed_function(torque):
+def speed_function(torque: SpeedTorque) -> Callable[[float], float]:
     """A fast scalar form T(|n|) [N m] of a :class:`~torvib.model.SpeedTorque` (n in rpm)."""
-    if torque.speeds_rpm is not None:
+    if torque.speeds_rpm is not None and torque.values is not None:
         table = _interp([float(x) for x in torque.speeds_rpm], [float(y) for y in torque.values])
         return lambda n: table(abs(n))
+    assert torque.value is not None
     value = float(torque.value)
     if torque.at_speed_rpm is None or torque.exponent == 0:
         return lambda n: value
@@ -64,19 +66,19 @@ def speed_function(torque):
     return lambda n: value * (abs(n) / at) ** exponent
 
 
-def slip_function(table):
+def slip_function(table: SlipTable) -> Callable[[float], float]:
     """A fast scalar form of :meth:`~torvib.model.SlipTable.at`."""
     order = np.argsort(table.slip)
     s_tab = np.asarray(table.slip, dtype=float)[order]
     t_tab = np.asarray(table.torque, dtype=float)[order]
     slope = (t_tab[1] - t_tab[0]) / (s_tab[1] - s_tab[0])
     low, first = float(s_tab[0]), float(t_tab[0])
-    table = _interp(s_tab.tolist(), t_tab.tolist())
+    lookup = _interp(s_tab.tolist(), t_tab.tolist())
 
     def at(s: float) -> float:
         if s < low:
             return first + slope * (s - low)
-        return table(s)
+        return lookup(s)
 
     return at
 
@@ -112,7 +114,7 @@ class Sources:
 
     def __post_init__(self) -> None:
         m = self.motor
-        if m is not None and m.kind != "table":
+        if m is not None and m.average_torque is not None:
             object.__setattr__(self, "_average", slip_function(m.average_torque))
             if m.pulsating_torque is not None:
                 object.__setattr__(self, "_pulsating", slip_function(m.pulsating_torque))
@@ -209,8 +211,8 @@ class Sources:
         return np.array(out)
 
 
-def build_sources(spec: TransientSpec, model, resolve, *, driver: int | None,
-                  ratio: np.ndarray, reference_rpm: float) -> Sources:
+def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str], int], *,
+                  driver: int | None, ratio: np.ndarray, reference_rpm: float) -> Sources:
     """Collect the run's sources with their DOFs.
 
     ``resolve(ref, path)`` gives a DOF; ``ratio`` is each DOF's speed per driver speed
@@ -239,6 +241,7 @@ def build_sources(spec: TransientSpec, model, resolve, *, driver: int | None,
         if e.kind == "trip":
             trip = e.start if trip is None else min(trip, e.start)
             continue
+        assert e.at is not None  # validation: every event but a trip has a node
         dof = resolve(e.at, f"transient.events.{name}.at")
         s = slot(dof)
         # an event's torque is positive in its node's running direction
