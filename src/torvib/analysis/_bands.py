@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..fe._assembly import assemble
+from ..model._origin import located
 from ..model._parameters import resolve, with_values
 from ._modal import Modes, modal
 from ._pairing import paired_mac
@@ -86,6 +87,24 @@ def _full_paths(model, ranges: dict) -> dict[str, tuple[float, float]]:
     return out
 
 
+def _corner_error(exc: ModelError, values: dict[str, float], model) -> ModelError:
+    """A corner that is no valid model, named by the range that makes it so."""
+    from ..model._parameters import resolve
+
+    def text(path: str, value: float) -> str:
+        from ..model._units import in_display_unit
+
+        number, unit = in_display_unit(value, resolve(model, path).kind)
+        return f"{path} = {number:g} {unit}"
+
+    culprit = next((p for p in values if exc.path and (exc.path == p or p.startswith(
+        exc.path.rpartition(".")[0] + "."))), next(iter(values)))
+    corner = ", ".join(text(p, v) for p, v in values.items())
+    where = f" at '{exc.path}'" if exc.path and exc.path != culprit else ""
+    return ModelError(f"the corner ({corner}) of the parameter ranges is not a valid "
+                      f"model{where}: {exc.message}", path=f"resonance.ranges.{culprit}")
+
+
 def corner_values(ranges: dict[str, tuple[float, float]]) -> list[dict[str, float]]:
     """Every corner of the box of ranges: 2^k parameter sets (fewer where low == high)."""
     axes = [sorted({low, high}) for low, high in ranges.values()]
@@ -101,6 +120,7 @@ def _paired(reference: Modes, other: Modes) -> tuple[np.ndarray, np.ndarray]:
     return f, quality
 
 
+@located
 def frequency_bands(modes: Modes, ranges: dict[str, tuple[float, float]], *,
                     max_ranges: int = MAX_RANGES) -> FrequencyBands:
     """Eigenfrequency bands from exact analyses at every corner of the parameter ranges.
@@ -142,7 +162,10 @@ def frequency_bands(modes: Modes, ranges: dict[str, tuple[float, float]], *,
     corner_hz = np.empty((len(corners), n_modes))
     quality = np.empty((len(corners), n_modes))
     for i, values in enumerate(corners):
-        system = assemble(with_values(model, values))
+        try:
+            system = assemble(with_values(model, values))
+        except ModelError as exc:
+            raise _corner_error(exc, values, model) from None
         other = modal(system, n_modes=n_modes, solver=modes.solver)
         corner_hz[i], quality[i] = _paired(modes, other)
     return FrequencyBands(nominal_hz=modes.frequencies_hz, low_hz=np.nanmin(corner_hz, axis=0),

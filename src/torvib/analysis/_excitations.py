@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
+from ..model._origin import located
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -261,6 +262,7 @@ def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     return low, high
 
 
+@located
 def excitations(system: System, *, speed_rpm: float | None = None,
                 speed_range_rpm: tuple[float, float] | None = None) -> Excitations:
     """The excitation lines of a model at its operating speed or over its speed range.

@@ -17,6 +17,7 @@ from scipy.sparse.linalg import eigsh
 
 from ..errors import ModelError
 from ..fe._assembly import System
+from ..model._origin import located
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -142,6 +143,7 @@ def _sparse(system: System, n_modes: int):
     return values[order], vectors[:, order]
 
 
+@located
 def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -> Modes:
     """Eigenfrequencies, mass-normalised mode shapes and modal energies of a model.
 

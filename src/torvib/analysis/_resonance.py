@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..fe._assembly import System, assemble
+from ..model._origin import located
 from ..model._types import Model
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
@@ -244,6 +245,7 @@ def _above(bands: FrequencyBands, excitations: Excitations, separation: float, c
         > separation
 
 
+@located
 def check(modes: Modes, excitations: Excitations, *, margin: float | None = None,
           max_frequency_hz: float | None = None,
           bands: FrequencyBands | None = None) -> Resonance:
@@ -312,6 +314,7 @@ def _modes_up_to(system: System, cutoff_hz: float, n_modes: int | None) -> Modes
         count *= 2
 
 
+@located
 def resonance(model: Model, *, margin: float | None = None,
               speed_rpm: float | None = None,
               speed_range_rpm: tuple[float, float] | None = None,

@@ -19,6 +19,7 @@ from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
+from ..model._origin import located
 from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
@@ -210,6 +211,7 @@ def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
     return np.column_stack(shapes)
 
 
+@located
 def assemble(model: Model, *, check: bool = True) -> System:
     """Assemble the global mass and stiffness matrices of a model.
 
@@ -236,11 +238,44 @@ def assemble(model: Model, *, check: bool = True) -> System:
         on_diagonal = layout.m.diagonal
         diagonal = np.bincount(layout.m.rows[on_diagonal], weights=m_values[on_diagonal],
                                minlength=nodes.n_dof)
-        if np.any(diagonal <= 0):
-            label = nodes.labels[int(np.argmin(diagonal))]
-            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
-    return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
-                  rigid_shapes=_rigid_shapes(model, layout))
+        if not np.all(diagonal > 0):
+            label = nodes.labels[int(np.argmin(np.nan_to_num(diagonal, nan=-1.0)))]
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular "
+                             f"(its mass {float(diagonal[nodes.index[label]]):.3g} kg*m^2; "
+                             f"the shaft's density, diameters or element lengths are too small)"
+                             if "." in label else
+                             f"node '{label}' has no inertia: the mass matrix is singular",
+                             path=_node_path(model, label))
+    system = System(model=model, layout=layout, k_values=k_values, m_values=m_values,
+                    rigid_shapes=_rigid_shapes(model, layout))
+    if check:
+        _check_loops(system)
+    return system
+
+
+def _node_path(model: Model, label: str) -> str:
+    """The key path of the element that owns a node: a shaft, or a rigid body's disk."""
+    shaft, dot, _ = label.rpartition(".")
+    if dot and shaft in model.shafts:
+        return f"shafts.{shaft}"
+    return f"disks.{label}.inertia"
+
+
+def _check_loops(system: System) -> None:
+    """Refuse a locked train: meshes in a closed loop whose teeth ratios do not close.
+
+    Such a train cannot turn (theory.md 4); its modes would be those of a pre-loaded,
+    over-constrained structure. Checked for every command, with or without an operation.
+    """
+    links = list(system.mesh_links)
+    if len(links) < 2:
+        return
+    n_bodies = int(system.body.max()) + 1
+    seen = np.zeros(n_bodies, dtype=bool)
+    for start in sorted({link.a for link in links}):
+        if not seen[start]:
+            values = propagate(n_bodies, links, start, what="teeth ratios")
+            seen |= ~np.isnan(values)
 
 
 __all__ = ["GROUND", "Element", "System", "Triplets", "assemble", "coefficients"]

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model._origin import located
 from ..model._types import SpeedRange
 from ._assembly import System
 from ._elements import mesh_sign
@@ -61,6 +62,7 @@ class Kinematics:
                 for name, teeth in self.mesh_teeth.items()}
 
 
+@located
 def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics:
     """Speeds of all nodes and gears from the model's ``operation`` section.
 

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from ..errors import ModelError
 from . import _files as files
+from ._origin import Origin
 from ._parameters import convert_ranges, convert_tuning
 from ._parse import model_from_dict
 from ._types import Model
@@ -26,11 +28,14 @@ def _line(data: dict, dotted_path: str | None) -> int | None:
 
 def from_data(data: dict, *, source: str | None = None) -> Model:
     """A validated model from plain data (as read from a model file)."""
+    origin = Origin(source=source, data=data)
     try:
         model = convert_tuning(convert_ranges(model_from_dict(data)))
+        model = dataclasses.replace(model, origin=origin)
         validate(model)
     except ModelError as exc:
-        raise exc.located(source=source, line=_line(data, exc.path)) from None
+        line = _line(data, exc.path) or origin.line(exc.path)
+        raise exc.located(source=source, line=line) from None
     return model
 
 

@@ -193,3 +193,6 @@ class Model:
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
+    #: Where the model was read from (file and lines), for messages; None when built in
+    #: Python. Not part of the model's value: equality and copies ignore it.
+    origin: object = field(default=None, repr=False, compare=False)

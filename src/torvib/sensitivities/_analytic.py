@@ -34,6 +34,7 @@ import numpy as np
 
 from ..analysis._modal import Modes
 from ..errors import ModelError
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
 from . import _numerical as numerical
 from ._clusters import (
@@ -234,6 +235,7 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
     return df, rotations
 
 
+@located
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
                 numbers: Sequence[int] | None = None, method: str = "analytic",
                 step: float | None = None, cluster_tol: float = CLUSTER_TOL) -> Sensitivity:
@@ -344,6 +346,7 @@ class StepStudy:
         return relative_difference(values, np.full_like(values, self.analytic))
 
 
+@located
 def step_study(modes: Modes, *, number: int, parameter: str,
                steps: Sequence[float] | None = None,
                cluster_tol: float = CLUSTER_TOL) -> StepStudy:

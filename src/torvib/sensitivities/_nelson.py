@@ -21,6 +21,7 @@ import scipy.linalg
 from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
 from ._clusters import CLUSTER_TOL, find_clusters
@@ -80,6 +81,7 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
     return splu(a).solve(rhs)
 
 
+@located
 def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
                       cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
     """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.

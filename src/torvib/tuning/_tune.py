@@ -34,6 +34,7 @@ import numpy as np
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
 from ..errors import ModelError
+from ..model._origin import located
 from ..model._parameters import resolve, with_values
 from ..model._types import Model, Variable
 from ._problem import Gaps, Problem, exclusion_gaps
@@ -282,6 +283,7 @@ def _solve_all(problem: Problem, choices, model, before, targets, separation, cu
     return out
 
 
+@located
 def tune(model: Model, *, vary: dict[str, Variable] | None = None,
          modes: Sequence[int] | None = None, margin: float | None = None,
          progress: Callable[[str], None] | None = None) -> Tuning:
