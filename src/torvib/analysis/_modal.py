@@ -17,7 +17,8 @@ from scipy.sparse.linalg import eigsh
 
 from ..errors import ModelError
 from ..fe._assembly import System
-from ..model._origin import located
+from ..model._origin import located, warn
+from ._conditioning import ERROR_LIMIT, Conditioning, conditioning, diagnosis
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -62,6 +63,11 @@ class Modes:
         True for rigid-body modes.
     solver : str
         ``"dense"`` or ``"sparse"``.
+    conditioning : Conditioning or None
+        lambda_max / lambda_1, the estimated error of the lowest flexible frequency and the
+        modes lost in round-off (for a dense solution of every mode; None otherwise). A
+        :class:`~torvib.errors.ModelWarning` names the cause where the error exceeds
+        :data:`~torvib.analysis._conditioning.ERROR_LIMIT`.
     strain_energy, kinetic_energy : numpy.ndarray
         ``n_modes x n_elements``: share of each element in the mode's strain energy
         v^T K_e v / lambda and kinetic energy v^T M_e v (each row sums to 1; the strain row
@@ -73,6 +79,14 @@ class Modes:
     shapes: np.ndarray
     rigid: np.ndarray
     solver: str
+    conditioning: Conditioning | None = None
+
+    @property
+    def unresolved(self) -> np.ndarray:
+        """Flexible modes lost in the solver's round-off (computed at about 0 Hz)."""
+        if self.conditioning is None:
+            return np.zeros(len(self.eigenvalues), dtype=bool)
+        return self.conditioning.unresolved
 
     @cached_property
     def strain_energy(self) -> np.ndarray:
@@ -125,7 +139,9 @@ def _rigid_basis(system: System) -> np.ndarray:
 
 def _dense(system: System, n_modes: int):
     k, m = system.dense()
-    if n_modes == system.n_dof:
+    if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
+        k, m = system.reduce(k), system.reduce(m)
+    if n_modes == system.n_free:
         return scipy.linalg.eigh(k, m, driver="gvd", check_finite=False)
     return scipy.linalg.eigh(k, m, subset_by_index=(0, n_modes - 1), driver="gvx",
                              check_finite=False)
@@ -135,10 +151,12 @@ def _sparse(system: System, n_modes: int):
     # Shift slightly below zero: K - sigma M is then positive definite even where K is
     # singular (free parts); the shift is tiny against the lowest flexible eigenvalue of any
     # practical model, so shift-invert still converges fast.
-    diag_ratio = system.stiffness.diagonal() / system.mass.diagonal()
+    k, m = system.stiffness, system.mass
+    if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
+        k, m = system.reduce(k), system.reduce(m)
+    diag_ratio = k.diagonal() / m.diagonal()
     sigma = -1e-12 * float(np.max(diag_ratio))
-    values, vectors = eigsh(system.stiffness.tocsc(), k=n_modes, M=system.mass.tocsc(),
-                            sigma=sigma, which="LM")
+    values, vectors = eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=sigma, which="LM")
     order = np.argsort(values)
     return values[order], vectors[:, order]
 
@@ -163,7 +181,7 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     -------
     Modes
     """
-    n = system.n_dof
+    n = system.n_free  # independent DOFs (fewer than n_dof with rigid joints)
     if solver not in ("auto", "dense", "sparse"):
         raise ValueError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
     if n_modes is not None and not 1 <= n_modes:
@@ -191,6 +209,8 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     n_rigid = min(system.n_rigid, n_modes)
     values = np.array(values, dtype=float)
     vectors = np.array(vectors, dtype=float)
+    if system.constrained:
+        vectors = system.expand(vectors)  # every node, the joined ones moving as one
     values[:n_rigid] = 0.0
     if n_rigid:
         rigid_basis = _rigid_basis(system)
@@ -205,5 +225,11 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     # A sign convention makes shapes comparable across runs: largest entry positive.
     peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
     vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
+    cond = None
+    if solver == "dense" and n_modes == n:  # the whole spectrum: lambda_max is known
+        cond = conditioning(values, rigid, n, float(values[-1]))
+        if cond.error > ERROR_LIMIT:
+            message, path = diagnosis(system, cond)
+            warn(message, model=system.model, path=path)
     return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
-                 solver=solver)
+                 solver=solver, conditioning=cond)

@@ -122,8 +122,10 @@ class ModeCheck:
 
 @dataclass(frozen=True)
 class LeftOut:
-    """A mode not checked; ``reason``: ``"rigid-body mode"``, ``"above the cut-off"`` or
-    ``"no excitations"`` (the model has none to check against)."""
+    """A mode not checked; ``reason``: ``"rigid-body mode"``, ``"above the cut-off"``,
+    ``"no excitations"`` (the model has none to check against) or ``"lost in round-off"``
+    (an ill-conditioned model: the mode's frequency carries no digit, and the check is
+    incomplete)."""
 
     mode: int
     frequency_hz: float
@@ -282,6 +284,8 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
     for i, f in enumerate(modes.frequencies_hz):
         if modes.rigid[i]:
             left_out.append(LeftOut(i + 1, float(f), "rigid-body mode"))
+        elif modes.unresolved[i]:  # no digit: neither "ok" nor "FAIL" can be said of it
+            left_out.append(LeftOut(i + 1, float(f), "lost in round-off"))
         elif len(excitations) == 0:
             left_out.append(LeftOut(i + 1, float(f), "no excitations"))
         elif above[i]:
@@ -293,8 +297,9 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
                                 excitations.low_hz[None, :], excitations.high_hz[None, :])
     checks = tuple(_mode_check(n, bands, excitations, margins[k], separation,
                                modes.dominant(n, count=2)) for k, n in enumerate(numbers))
-    computed_all = len(modes.eigenvalues) == modes.system.n_dof
-    complete = computed_all or float(np.max(bands.low_hz)) > cutoff
+    computed_all = len(modes.eigenvalues) == modes.system.n_free
+    complete = (computed_all or float(np.max(bands.low_hz)) > cutoff) and \
+        not modes.unresolved.any()
     return Resonance(excitations=excitations, separation_margin=separation,
                      max_frequency_hz=cutoff, max_frequency_default=default, checks=checks,
                      margins=margins, left_out=tuple(left_out), modes=modes, bands=bands,
@@ -303,13 +308,13 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
 
 def _modes_up_to(system: System, cutoff_hz: float, n_modes: int | None) -> Modes:
     """Modes reaching past the cut-off: all for a dense model, more and more for a sparse one."""
-    if n_modes is not None or system.n_dof <= DENSE_LIMIT:
+    if n_modes is not None or system.n_free <= DENSE_LIMIT:
         return modal(system, n_modes=n_modes)
     count = SPARSE_DEFAULT_MODES
-    most = max_modes(system.n_dof)  # beyond: incomplete, and the result says so
+    most = max_modes(system.n_free)  # beyond: incomplete, and the result says so
     while True:
         modes = modal(system, n_modes=min(count, most))
-        if modes.frequencies_hz[-1] > cutoff_hz or count >= min(system.n_dof, most):
+        if modes.frequencies_hz[-1] > cutoff_hz or count >= min(system.n_free, most):
             return modes
         count *= 2
 

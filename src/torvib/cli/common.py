@@ -15,8 +15,12 @@ RECORDED_WARNINGS: list = []
 
 def model_warnings() -> list[dict]:
     """The model warnings issued so far by the current command, in JSON form."""
-    return [w.message.as_dict() for w in RECORDED_WARNINGS
-            if isinstance(w.message, ModelWarning)]
+    out, seen = [], set()
+    for w in RECORDED_WARNINGS:
+        if isinstance(w.message, ModelWarning) and str(w.message) not in seen:
+            seen.add(str(w.message))
+            out.append(w.message.as_dict())
+    return out
 
 
 def percent(share: float) -> str:

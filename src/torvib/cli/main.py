@@ -102,9 +102,13 @@ def _silence_stdout() -> None:
 
 
 def _print_warnings(recorded) -> None:
+    seen = set()
     for w in recorded:
         if issubclass(w.category, ModelWarning):
-            print(f"torvib: warning: {shorten(str(w.message))}", file=sys.stderr)
+            text = shorten(str(w.message))
+            if text not in seen:  # a warning repeated by a sweep (tuning, bands) once
+                seen.add(text)
+                print(f"torvib: warning: {text}", file=sys.stderr)
         else:  # not the model's fault: pass it on as Python would
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 

@@ -34,7 +34,8 @@ def modal_table(modes) -> str:
     names = system.element_names
     rows = []
     for i, f in enumerate(modes.frequencies_hz):
-        strain = ("rigid-body mode" if modes.rigid[i]
+        strain = ("rigid-body mode" if modes.rigid[i] else
+                  "lost in round-off (see the warning)" if modes.unresolved[i]
                   else _shares(modes.strain_energy[i], names))
         rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
     title = "strain energy (largest shares)"
@@ -53,6 +54,10 @@ def modal_json(modes) -> dict:
     return {
         "model": system.model.name,
         "solver": modes.solver,
+        "conditioning": None if modes.conditioning is None else {
+            "eigenvalue_ratio": modes.conditioning.ratio,
+            "estimated_error": modes.conditioning.error,
+            "round_off_hz": modes.conditioning.floor_hz},
         "dof_labels": list(system.dof_labels),
         "elements": [{"name": e.name, "kind": e.kind} for e in system.elements],
         "frequencies_hz": [float(f) for f in modes.frequencies_hz],
@@ -61,6 +66,7 @@ def modal_json(modes) -> dict:
                 "number": i + 1,
                 "frequency_hz": float(modes.frequencies_hz[i]),
                 "rigid": bool(modes.rigid[i]),
+                "unresolved": bool(modes.unresolved[i]),
                 "strain_energy": dict(zip(names, map(float, modes.strain_energy[i]),
                                           strict=True)),
                 "kinetic_energy": dict(zip(names, map(float, modes.kinetic_energy[i]),

@@ -160,7 +160,8 @@ def _check_table(result) -> list[str]:
 
 def _left_out(result) -> list[str]:
     lines = []
-    for reason in ("rigid-body mode", "above the cut-off", "no excitations"):
+    for reason in ("rigid-body mode", "above the cut-off", "no excitations",
+                   "lost in round-off"):
         numbers = [x.mode for x in result.left_out if x.reason == reason]
         if not numbers:
             continue
@@ -172,9 +173,12 @@ def _left_out(result) -> list[str]:
                          f"({source})")
         elif reason == "rigid-body mode":
             lines.append(f"left out: {what} (rigid-body, never checked)")
+        elif reason == "lost in round-off":
+            lines.append(f"left out: {what} (lost in the solver's round-off: the model is "
+                         f"ill-conditioned, see the warning; the check is incomplete)")
         else:
             lines.append(f"left out: {what} (the model has no excitations)")
-    if not result.complete:
+    if not result.complete and not result.modes.unresolved.any():
         lines.append(f"WARNING: modes computed only up to "
                      f"{result.modes.frequencies_hz[-1]:.1f} Hz, below the cut-off; the "
                      f"check is incomplete")

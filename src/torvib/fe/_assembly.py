@@ -40,7 +40,8 @@ class Triplets:
 class Element:
     """One named model element and its contributions to K and M.
 
-    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"`` or ``"gear mesh"``; ``name`` is
+    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"``, ``"rigid joint"`` (no
+    triplets: a constraint) or ``"gear mesh"``; ``name`` is
     the element's key path without its group (``input.sections.2``, ``motor``,
     ``pencoflex``, ``stage_1``).
     """
@@ -69,7 +70,8 @@ def coefficients(model: Model, layout: Structure):
     for disk in model.disks.values():
         m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
-        k_coef.append(spring.stiffness)
+        if not spring.rigid:  # a rigid joint is a constraint, not a coefficient
+            k_coef.append(spring.stiffness)
     for mesh in model.gear_meshes.values():
         block = el.mesh_block(mesh)
         k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
@@ -114,6 +116,39 @@ class System:
     @property
     def n_rigid(self) -> int:
         return self.rigid_shapes.shape[1]
+
+    @property
+    def n_free(self) -> int:
+        """Independent DOFs: ``n_dof`` less those removed by rigid joints (the modes)."""
+        return self.layout.n_free
+
+    @property
+    def constrained(self) -> bool:
+        """True where rigid joints tie DOFs together (or to the ground)."""
+        return self.layout.n_free != self.layout.nodes.n_dof
+
+    @cached_property
+    def constraint(self) -> csr_matrix:
+        """T, ``n_dof x n_free``: theta = T q. Row i has a 1 in the column of the independent
+        DOF that node i turns with (no entry for a node rigidly fixed to the ground)."""
+        free = np.flatnonzero(self.layout.reduced >= 0)
+        return csr_matrix((np.ones(len(free)), (free, self.layout.reduced[free])),
+                          shape=(self.n_dof, self.n_free))
+
+    def reduce(self, matrix):
+        """T^T A T for a full ``n_dof x n_dof`` matrix (dense or sparse, real or complex)."""
+        t = self.constraint
+        if isinstance(matrix, np.ndarray):
+            return np.asarray(t.T @ (t.T @ matrix.T).T)
+        return (t.T @ matrix @ t).tocsr()
+
+    def expand(self, reduced_shapes: np.ndarray) -> np.ndarray:
+        """theta = T q: shapes over the independent DOFs to every node (``n_dof x k``)."""
+        return np.asarray(self.constraint @ reduced_shapes)
+
+    def restrict(self, shapes: np.ndarray) -> np.ndarray:
+        """q from theta = T q (one representative node per independent DOF)."""
+        return shapes[self.layout.representative]
 
     @property
     def element_names(self) -> tuple[str, ...]:

@@ -55,6 +55,9 @@ class Structure:
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
     free_starts: tuple[int, ...]
+    reduced: np.ndarray = None  # type: ignore[assignment]
+    n_free: int = 0
+    representative: np.ndarray = None  # type: ignore[assignment]
 
 
 class _Builder:
@@ -120,9 +123,25 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     joined_rows = [part[0] for part in k.parts]
     joined_cols = [part[1] for part in k.parts]
     grounded_dofs = []
+    rigid_pairs, rigid_ground = [], []
     for name, spring in model.springs.items():
         ends = [None if ref == GROUND else nodes.resolve(ref, path=f"springs.{name}.between")
                 for ref in spring.between]
+        if spring.rigid:  # a constraint: joins (or grounds) the nodes, adds no stiffness
+            k.empty()
+            if None in ends:
+                dof = ends[0] if ends[1] is None else ends[1]
+                grounded_dofs.append(dof)
+                rigid_ground.append(dof)
+            else:
+                rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
+                joined_rows.append(rows)
+                joined_cols.append(cols)
+                rigid_pairs.append(ends)
+            m.empty()
+            names.append(name)
+            kinds.append("rigid joint")
+            continue
         if None in ends:
             dof = ends[0] if ends[1] is None else ends[1]
             k.add([dof], [dof], [0], [1.0], 1)
@@ -163,10 +182,33 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     grounded[part[body[grounded_dofs]]] = True
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
+    reduced, n_free, representative = _constraint(nodes.n_dof, rigid_pairs, rigid_ground)
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
                      k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
                      body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
-                     free_starts=free_starts)
+                     free_starts=free_starts, reduced=reduced, n_free=n_free,
+                     representative=representative)
+
+
+def _constraint(n_dof: int, pairs: list, grounded: list):
+    """Independent DOFs under rigid joints: (index of each node's DOF or -1, count, one
+    representative node per independent DOF). Nodes joined rigidly share one DOF; a group
+    rigidly joined to the ground has none."""
+    if not pairs and not grounded:
+        index = np.arange(n_dof)
+        return index, n_dof, index
+    rows = np.array([a for a, _ in pairs], dtype=np.intp)
+    cols = np.array([b for _, b in pairs], dtype=np.intp)
+    _, group = bodies(n_dof, rows, cols)
+    fixed = np.zeros(int(group.max()) + 1, dtype=bool)
+    fixed[group[np.array(grounded, dtype=np.intp)]] = True
+    free_groups = np.flatnonzero(~fixed)
+    renumber = np.full(len(fixed), -1)
+    renumber[free_groups] = np.arange(len(free_groups))
+    index = renumber[group]
+    values, first = np.unique(index, return_index=True)
+    representative = first[values >= 0].astype(np.intp)
+    return index, len(free_groups), representative
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:

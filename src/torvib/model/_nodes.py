@@ -87,7 +87,7 @@ def layout_key(model: Model) -> tuple:
         tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
-        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, s.between, s.rigid) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
     )

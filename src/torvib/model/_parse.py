@@ -173,12 +173,22 @@ def _disk(data, path: Path) -> Disk:
 
 def _spring(data, path: Path) -> Spring:
     data = _mapping(data, path)
-    _keys(data, path, required=("between", "stiffness"))
+    _keys(data, path, required=("between",), optional=("stiffness", "rigid"))
     between = _nodes(data["between"], (*path, "between"))
     if len(between) != 2:
         raise ModelError(f"expected two nodes (one may be 'ground'), got {len(between)}",
                          path=dotted((*path, "between")))
-    return Spring(between=between,
+    rigid = data.get("rigid", False)
+    if not isinstance(rigid, bool):
+        raise ModelError(f"expected true or false, got {_describe(rigid)}",
+                         path=dotted((*path, "rigid")))
+    if rigid and "stiffness" in data:
+        raise ModelError("a rigid joint has no stiffness: give 'stiffness' or 'rigid: true', "
+                         "not both", path=dotted((*path, "stiffness")))
+    if not rigid and "stiffness" not in data:
+        raise ModelError("missing key 'stiffness' (or 'rigid: true' for a joint that turns "
+                         "both nodes as one)", path=dotted((*path, "stiffness")))
+    return Spring(between=between, rigid=rigid,
                   stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path))
 
 

@@ -61,10 +61,16 @@ class Disk:
 
 @dataclass(frozen=True)
 class Spring:
-    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``."""
+    """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``.
+
+    ``rigid=True`` makes it a rigid joint (``stiffness`` None): the two nodes turn as one, by
+    a constraint on the degrees of freedom rather than by a huge stiffness (the remedy for
+    an ill-conditioned model with a near-rigid coupling or a near-massless node).
+    """
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | None
+    rigid: bool = False
 
 
 @dataclass(frozen=True)

@@ -147,6 +147,15 @@ def _discrete_values(model: Model) -> None:
         _positive(disk.inertia, f"disks.{name}.inertia", "inertia (a node with no inertia "
                   "makes the mass matrix singular)")
     for name, spring in model.springs.items():
+        if not isinstance(spring.rigid, bool):
+            raise ModelError(f"rigid must be true or false, got {short(spring.rigid)}",
+                             path=f"springs.{name}.rigid")
+        if spring.rigid:
+            if spring.stiffness is not None:
+                raise ModelError("a rigid joint has no stiffness", path=f"springs.{name}")
+            continue
+        if spring.stiffness is None:
+            raise ModelError("missing stiffness (or rigid=True)", path=f"springs.{name}")
         _positive(spring.stiffness, f"springs.{name}.stiffness", "stiffness")
 
 

@@ -176,7 +176,7 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
         A mode number outside 1..n, or the highest mode of a partial solution.
     """
     n = len(modes.eigenvalues)
-    partial = n < modes.system.n_dof
+    partial = n < modes.system.n_free
     if numbers is None:
         return np.arange(n - 1 if partial else n)
     index = []
@@ -204,7 +204,7 @@ def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted.intersection(g.tolist()))
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top in g and top < modes.system.n_dof - 1:
+        if top in g and top < modes.system.n_free - 1:
             raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")

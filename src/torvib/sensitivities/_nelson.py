@@ -21,6 +21,7 @@ import scipy.linalg
 from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
+from ..errors import ModelError
 from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
@@ -106,6 +107,9 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
     ValueError
         A rigid-body mode or a mode in a cluster.
     """
+    if modes.system.constrained:
+        raise ModelError("mode-shape sensitivities (Nelson) are not available for a model "
+                         "with rigid joints", path="springs")
     index = int(choose_modes(modes, [number])[0])
     if modes.rigid[index]:
         raise ValueError(f"mode {number} is a rigid-body mode: its shape follows the gear "

@@ -171,7 +171,11 @@ def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.nda
         k, m = csys.dense() if dense else (csys.stiffness, csys.mass)
         if len(simple):
             solve = _newton_dense if dense else _newton_sparse
-            dlam[simple, j] = solve(k, m, lam[simple], shapes[:, simple]).imag / h
+            if system.constrained:  # Newton on the independent DOFs of the rigid joints
+                dlam[simple, j] = solve(system.reduce(k), system.reduce(m), lam[simple],
+                                        system.restrict(shapes[:, simple])).imag / h
+            else:
+                dlam[simple, j] = solve(k, m, lam[simple], shapes[:, simple]).imag / h
         for members in groups:
             v, pair = shapes[:, members], lam[members]
             projected = v.T @ (k @ v) - 0.5 * np.add.outer(pair, pair) * (v.T @ (m @ v))
