@@ -28,10 +28,18 @@ MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error message (and exit status 2, as argparse has)."""
+
+    def error(self, message: str):
+        self.exit(2, f"torvib: error: {self.prog}: {shorten(message)} (see '{self.prog} "
+                     f"--help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
         "sensitivity and tuning.",
@@ -142,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status (also used by the console script)."""
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args = parser.parse_args(argv)  # a usage error: one line, SystemExit(2)
         return run(args)
     except KeyboardInterrupt:
         print("torvib: interrupted", file=sys.stderr)

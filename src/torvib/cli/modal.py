@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from .common import out, percent, positive_int, save_figure, write_json
@@ -82,6 +84,11 @@ def run_modal(args) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
+    if args.modes is not None and args.modes > system.n_free:
+        # a clear note, not an error: every mode there is is given
+        print(f"torvib: note: --modes {args.modes}: the model has only {system.n_free} modes "
+              f"({system.n_free} independent degrees of freedom); all {system.n_free} are "
+              f"given", file=sys.stderr)
     modes = modal(system, n_modes=args.modes)
     if args.json:
         write_json(modal_json(modes), args.json)

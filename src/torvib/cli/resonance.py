@@ -33,10 +33,10 @@ def add_parsers(subparsers) -> None:
 
 def _option(text: str, kind, flag: str) -> float:
     from ..errors import ModelError
-    from ..model import _units as units
+    from ..model import _limits as limits
 
-    try:
-        return units.parse(text, kind, path=flag)
+    try:  # finite and within the magnitude range of its kind (1e999rpm is refused)
+        return limits.quantity(text, kind, path=flag)
     except ModelError as exc:
         raise ModelError(f"{flag} {text}: {exc.message}") from None
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
@@ -29,17 +30,25 @@ def _mode_list(text: str) -> list[int]:
 
 
 def _name_list(text: str) -> list[str]:
-    return [name.strip() for name in text.split(",") if name.strip()]
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected parameter names such as "
+                                         f"'stage_1.face_width', got {text!r}")
+    return names
 
 
-def _number(text: str, *, allow_zero: bool) -> float:
+def _number(text: str, *, allow_zero: bool, below: float | None = None) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
     if not (value >= 0 if allow_zero else value > 0):
         kind = "non-negative" if allow_zero else "positive"
         raise argparse.ArgumentTypeError(f"expected a {kind} number, got {text!r}")
+    if below is not None and not value < below:
+        raise argparse.ArgumentTypeError(f"expected a number below {below:g}, got {text!r}")
     return value
 
 
@@ -61,7 +70,8 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--method", choices=METHODS, default="analytic",
                    help="analytic (eq. 23-25, default), forward (eq. 18) or central "
                    "differences, or complex-step")
-    p.add_argument("--step", type=lambda t: _number(t, allow_zero=False), metavar="REL",
+    p.add_argument("--step", type=lambda t: _number(t, allow_zero=False, below=1.0),
+                   metavar="REL",
                    help="relative step of a numerical method (default 1e-6 forward, 1e-4 "
                    "central, 1e-20 complex-step)")
     p.add_argument("--top", type=positive_int, metavar="N",
@@ -158,11 +168,66 @@ def sensitivity_json(result, top: int | None) -> dict:
     }
 
 
+STEP_GRID = 10.0 ** -np.arange(2.0, 6.01, 0.5)
+"""Relative steps --compare chooses from (1e-2 .. 1e-6)."""
+
+TRUNCATION = 1e3
+"""Coefficient C of the truncation error C h^2 (central) or C h (forward) of a relative
+sensitivity; of the order the examples show where modes veer (1e3 on the mill)."""
+
+
+def _noise(modes, analytic) -> np.ndarray:
+    """Relative round-off e_i of each row's frequency: (eps / 2) lambda_max / lambda_i."""
+    lam = modes.eigenvalues[analytic.numbers - 1]
+    top = float(np.max(modes.eigenvalues)) if len(modes.eigenvalues) else 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(lam > 0, np.maximum(1e-14, 1.1e-16 * top / lam), np.inf)
+
+
+def scaled_steps(modes, analytic, method: str, options: dict):
+    """Finite differences with a step per parameter that suits its scale.
+
+    A difference of f_i over a relative step h has a round-off of e_i / (h |S_ij|) relative
+    to S_ij (e_i from the conditioning, :func:`_noise`) and a truncation of about C h^2
+    (central) or C h (forward), :data:`TRUNCATION`. Each parameter takes the step that
+    balances the two for its worst mode among those with |S| >= 0.01, rounded to
+    :data:`STEP_GRID` and at least the default step: a stiff spring of an ill-conditioned
+    model gets a larger step, a well-conditioned model about the default. Returns the
+    sensitivities (an object with ``relative``), the steps, and the entries whose round-off
+    still exceeds a tenth of the value compared (``max(|S|, floor)``): there the difference
+    is noise whatever the step, and the summary leaves them out.
+    """
+    from types import SimpleNamespace
+
+    from ..sensitivities._analytic import DEFAULT_STEP, SENSITIVITY_FLOOR, sensitivity
+
+    noise = _noise(modes, analytic)[:, None]
+    size = np.abs(analytic.relative)
+    significant = (size >= 0.01) & ~analytic.rigid[:, None]
+    order, factor = (2.0, 1.0) if method == "forward" else (3.0, 2.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        best = np.where(significant, (noise / (factor * TRUNCATION * size)) ** (1.0 / order),
+                        0.0)
+    best = np.maximum(best.max(axis=0, initial=0.0), DEFAULT_STEP[method])
+    grid = np.sort(STEP_GRID)
+    steps = grid[np.minimum(np.searchsorted(grid, best), len(grid) - 1)]
+    relative = np.zeros_like(analytic.relative)
+    for h in np.unique(steps):
+        columns = np.flatnonzero(steps == h)
+        part = sensitivity(modes, method=method, step=float(h),
+                           **{**options, "parameters": [analytic.names[j] for j in columns]})
+        relative[:, columns] = part.relative
+    unresolved = noise / (steps[None, :] * np.maximum(size, SENSITIVITY_FLOOR)) > 0.1
+    return SimpleNamespace(relative=relative, method=method, unresolved=unresolved), steps
+
+
 def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
     from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
     diffs = {m: relative_difference(r.relative, analytic.relative) for m, r in others.items()}
+    noisy = {m: getattr(r, "unresolved", np.zeros(analytic.relative.shape, dtype=bool))
+             for m, r in others.items()}
     width = max([len(n) for n in analytic.names] + [9])
     head = f"  {'parameter':<{width}}  {'analytic':>10}" + "".join(
         f"  {m:>12}  {'rel. diff':>9}" for m in others)
@@ -188,9 +253,13 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     lines.append(f"largest relative difference |S - S_analytic| / max(|S_analytic|, "
                  f"{SENSITIVITY_FLOOR:g}) over all {len(analytic.names)} parameters:")
     for m, d in diffs.items():
+        d = np.where(noisy[m], 0.0, d)
         text = (f"  {m}: {d[simple].max() if simple.any() else 0.0:.2e} over modes with "
                 f"simple eigenvalues ({d[large].max() if large.any() else 0.0:.2e} where "
                 f"|S| >= 0.01)")
+        if noisy[m][simple].any():
+            text += (f"; {int(noisy[m][simple].sum())} values below the method's round-off "
+                     f"(e / step > |S| / 10) left out")
         if analytic.clustered.any():
             text += f"; {d[analytic.clustered].max():.2e} over clustered modes"
             if m != "complex-step":
@@ -278,11 +347,21 @@ def run_sensitivity(args) -> int:
     if args.compare:
         analytic = result if result.method == "analytic" else sensitivity(modes, **options)
         methods = ["central", "complex-step"] if result.method == "analytic" else [args.method]
-        others = {m: result if m == result.method else
-                  sensitivity(modes, method=m, step=args.step, **options) for m in methods}
+        others, steps = {}, {}
+        for m in methods:
+            if args.step is None and m != "complex-step":
+                others[m], steps[m] = scaled_steps(modes, analytic, m, options)
+            else:
+                others[m] = result if m == result.method else sensitivity(
+                    modes, method=m, step=args.step, **options)
         table, data["compare"] = compare(analytic, others, top)
         text = [f"{modes.system.model.name}: analytic against numerical relative "
                 f"sensitivities\n" + table]
+        for m, chosen_steps in steps.items():
+            text.append(f"{m} steps chosen per parameter from its sensitivity and the "
+                        f"eigenproblem's round-off: {chosen_steps.min():.0e} .. "
+                        f"{chosen_steps.max():.0e}")
+            data[f"{m} steps"] = dict(zip(analytic.names, chosen_steps.tolist(), strict=True))
     if args.step_study:
         study = _study(result, args)
         text.append("\n" + study_table(study))

@@ -37,17 +37,24 @@ def add_parsers(subparsers) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ModelError
+    from ..model._limits import plain, quantity
     from ..model._parameters import resolve
     from ..model._types import Variable
-    from ..model._units import parse
 
     weight_of = {}
     for item in weights:
         name, sep, text = item.partition("=")
+        path = resolve(model, name.strip(), path="--weight").path
         try:
-            weight_of[resolve(model, name.strip(), path="--weight").path] = float(text)
+            number = float(text)
         except ValueError:
             raise ModelError(f"--weight {item}: expected P=NUMBER") from None
+        weight = plain(number, "weight", path=f"--weight {path}")
+        if not weight > 0:
+            raise ModelError(f"--weight {item}: a weight must be positive")
+        if path in weight_of:
+            raise ModelError(f"--weight {item}: '{path}' is given a weight twice")
+        weight_of[path] = weight
     vary = {}
     for item in items:
         name, sep, bounds = item.partition("=")
@@ -56,8 +63,11 @@ def _vary(model, items: list[str], weights: list[str]):
             raise ModelError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
                              f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
         parameter = resolve(model, name.strip(), path="--vary")
-        low, high, *step = (parse(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
+        if parameter.path in vary:
+            raise ModelError(f"--vary {item}: '{parameter.path}' is given twice")
+        low, high, *step = (quantity(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
                             for x in parts)
+        _check_bounds(item, low, high, step[0] if step else None)
         vary[parameter.path] = Variable(low=low, high=high, step=step[0] if step else None,
                                         weight=weight_of.get(parameter.path, 1.0))
     if not vary:
@@ -66,15 +76,34 @@ def _vary(model, items: list[str], weights: list[str]):
     return vary
 
 
+def _check_bounds(item: str, low: float, high: float, step: float | None) -> None:
+    """The checks of a file's tuning.vary for a --vary option: positive, ordered, a step
+    with a multiple inside the bounds."""
+    import math
+
+    from ..errors import ModelError
+
+    if not 0 < low < high:
+        raise ModelError(f"--vary {item}: the bounds need 0 < LOW < HIGH")
+    if step is not None:
+        if not step > 0:
+            raise ModelError(f"--vary {item}: the step must be positive")
+        if math.floor(high / step) * step < low - 1e-12 * high:
+            raise ModelError(f"--vary {item}: no multiple of the step lies within the bounds")
+
+
 def _modes(text: str | None):
     from ..errors import ModelError
 
     if text is None:
         return None
     try:
-        return [int(x) for x in text.split(",") if x.strip()]
+        numbers = [int(x) for x in text.split(",") if x.strip()]
     except ValueError:
         raise ModelError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
+    if not numbers or min(numbers) < 1:
+        raise ModelError(f"--modes {text}: expected mode numbers from 1, such as 13 or 12,13")
+    return numbers
 
 
 def _value(value: float, kind) -> str:

@@ -281,8 +281,9 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         df, rotations = _analytic(modes, chosen, plan)
     else:
         step = DEFAULT_STEP[method] if step is None else float(step)
-        if not step > 0:
-            raise ValueError(f"the step must be positive, not {step}")
+        if not 0 < step < 1:  # also NaN and inf; a relative step of 1 would reach p = 0
+            raise ValueError(f"the relative step must lie between 0 and 1 (e.g. "
+                             f"{DEFAULT_STEP[method]:g}), not {step:g}")
         if method == "complex-step":
             df = numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step)
         else:
