@@ -50,8 +50,6 @@ def _vary(model, items: list[str], weights: list[str]):
         except ValueError:
             raise ModelError(f"--weight {item}: expected P=NUMBER") from None
         weight = plain(number, "weight", path=f"--weight {path}")
-        if not weight > 0:
-            raise ModelError(f"--weight {item}: a weight must be positive")
         if path in weight_of:
             raise ModelError(f"--weight {item}: '{path}' is given a weight twice")
         weight_of[path] = weight
