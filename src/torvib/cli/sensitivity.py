@@ -106,6 +106,9 @@ def _mode_heading(result, row: int) -> str:
     number = int(result.numbers[row])
     if result.rigid[row]:
         return f"mode {number}: rigid-body mode, 0 Hz: every derivative is 0 (f stays 0)"
+    if result.unresolved[row]:
+        return (f"mode {number}: lost in the solver's round-off (see the warning): no "
+                f"sensitivity")
     text = f"mode {number}: {result.frequencies_hz[row]:.3f} Hz"
     cluster = result.cluster_of(number)
     if cluster is not None:
@@ -129,7 +132,7 @@ def sensitivity_table(result, top: int) -> str:
     for row, number in enumerate(result.numbers):
         lines.append("")
         lines.append(_mode_heading(result, row))
-        if result.rigid[row]:
+        if result.rigid[row] or result.unresolved[row]:
             continue
         lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<8}  "
                      f"{'df/dp [Hz/unit]':>15}  {'relative':>9}")
@@ -160,6 +163,7 @@ def sensitivity_json(result, top: int | None) -> dict:
         "clusters": [list(c.numbers) for c in result.clusters],
         "modes": [{"mode": int(n), "frequency_hz": float(result.frequencies_hz[i]),
                    "rigid": bool(result.rigid[i]),
+                   "unresolved": bool(result.unresolved[i]),
                    "cluster": list(c.numbers) if (c := result.cluster_of(int(n))) else None}
                   for i, n in enumerate(result.numbers)],
         "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
@@ -217,8 +221,8 @@ def scaled_steps(modes, analytic, method: str, options: dict):
         part = sensitivity(modes, method=method, step=float(h),
                            **{**options, "parameters": [analytic.names[j] for j in columns]})
         relative[:, columns] = part.relative
-    unresolved = noise / (steps[None, :] * np.maximum(size, SENSITIVITY_FLOOR)) > 0.1
-    return SimpleNamespace(relative=relative, method=method, unresolved=unresolved), steps
+    below = noise / (steps[None, :] * np.maximum(size, SENSITIVITY_FLOOR)) > 0.1
+    return SimpleNamespace(relative=relative, method=method, below_round_off=below), steps
 
 
 def compare(analytic, others: dict, top: int) -> tuple[str, list]:
@@ -226,14 +230,14 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
     diffs = {m: relative_difference(r.relative, analytic.relative) for m, r in others.items()}
-    noisy = {m: getattr(r, "unresolved", np.zeros(analytic.relative.shape, dtype=bool))
+    noisy = {m: getattr(r, "below_round_off", np.zeros(analytic.relative.shape, dtype=bool))
              for m, r in others.items()}
     width = max([len(n) for n in analytic.names] + [9])
     head = f"  {'parameter':<{width}}  {'analytic':>10}" + "".join(
         f"  {m:>12}  {'rel. diff':>9}" for m in others)
     lines, rows = [], []
     for row, number in enumerate(analytic.numbers):
-        if analytic.rigid[row]:
+        if analytic.rigid[row] or analytic.unresolved[row]:
             continue
         lines += ["", _mode_heading(analytic, row), head]
         for j in analytic.ranked(int(number), top=top):
@@ -247,7 +251,7 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
                 entry[f"{m} difference"] = float(diffs[m][row, j])
             lines.append(text)
             rows.append(entry)
-    simple = ~analytic.clustered & ~analytic.rigid
+    simple = ~analytic.clustered & ~analytic.rigid & ~analytic.unresolved
     large = simple[:, None] & (np.abs(analytic.relative) >= 0.01)
     lines.append("")
     lines.append(f"largest relative difference |S - S_analytic| / max(|S_analytic|, "

@@ -109,10 +109,17 @@ class Sensitivity(ParameterColumns):
         return 8.0 * np.pi**2 * self.frequencies_hz[:, None] * self.derivatives
 
     @property
+    def unresolved(self) -> np.ndarray:
+        """True for rows whose mode is lost in the solver's round-off (no sensitivity: 0)."""
+        return self.modes.unresolved[self.numbers - 1]
+
+    @property
     def relative(self) -> np.ndarray:
-        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes."""
-        f = np.where(self.rigid, 1.0, self.frequencies_hz)
-        return np.where(self.rigid[:, None], 0.0, self.derivatives * self.values / f[:, None])
+        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes and modes lost in
+        round-off."""
+        none = self.rigid | self.unresolved
+        f = np.where(none, 1.0, self.frequencies_hz)
+        return np.where(none[:, None], 0.0, self.derivatives * self.values / f[:, None])
 
     @property
     def clustered(self) -> np.ndarray:
@@ -289,6 +296,8 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         else:
             df = numerical.finite_differences(modes, chosen, plan.groups, step=step,
                                               scheme=method)
+    # a mode lost in round-off has a frequency without a digit, and so no derivative
+    df = np.where(modes.unresolved[:, None], 0.0, df)
     found = tuple(Cluster(tuple(int(i) + 1 for i in g), r)
                   for g, r in zip(plan.groups, rotations, strict=True))
     return Sensitivity(modes=modes, numbers=index + 1, parameters=chosen, derivatives=df[index],

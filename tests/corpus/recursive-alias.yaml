@@ -1,0 +1,3 @@
+# issue 13: a recursive YAML alias
+name: x
+shafts: &s {a: *s}

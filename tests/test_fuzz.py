@@ -1,0 +1,138 @@
+"""Property-based tests: model files generated from the schema, and mutated as a robustness
+audit does (keys deleted and renamed, wrong types, NaN, +-inf, 0, negatives, 1e+-300, huge
+integers, garbage units, Unicode, dangling references), run through check, modal, resonance
+and sensitivity. Every outcome is exit 0 with finite numbers, or exit 2 with one line.
+
+A bounded number of examples runs here (a few seconds); benchmarks/fuzz.py runs thousands.
+Every reproducer found goes into tests/corpus/ (test_corpus.py).
+"""
+
+from __future__ import annotations
+
+import json
+import random
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from .fuzzing import (
+    BUGS,
+    EXAMPLES,
+    NAMES,
+    NUMBERS,
+    OTHER,
+    UNIT_TEXTS,
+    WHOLE,
+    dump,
+    load_example,
+    mutate,
+    run_mutant,
+)
+
+FAST = settings(max_examples=12, deadline=None, derandomize=True,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+
+lengths = st.sampled_from(["150 mm", "0.4 m", "250 mm", 0.3, "1.2 m"])
+diameters = st.sampled_from(["60 mm", "110 mm", 0.18, "240 mm"])
+inertias = st.sampled_from(["0.5 kg*m^2", "12 kg*m^2", 40.0, "420 kg*m^2"])
+stiffness = st.sampled_from(["0.8 MN*m/rad", "25 MN*m/rad", 4.5e6, "900 MN*m/rad"])
+
+
+@st.composite
+def drivetrains(draw) -> dict:
+    """A valid model from the schema: a motor on a spring, 1-3 shafts in a gear train."""
+    n_shafts = draw(st.integers(1, 3))
+    shafts, disks, meshes = {}, {"motor": {"inertia": draw(inertias)}}, {}
+    for i in range(n_shafts):
+        sections = [{"length": draw(lengths), "outer_diameter": draw(diameters),
+                     "elements": draw(st.integers(1, 4))}
+                    for _ in range(draw(st.integers(1, 3)))]
+        shafts[f"s{i}"] = {"material": "steel", "sections": sections}
+        disks[f"d{i}"] = {"at": f"s{i}.0", "inertia": draw(inertias)}
+        if i:
+            last = sum(s["elements"] for s in shafts[f"s{i - 1}"]["sections"])
+            meshes[f"m{i}"] = {
+                "pinion": {"at": f"s{i - 1}.{last}", "teeth": draw(st.integers(15, 40))},
+                "wheel": {"at": f"s{i}.0", "teeth": draw(st.integers(41, 120))},
+                "normal_module": draw(st.sampled_from(["4 mm", "8 mm", 0.012])),
+                "face_width": draw(st.sampled_from(["60 mm", "150 mm"])),
+                "stiffness_per_width": "18 N/(mm*um)",
+                "helix_angle": draw(st.sampled_from(["0 deg", "10 deg"]))}
+    model = {"name": "generated", "materials": {"steel": {"shear_modulus": "80 GPa",
+                                                          "density": "7850 kg/m^3"}},
+             "shafts": shafts, "disks": disks,
+             "springs": {"coupling": {"between": ["motor", "s0.0"], "stiffness": draw(stiffness)}},
+             "gear_meshes": meshes,
+             "operation": {"driver": "motor", "speed": draw(st.sampled_from(
+                 ["990 rpm", "1490 rpm", {"min": "600 rpm", "max": "1200 rpm"}]))},
+             "resonance": {"mesh_harmonics": draw(st.integers(1, 3))}}
+    if draw(st.booleans()):
+        model["springs"]["base"] = {"between": [f"s{n_shafts - 1}.0", "ground"],
+                                    "stiffness": draw(stiffness)}
+    return model
+
+
+def _paths(data, prefix=()):
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield (*prefix, key)
+            yield from _paths(value, (*prefix, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield (*prefix, i)
+            yield from _paths(value, (*prefix, i))
+
+
+VALUES = st.sampled_from(NUMBERS + UNIT_TEXTS + WHOLE + NAMES + OTHER + [10**400, "1" * 500])
+
+
+@st.composite
+def mutated(draw) -> dict:
+    data = json.loads(json.dumps(draw(drivetrains())))
+    for _ in range(draw(st.integers(0, 2))):
+        paths = list(_paths(data))
+        path = draw(st.sampled_from(paths))
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        action = draw(st.sampled_from(["delete", "rename", "replace", "replace"]))
+        if action == "delete" and isinstance(node, dict):
+            del node[path[-1]]
+        elif action == "rename" and isinstance(node, dict):
+            node[draw(st.sampled_from(["x", "²", "Stiffness", "at "]))] = node.pop(path[-1])
+        else:
+            node[path[-1]] = draw(VALUES)
+    return data
+
+
+def assert_clean(outcomes: dict, text: str) -> None:
+    for command, outcome in outcomes.items():
+        assert outcome.kind not in BUGS, (command, outcome, text[:2000])
+
+
+@FAST
+@given(data=drivetrains(), suffix=st.sampled_from([".yaml", ".json", ".toml"]))
+def test_generated_models_run_cleanly(tmp_path_factory, data, suffix):
+    folder = tmp_path_factory.mktemp("gen")
+    text, suffix = dump(data, suffix)
+    outcomes = run_mutant(folder, "model", text, suffix)
+    assert_clean(outcomes, text)
+    assert outcomes["check"].kind == "ok", outcomes["check"]  # a valid model is valid
+
+
+@FAST
+@given(data=mutated(), suffix=st.sampled_from([".yaml", ".json", ".toml"]))
+def test_mutated_models_end_cleanly(tmp_path_factory, data, suffix):
+    folder = tmp_path_factory.mktemp("mut")
+    text, suffix = dump(data, suffix)
+    assert_clean(run_mutant(folder, "model", text, suffix), text)
+
+
+@FAST
+@given(seed=st.integers(0, 10**9), example=st.sampled_from(EXAMPLES))
+def test_mutated_examples_end_cleanly(tmp_path_factory, seed, example):
+    folder = tmp_path_factory.mktemp("ex")
+    data, _ = mutate(load_example(example), random.Random(seed))
+    text, suffix = dump(data, example.suffix)
+    assert_clean(run_mutant(folder, "model", text, suffix), text)
+
