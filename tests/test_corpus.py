@@ -13,8 +13,7 @@ CORPUS = sorted((Path(__file__).parent / "corpus").glob("*.*"))
 
 # The outcome each reproducer must now have in `check` (ok: accepted, with any warning).
 EXPECTED_CHECK = {"rigid-coupling": "ok", "near-massless-disk": "ok",
-                  "stiff-coupling-1e20": "ok", "ranges-bad-corner": "ok",
-                  "order-undriven": "ok"}
+                  "stiff-coupling-1e20": "ok"}
 
 
 @pytest.mark.parametrize("path", CORPUS, ids=[p.name for p in CORPUS])

@@ -14,6 +14,7 @@ import pytest
 
 from torvib.cli import main
 from torvib.cli import modal as modal_command
+from torvib.errors import ArgumentError
 from torvib.model._safe_io import write_atomic
 
 from .conftest import EXAMPLES, MILL
@@ -150,7 +151,7 @@ def test_ctrl_c_is_one_line_and_130(model, capsys, monkeypatch):
 
 @pytest.mark.parametrize("error", [
     np.linalg.LinAlgError("Matrix is not positive definite"),
-    ValueError("n_modes must be 1 or more, not 0"),
+    ArgumentError("n_modes must be 1 or more, not 0"),
     OSError(28, "No space left on device"),
 ])
 def test_expected_failures_are_one_line_and_2(model, capsys, monkeypatch, error):

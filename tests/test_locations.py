@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 import torvib
-from torvib import ModelError
+from torvib import ModelError, ModelWarning
 from torvib.cli import main
 
 from .conftest import EXAMPLES, MILL
@@ -59,8 +59,10 @@ def test_an_order_of_an_undriven_node_names_file_and_line(tmp_path):
     assert text.count("  pulley_shaft: {between: [output.coupling, pulley]") == 1
     path.write_text(text.replace("  pulley_shaft: {between: [output.coupling, pulley], "
                                  "stiffness: 14 MN*m/rad}\n", ""))
+    with pytest.warns(ModelWarning, match="not connected to the driver"):
+        model = torvib.load(path)
     with pytest.raises(ModelError, match="not turned by the driver") as info:
-        torvib.resonance(torvib.load(path))
+        torvib.resonance(model)
     assert info.value.source == str(path)
     assert info.value.path == "resonance.orders.lagging.of"
     assert info.value.line == line_of(path, "lagging: {of: pulley")

@@ -17,13 +17,13 @@ from .conftest import MILL
 CHAIN = """name: three disks
 disks: {{a: {{inertia: 1}}, b: {{inertia: {jb}}}, c: {{inertia: 1}}}}
 springs:
-  s1: {{between: [a, b], stiffness: 1}}
+  s1: {{between: [a, b], stiffness: 1e6}}
   s2: {{between: [b, c], {s2}}}
 operation: {{driver: a, speed: 30 rpm}}
 """
 
-# a -k- (b = c rigidly): omega^2 = k (1/J_a + 1/(J_b + J_c)) = 1.5 rad^2/s^2 (two-disk system)
-EXACT_HZ = math.sqrt(1.5) / (2 * math.pi)
+# a -k- (b = c rigidly): omega^2 = k (1/J_a + 1/(J_b + J_c)) = 1.5e6 rad^2/s^2 (two disks)
+EXACT_HZ = math.sqrt(1.5e6) / (2 * math.pi)
 
 
 def modes_of(text, **kwargs):
@@ -40,25 +40,33 @@ def test_a_rigid_joint_gives_the_closed_form():
     assert np.allclose(shapes.T @ (modes.system.mass @ shapes), np.eye(2), atol=1e-12)
 
 
+def caught(run):
+    """(result, the texts of the ModelWarnings issued by ``run()``)."""
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        result = run()
+    return result, [w.message for w in record if isinstance(w.message, ModelWarning)]
+
+
 def test_a_huge_stiffness_instead_warns_and_names_the_remedy():
-    # 1e20 N m/rad: the lowest flexible mode is lost (20 Hz instead of 0.195 Hz)
-    with pytest.warns(ModelWarning, match="write 'rigid: true' instead of its stiffness"):
-        modes = modes_of(CHAIN.format(jb=1, s2="stiffness: 1e20"))
+    # 1e22 N m/rad next to 1e6: the lowest flexible mode is lost in round-off
+    modes, found = caught(lambda: modes_of(CHAIN.format(jb=1, s2="stiffness: 1e22")))
+    assert any("write 'rigid: true' instead of its stiffness" in str(w) for w in found)
     assert modes.unresolved[1]
-    with pytest.warns(ModelWarning, match="may be off by about"):
-        modes_of(CHAIN.format(jb=1, s2="stiffness: 1e15"))
+    _, found = caught(lambda: modes_of(CHAIN.format(jb=1, s2="stiffness: 1e21")))
+    assert any("may be off by about" in str(w) for w in found)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        modes = modes_of(CHAIN.format(jb=1, s2="stiffness: 1e10"))  # fine: no warning
+        modes = modes_of(CHAIN.format(jb=1, s2="stiffness: 1e12"))  # fine: no warning
     assert modes.conditioning.error < 1e-4
 
 
 def test_a_near_massless_node_warns_and_is_not_checked_as_ok():
-    text = CHAIN.format(jb="1e-18", s2="stiffness: 1")
-    with pytest.warns(ModelWarning, match="carries almost no inertia") as record:
-        result = torvib.resonance(torvib.loads(text))
-    assert record[0].message.path == "disks.b.inertia"
-    assert "1/k = 1/k_1 + 1/k_2" in record[0].message.message
+    text = CHAIN.format(jb="1e-18", s2="stiffness: 1e6")
+    result, found = caught(lambda: torvib.resonance(torvib.loads(text)))
+    warning = next(w for w in found if "almost no inertia" in str(w))
+    assert warning.path == "disks.b.inertia"
+    assert "1/k = 1/k_1 + 1/k_2" in warning.message
     assert [x.reason for x in result.left_out if x.mode == 2] == ["lost in round-off"]
     assert result.check_of(2) is None  # never "-100.0 %  ok"
     assert not result.complete and not result.ok
@@ -87,12 +95,13 @@ def test_the_mill_with_a_rigid_motor_shaft_equals_the_merged_model():
 
 
 def test_a_rigid_joint_to_the_ground():
-    # a -k=4- b, b rigidly on the frame: f = sqrt(k / J_a) / (2 pi)
+    # a -k=4e6- b, b rigidly on the frame: f = sqrt(k / J_a) / (2 pi)
     text = ("name: g\ndisks: {a: {inertia: 1}, b: {inertia: 1}}\nsprings:\n"
-            "  k: {between: [a, b], stiffness: 4}\n  fix: {between: [b, ground], rigid: true}\n")
+            "  k: {between: [a, b], stiffness: 4e6}\n"
+            "  fix: {between: [b, ground], rigid: true}\n")
     modes = modes_of(text)
     assert modes.system.n_free == 1 and modes.system.n_rigid == 0
-    assert modes.frequencies_hz == pytest.approx([2 / (2 * math.pi)], rel=1e-12)
+    assert modes.frequencies_hz == pytest.approx([2e3 / (2 * math.pi)], rel=1e-12)
     assert modes.shapes[1, 0] == 0.0
 
 

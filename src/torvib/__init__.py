@@ -15,15 +15,13 @@ The stages live in subpackages, each importing only those below it: :mod:`torvib
 then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .analysis import (
     Crossing,
     ExcitationLine,
     Excitations,
     FrequencyBands,
     LeftOut,
+    ModalDamping,
     ModeCheck,
     Modes,
     Resonance,
@@ -34,16 +32,33 @@ from .analysis import (
     frequency_bands,
     mac,
     modal,
+    modal_damping,
     pair_modes,
     paired_mac,
     passes,
     resonance,
     separation_margin,
 )
-from .errors import ModelError, ModelWarning
-from .fe import Element, Kinematics, System, assemble, coefficients, kinematics
+from .errors import ArgumentError, ModelError, ModelWarning
+from .fe import (
+    DampingMatrices,
+    Element,
+    Kinematics,
+    StaticTorques,
+    System,
+    TorqueRows,
+    assemble,
+    coefficients,
+    damping_coefficients,
+    damping_matrices,
+    kinematics,
+    static_torques,
+    torque_rows,
+)
 from .model import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -57,7 +72,10 @@ from .model import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
     load,
@@ -88,16 +106,30 @@ from .sensitivities import (
 )
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-try:
-    __version__ = _version("torvib")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+
+def __getattr__(name: str):
+    """``__version__``, looked up on first use (the lookup scans the installed packages)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'torvib' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        value = version("torvib")
+    except PackageNotFoundError:  # running from a source tree that was never installed
+        value = "0+unknown"
+    globals()["__version__"] = value
+    return value
+
 
 __all__ = [
     "GROUND",
+    "ArgumentError",
     "Change",
     "Cluster",
     "Crossing",
+    "Damper",
+    "Damping",
+    "DampingMatrices",
     "Disk",
     "Element",
     "Excitation",
@@ -110,6 +142,7 @@ __all__ = [
     "Kinematics",
     "LeftOut",
     "Material",
+    "ModalDamping",
     "ModeCheck",
     "Model",
     "ModelError",
@@ -126,9 +159,14 @@ __all__ = [
     "Shaft",
     "ShapeSensitivity",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "StaticTorques",
     "StepStudy",
     "System",
+    "TorqueLoad",
+    "TorqueRows",
+    "TransmissionError",
     "Tuning",
     "TuningSpec",
     "Uncleared",
@@ -140,8 +178,10 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
-    "exclusion_gaps",
+    "damping_coefficients",
+    "damping_matrices",
     "excitations",
+    "exclusion_gaps",
     "find_clusters",
     "finite_differences",
     "fixed_bands",
@@ -151,6 +191,7 @@ __all__ = [
     "loads",
     "mac",
     "modal",
+    "modal_damping",
     "model_from_dict",
     "model_text",
     "pair_modes",
@@ -164,7 +205,9 @@ __all__ = [
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",
+    "static_torques",
     "step_study",
+    "torque_rows",
     "tune",
     "validate",
     "with_values",

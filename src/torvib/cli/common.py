@@ -6,7 +6,7 @@ import json
 import math
 import sys
 
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelWarning
 from ._files import approved, write_atomic
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
@@ -67,7 +67,7 @@ def save_figure(figure, target: str) -> None:
                                                                 bbox_inches="tight"),
                      binary=True)
     except ValueError as exc:
-        raise ModelError(f"cannot write the plot '{target}': {exc}") from None
+        raise ArgumentError(f"cannot write the plot '{target}': {exc}") from None
     finally:
         import matplotlib.pyplot as plt
 

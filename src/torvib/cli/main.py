@@ -1,9 +1,11 @@
 """Argument parsing, dispatch, and the exit status of the ``torvib`` command.
 
-Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (model file, arguments,
-an output file that cannot be written, a solver that does not converge on the model), with
-one message on stderr and no traceback; 130 interrupted (Ctrl-C). Any other exception is a
-bug of torvib and keeps its traceback.
+Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (a
+:class:`~torvib.errors.ModelError` in the model file, an
+:class:`~torvib.errors.ArgumentError` in the arguments, an output file that cannot be
+written, a solver that does not converge on the model), with one message on stderr and no
+traceback; 130 interrupted (Ctrl-C). Any other exception is a bug of torvib and keeps its
+traceback.
 
 Every output file is checked before the command's work starts (:mod:`torvib.cli._files`).
 """
@@ -15,7 +17,7 @@ import os
 import sys
 import warnings
 
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelError, ModelWarning
 from . import _files, common
 from . import modal as modal_command
 from . import resonance as resonance_command
@@ -36,15 +38,27 @@ class _Parser(argparse.ArgumentParser):
                      f"--help')\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from .. import __version__
+class _Version(argparse.Action):
+    """``--version``: the version looked up only when asked for (it costs an import)."""
 
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="show program's version number and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        from .. import __version__
+
+        print(f"torvib {__version__}")
+        parser.exit()
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
         "sensitivity and tuning.",
     )
-    parser.add_argument("--version", action="version", version=f"torvib {__version__}")
+    parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for command in COMMANDS:
         command.add_parsers(subparsers)
@@ -72,13 +86,15 @@ def shorten(text: str, limit: int = MAX_MESSAGE) -> str:
 def expected_errors() -> tuple[type[BaseException], ...]:
     """Exceptions that are the input's fault, not torvib's: one line and exit 2.
 
-    Model errors; argument errors of the library (ValueError); files that cannot be read or
-    written (OSError); a solver that fails on the model (numpy's LinAlgError, ARPACK's
-    ArpackNoConvergence, imported only where the solver module is already loaded).
+    Model errors; argument errors of the library (ArgumentError, a ValueError); files that
+    cannot be read or written (OSError); a solver that fails on the model (numpy's
+    LinAlgError, ARPACK's ArpackNoConvergence, imported only where the solver module is
+    already loaded).
     """
     import numpy as np
 
-    kinds: list[type[BaseException]] = [ModelError, ValueError, OSError, np.linalg.LinAlgError]
+    kinds: list[type[BaseException]] = [ModelError, ArgumentError, OSError,
+                                        np.linalg.LinAlgError]
     arpack = sys.modules.get("scipy.sparse.linalg")
     if arpack is not None:
         kinds += [arpack.ArpackNoConvergence, arpack.ArpackError]

@@ -189,39 +189,48 @@ def _noise(modes, analytic) -> np.ndarray:
 
 
 def scaled_steps(modes, analytic, method: str, options: dict):
-    """Finite differences with a step per parameter that suits its scale.
+    """Finite differences with steps that suit each parameter's scale.
 
     A difference of f_i over a relative step h has a round-off of e_i / (h |S_ij|) relative
     to S_ij (e_i from the conditioning, :func:`_noise`) and a truncation of about C h^2
-    (central) or C h (forward), :data:`TRUNCATION`. Each parameter takes the step that
-    balances the two for its worst mode among those with |S| >= 0.01, rounded to
-    :data:`STEP_GRID` and at least the default step: a stiff spring of an ill-conditioned
-    model gets a larger step, a well-conditioned model about the default. Returns the
-    sensitivities (an object with ``relative``), the steps, and the entries whose round-off
-    still exceeds a tenth of the value compared (``max(|S|, floor)``): there the difference
-    is noise whatever the step, and the summary leaves them out.
+    (central) or C h (forward), :data:`TRUNCATION`. Every value is first taken at the
+    default step; a parameter whose values there drown in round-off (e / step above a tenth
+    of max(|S|, floor)) is differenced again with the step that balances the two for its
+    worst such mode, rounded to :data:`STEP_GRID`, and those values are taken from it: a
+    stiff spring of an ill-conditioned model gets a larger step, a well-conditioned model
+    keeps the default. Returns the sensitivities (an object with ``relative`` and
+    ``below_round_off``: values whose round-off still exceeds a tenth at the step used, which
+    the summary leaves out) and the step of each parameter (the larger one where used).
     """
     from types import SimpleNamespace
 
     from ..sensitivities._analytic import DEFAULT_STEP, SENSITIVITY_FLOOR, sensitivity
 
+    default = DEFAULT_STEP[method]
     noise = _noise(modes, analytic)[:, None]
-    size = np.abs(analytic.relative)
-    significant = (size >= 0.01) & ~analytic.rigid[:, None]
+    size = np.maximum(np.abs(analytic.relative), SENSITIVITY_FLOOR)
+    flexible = ~analytic.rigid[:, None] & ~analytic.unresolved[:, None]
     order, factor = (2.0, 1.0) if method == "forward" else (3.0, 2.0)
+
+    def drowned(step):
+        return flexible & (noise / (step * size) > 0.1)
+
+    relative = sensitivity(modes, method=method, step=default, **options).relative.copy()
+    steps = np.full(len(analytic.names), default)
+    noisy = drowned(steps[None, :])
     with np.errstate(divide="ignore", invalid="ignore"):
-        best = np.where(significant, (noise / (factor * TRUNCATION * size)) ** (1.0 / order),
-                        0.0)
-    best = np.maximum(best.max(axis=0, initial=0.0), DEFAULT_STEP[method])
+        best = np.where(noisy, (noise / (factor * TRUNCATION * size)) ** (1.0 / order), 0.0)
+    best = best.max(axis=0, initial=0.0)
     grid = np.sort(STEP_GRID)
-    steps = grid[np.minimum(np.searchsorted(grid, best), len(grid) - 1)]
-    relative = np.zeros_like(analytic.relative)
-    for h in np.unique(steps):
-        columns = np.flatnonzero(steps == h)
+    larger = grid[np.minimum(np.searchsorted(grid, best), len(grid) - 1)]
+    for h in np.unique(larger[larger > default]):
+        columns = np.flatnonzero(larger == h)
         part = sensitivity(modes, method=method, step=float(h),
                            **{**options, "parameters": [analytic.names[j] for j in columns]})
-        relative[:, columns] = part.relative
-    below = noise / (steps[None, :] * np.maximum(size, SENSITIVITY_FLOOR)) > 0.1
+        rows = noisy[:, columns]
+        relative[:, columns] = np.where(rows, part.relative, relative[:, columns])
+        steps[columns] = h
+    below = drowned(steps[None, :])
     return SimpleNamespace(relative=relative, method=method, below_round_off=below), steps
 
 
@@ -362,9 +371,10 @@ def run_sensitivity(args) -> int:
         text = [f"{modes.system.model.name}: analytic against numerical relative "
                 f"sensitivities\n" + table]
         for m, chosen_steps in steps.items():
-            text.append(f"{m} steps chosen per parameter from its sensitivity and the "
-                        f"eigenproblem's round-off: {chosen_steps.min():.0e} .. "
-                        f"{chosen_steps.max():.0e}")
+            text.append(f"{m} steps: the default {chosen_steps.min():.0e}, larger (up to "
+                        f"{chosen_steps.max():.0e}) for the values of "
+                        f"{int(np.sum(chosen_steps > chosen_steps.min()))} parameters that "
+                        f"drown in the eigenproblem's round-off at the default step")
             data[f"{m} steps"] = dict(zip(analytic.names, chosen_steps.tolist(), strict=True))
     if args.step_study:
         study = _study(result, args)
@@ -386,12 +396,12 @@ def run_sensitivity(args) -> int:
 
 def _study(result, args):
     """The step study for the first chosen flexible mode and its first (or largest) parameter."""
-    from ..errors import ModelError
+    from ..errors import ArgumentError
     from ..sensitivities._analytic import step_study
 
     flexible = [int(n) for i, n in enumerate(result.numbers) if not result.rigid[i]]
     if not flexible:
-        raise ModelError("--step-study needs a flexible mode (the chosen ones are rigid)")
+        raise ArgumentError("--step-study needs a flexible mode (the chosen ones are rigid)")
     number = flexible[0]
     j = 0 if args.parameters else int(result.ranked(number, top=1)[0])
     return step_study(result.modes, number=number, parameter=result.names[j],

@@ -36,36 +36,49 @@ def add_parsers(subparsers) -> None:
 
 
 def _vary(model, items: list[str], weights: list[str]):
-    from ..errors import ModelError
+    from ..errors import ArgumentError, ModelError
     from ..model._limits import plain, quantity
-    from ..model._parameters import resolve
+    from ..model._parameters import check_start, resolve
     from ..model._types import Variable
+
+    def parameter_of(flag: str, item: str, name: str):
+        try:
+            return resolve(model, name.strip())
+        except ArgumentError as exc:
+            raise ArgumentError(f"{flag} {item}: {exc}") from None
 
     weight_of = {}
     for item in weights:
         name, sep, text = item.partition("=")
-        path = resolve(model, name.strip(), path="--weight").path
+        parameter = parameter_of("--weight", item, name)
         try:
             number = float(text)
         except ValueError:
-            raise ModelError(f"--weight {item}: expected P=NUMBER") from None
-        weight = plain(number, "weight", path=f"--weight {path}")
-        if path in weight_of:
-            raise ModelError(f"--weight {item}: '{path}' is given a weight twice")
-        weight_of[path] = weight
+            raise ArgumentError(f"--weight {item}: expected P=NUMBER") from None
+        try:  # finite, within 1e-6..1e6 (a weight of 0 or less is the tuning's own check)
+            weight = plain(number, "weight", path=f"--weight {parameter.path}")
+        except ModelError as exc:
+            raise ArgumentError(f"--weight {item}: {exc.message}") from None
+        if parameter.path in weight_of:
+            raise ArgumentError(f"--weight {item}: '{parameter.path}' is given a weight twice")
+        weight_of[parameter.path] = weight
     vary = {}
     for item in items:
         name, sep, bounds = item.partition("=")
         parts = bounds.split(":")
         if not sep or len(parts) not in (2, 3) or not all(p.strip() for p in parts):
-            raise ModelError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
-                             f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
-        parameter = resolve(model, name.strip(), path="--vary")
+            raise ArgumentError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
+                                f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
+        parameter = parameter_of("--vary", item, name)
         if parameter.path in vary:
-            raise ModelError(f"--vary {item}: '{parameter.path}' is given twice")
-        low, high, *step = (quantity(x.strip(), parameter.kind, path=f"--vary {parameter.path}")
-                            for x in parts)
-        _check_bounds(item, low, high, step[0] if step else None)
+            raise ArgumentError(f"--vary {item}: '{parameter.path}' is given twice")
+        try:
+            low, high, *step = (quantity(x.strip(), parameter.kind, path="--vary")
+                                for x in parts)
+            _check_bounds(item, low, high, step[0] if step else None)
+            check_start(parameter, low, high, path=f"--vary {parameter.path}")
+        except ModelError as exc:
+            raise ArgumentError(f"--vary {item}: {exc.message}") from None
         vary[parameter.path] = Variable(low=low, high=high, step=step[0] if step else None,
                                         weight=weight_of.get(parameter.path, 1.0))
     if not vary:
@@ -82,25 +95,26 @@ def _check_bounds(item: str, low: float, high: float, step: float | None) -> Non
     from ..errors import ModelError
 
     if not 0 < low < high:
-        raise ModelError(f"--vary {item}: the bounds need 0 < LOW < HIGH")
+        raise ModelError("the bounds need 0 < LOW < HIGH")
     if step is not None:
         if not step > 0:
-            raise ModelError(f"--vary {item}: the step must be positive")
+            raise ModelError("the step must be positive")
         if math.floor(high / step) * step < low - 1e-12 * high:
-            raise ModelError(f"--vary {item}: no multiple of the step lies within the bounds")
+            raise ModelError("no multiple of the step lies within the bounds")
 
 
 def _modes(text: str | None):
-    from ..errors import ModelError
+    from ..errors import ArgumentError
 
     if text is None:
         return None
     try:
         numbers = [int(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        raise ModelError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
+        raise ArgumentError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
     if not numbers or min(numbers) < 1:
-        raise ModelError(f"--modes {text}: expected mode numbers from 1, such as 13 or 12,13")
+        raise ArgumentError(f"--modes {text}: expected mode numbers from 1, such as 13 or "
+                            f"12,13")
     return numbers
 
 
@@ -117,6 +131,7 @@ def _pct(x: float) -> str:
 
 def tune_text(result, model_name: str) -> str:
     from ..model._parameters import FIELD_KINDS
+    from ..tuning._tune import MAC_CLEARED
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
@@ -138,14 +153,17 @@ def tune_text(result, model_name: str) -> str:
         f_after = float(result.after.modes.frequencies_hz[after_index])
         margin = after.margin if after is not None else float("inf")
         ok = after is None or after.ok
-        status = ("cleared" if ok and not check.ok else "still violates" if not ok and not
+        ambiguous = result.pairing_mac[check.mode - 1] < MAC_CLEARED
+        status = ("ambiguous pairing" if ok and not check.ok and ambiguous else
+                  "cleared" if ok and not check.ok else "still violates" if not ok and not
                   check.ok else "ok" if ok else "NEW VIOLATION")
         target = "*" if check.mode in result.targets else " "
         lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
                      f"{_pct(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
                      f"{_pct(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
                      f"{(after.nearest_excitation if after else '-'):<25} {status}")
-    lines.append("(* a mode to clear)")
+    lines.append(f"(* a mode to clear; a mode counts as cleared only where the MAC of its pair "
+                 f"is {MAC_CLEARED:g} or more)")
     lines.append("")
     if result.feasible:
         lines.append("FEASIBLE: every chosen mode clears the margin in the exact re-analysis "

@@ -11,11 +11,11 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
@@ -24,7 +24,10 @@ from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Structure, structure
+from ._layout import Pattern, Structure, node_positions, structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,7 +102,6 @@ class System:
     k_values: np.ndarray
     m_values: np.ndarray
     rigid_shapes: np.ndarray
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def nodes(self) -> Nodes:
@@ -131,6 +133,8 @@ class System:
     def constraint(self) -> csr_matrix:
         """T, ``n_dof x n_free``: theta = T q. Row i has a 1 in the column of the independent
         DOF that node i turns with (no entry for a node rigidly fixed to the ground)."""
+        from scipy.sparse import csr_matrix
+
         free = np.flatnonzero(self.layout.reduced >= 0)
         return csr_matrix((np.ones(len(free)), (free, self.layout.reduced[free])),
                           shape=(self.n_dof, self.n_free))
@@ -154,10 +158,11 @@ class System:
     def element_names(self) -> tuple[str, ...]:
         return self.layout.names
 
-    @property
+    @cached_property
     def positions(self) -> dict[str, np.ndarray]:
-        """Axial coordinate [m] of each node of each shaft, for plots."""
-        return self.layout.positions
+        """Axial coordinate [m] of each node of each shaft, for plots (from this model's
+        section lengths; the shared layout holds no values)."""
+        return node_positions(self.model)
 
     @property
     def body(self) -> np.ndarray:
@@ -178,26 +183,39 @@ class System:
     @cached_property
     def stiffness(self) -> csr_matrix:
         """K [N m/rad], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.k
         return csr_matrix((self.k_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     @cached_property
     def mass(self) -> csr_matrix:
         """M [kg m^2], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.m
         return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(K, M) as dense arrays (for small models)."""
-        if "dense" not in self._cache:
-            n = self.n_dof
-            self._cache["dense"] = tuple(
-                np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
-                if np.isrealobj(v) else
-                (np.bincount(t.flat, weights=v.real, minlength=n * n)
-                 + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
-                for t, v in ((self.layout.k, self.k_values), (self.layout.m, self.m_values)))
-        return self._cache["dense"]
+        """(K, M) as dense arrays (for small models), computed once."""
+        return self._dense
+
+    @cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_dof
+
+        def accumulate(t: Pattern, v: np.ndarray) -> np.ndarray:
+            if np.isrealobj(v):
+                return np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
+            return (np.bincount(t.flat, weights=v.real, minlength=n * n)
+                    + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
+
+        return accumulate(self.layout.k, self.k_values), accumulate(self.layout.m, self.m_values)
+
+    @cached_property
+    def element_coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k, m): the element coefficients before their patterns (computed once)."""
+        return coefficients(self.model, self.layout)
 
     @cached_property
     def elements(self) -> tuple[Element, ...]:
