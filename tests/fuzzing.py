@@ -145,7 +145,7 @@ def mutate(data: dict, rng: random.Random, count: int | None = None) -> tuple[di
     """A mutated deep copy of ``data`` and the list of mutations made."""
     data = copy.deepcopy(data)
     done = []
-    for _ in range(count or rng.choice([1, 1, 2, 3])):
+    for _ in range(count or rng.choice([1, 1, 1, 2, 3])):
         paths = list(_paths(data))
         kind = rng.random()
         if not paths or kind < 0.15:
@@ -225,7 +225,7 @@ def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
     """Run ``torvib argv`` in-process through the unguarded core; classify what happens."""
     import numpy as np
 
-    from torvib import ModelError
+    from torvib.errors import ArgumentError, ModelError
     cli = importlib.import_module("torvib.cli.main")
 
     stdout, stderr = io.StringIO(), io.StringIO()
@@ -250,7 +250,7 @@ def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
         return Outcome("timeout", "", time.perf_counter() - start)
     except MemoryError:
         return Outcome("memory", "", time.perf_counter() - start)
-    except ModelError as exc:
+    except (ModelError, ArgumentError) as exc:
         message = str(exc)
         kind = "multi-line" if "\n" in message or len(message) > 2000 else "error"
         return Outcome(kind, message[:300], time.perf_counter() - start, 2)
