@@ -30,6 +30,14 @@ MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error message (and exit status 2, as argparse has)."""
+
+    def error(self, message: str):
+        self.exit(2, f"torvib: error: {self.prog}: {shorten(message)} (see '{self.prog} "
+                     f"--help')\n")
+
+
 class _Version(argparse.Action):
     """``--version``: the version looked up only when asked for (it costs an import)."""
 
@@ -45,7 +53,7 @@ class _Version(argparse.Action):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
         "sensitivity and tuning.",
@@ -118,9 +126,13 @@ def _silence_stdout() -> None:
 
 
 def _print_warnings(recorded) -> None:
+    seen = set()
     for w in recorded:
         if issubclass(w.category, ModelWarning):
-            print(f"torvib: warning: {shorten(str(w.message))}", file=sys.stderr)
+            text = shorten(str(w.message))
+            if text not in seen:  # a warning repeated by a sweep (tuning, bands) once
+                seen.add(text)
+                print(f"torvib: warning: {text}", file=sys.stderr)
         else:  # not the model's fault: pass it on as Python would
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
@@ -154,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status (also used by the console script)."""
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args = parser.parse_args(argv)  # a usage error: one line, SystemExit(2)
         return run(args)
     except KeyboardInterrupt:
         print("torvib: interrupted", file=sys.stderr)

@@ -100,14 +100,19 @@ class Spring:
     catalogues, eta = psi / (2 pi)), not both: hysteretic, k (1 + i eta); ``damping``
     [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
     continuous vibratory torque rating T_KW (None: no check).
+
+    ``rigid=True`` makes it a rigid joint (``stiffness`` None): the two nodes turn as one, by
+    a constraint on the degrees of freedom rather than by a huge stiffness (the remedy for
+    an ill-conditioned model with a near-rigid coupling or a near-massless node).
     """
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | None
     loss_factor: float | None = None
     relative_damping: float | None = None
     damping: float = 0.0
     rated_vibratory_torque: float | None = None
+    rigid: bool = False
 
     @property
     def hysteretic_loss_factor(self) -> float:
@@ -369,6 +374,9 @@ class Model:
     dampers: dict[str, Damper] = field(default_factory=FrozenDict)
     damping: Damping = field(default_factory=Damping)
     loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
+    #: Where the model was read from (file and lines), for messages; None when built in
+    #: Python. Not part of the model's value: equality, hash and copies ignore it.
+    origin: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",

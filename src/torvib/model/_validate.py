@@ -215,6 +215,16 @@ def _discrete_values(model: Model) -> None:
         _positive(disk.damping, f"disks.{name}.damping", "damping", allow_zero=True)
     for name, spring in model.springs.items():
         path = f"springs.{name}"
+        if not isinstance(spring.rigid, bool):
+            raise ModelError(f"rigid must be true or false, got {short(spring.rigid)}",
+                             path=f"{path}.rigid")
+        if spring.rigid:
+            if spring.stiffness is not None or spring.damping or spring.loss_factor \
+                    or spring.relative_damping or spring.rated_vibratory_torque is not None:
+                raise ModelError("a rigid joint has no stiffness and no damping", path=path)
+            continue
+        if spring.stiffness is None:
+            raise ModelError("missing stiffness (or rigid=True)", path=path)
         _positive(spring.stiffness, f"{path}.stiffness", "stiffness")
         if spring.loss_factor is not None and spring.relative_damping is not None:
             raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = "

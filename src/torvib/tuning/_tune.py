@@ -33,6 +33,7 @@ import numpy as np
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import ModeCheck, Resonance, resonance
 from ..errors import ArgumentError, ModelError
+from ..model._origin import located
 from ..model._parameters import Parameter, check_start, resolve, with_values
 from ..model._records import Tabular
 from ..model._types import Model, Variable
@@ -464,6 +465,7 @@ def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
                   problems=len(candidates) - 1, evaluations=problem.evaluations)
 
 
+@located
 def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
          modes: Sequence[int] | None = None, margin: float | None = None,
          progress: Callable[[str], None] | None = None) -> Tuning:
