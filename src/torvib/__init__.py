@@ -17,6 +17,7 @@ then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
 from .analysis import (
+    Conditioning,
     Crossing,
     ExcitationLine,
     Excitations,
@@ -140,6 +141,7 @@ __all__ = [
     "ArgumentError",
     "Change",
     "Cluster",
+    "Conditioning",
     "Crossing",
     "Damper",
     "Damping",

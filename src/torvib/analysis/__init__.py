@@ -1,6 +1,7 @@
 """Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._conditioning import Conditioning
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
 from ._modal_damping import ModalDamping, modal_damping
@@ -18,6 +19,7 @@ from ._resonance import (
 )
 
 __all__ = [
+    "Conditioning",
     "Crossing",
     "ExcitationLine",
     "Excitations",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -50,7 +51,8 @@ def modal_table(modes: Modes) -> str:
     names = system.element_names
     rows = []
     for i, f in enumerate(modes.frequencies_hz):
-        strain = ("rigid-body mode" if modes.rigid[i]
+        strain = ("rigid-body mode" if modes.rigid[i] else
+                  "lost in round-off (see the warning)" if modes.unresolved[i]
                   else _shares(modes.strain_energy[i], names))
         rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
     title = "strain energy (largest shares)"
@@ -69,6 +71,10 @@ def modal_json(modes: Modes) -> dict[str, Any]:
     return {
         "model": system.model.name,
         "solver": modes.solver,
+        "conditioning": None if modes.conditioning is None else {
+            "eigenvalue_ratio": modes.conditioning.ratio,
+            "estimated_error": modes.conditioning.error,
+            "round_off_hz": modes.conditioning.floor_hz},
         "dof_labels": list(system.dof_labels),
         "elements": [{"name": e.name, "kind": e.kind} for e in system.elements],
         "frequencies_hz": [float(f) for f in modes.frequencies_hz],
@@ -77,6 +83,7 @@ def modal_json(modes: Modes) -> dict[str, Any]:
                 "number": i + 1,
                 "frequency_hz": float(modes.frequencies_hz[i]),
                 "rigid": bool(modes.rigid[i]),
+                "unresolved": bool(modes.unresolved[i]),
                 "strain_energy": dict(zip(names, map(float, modes.strain_energy[i]),
                                           strict=True)),
                 "kinetic_energy": dict(zip(names, map(float, modes.kinetic_energy[i]),
@@ -115,6 +122,11 @@ def run_modal(args: argparse.Namespace) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
+    if args.modes is not None and args.modes > system.n_free:
+        # a clear note, not an error: every mode there is is given
+        print(f"torvib: note: --modes {args.modes}: the model has only {system.n_free} modes "
+              f"({system.n_free} independent degrees of freedom); all {system.n_free} are "
+              f"given", file=sys.stderr)
     modes = modal(system, n_modes=args.modes)
     conv = None
     if args.convergence:

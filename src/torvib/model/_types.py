@@ -107,14 +107,19 @@ class Spring:
     [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
     continuous vibratory torque rating T_KW (None: no check); ``rated_torque`` [N m] the peak
     torque the part may carry in a transient (None: no check).
+
+    ``rigid=True`` makes it a rigid joint (``stiffness`` None): the two nodes turn as one, by
+    a constraint on the degrees of freedom rather than by a huge stiffness (the remedy for
+    an ill-conditioned model with a near-rigid coupling or a near-massless node).
     """
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | None
     loss_factor: float | None = None
     relative_damping: float | None = None
     damping: float = 0.0
     rated_vibratory_torque: float | None = None
+    rigid: bool = False
     rated_torque: float | None = None
 
     @property
@@ -378,6 +383,9 @@ class Model:
     damping: Damping = field(default_factory=Damping)
     loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
     transient: TransientSpec | None = None
+    #: Where the model was read from (file and lines), for messages; None when built in
+    #: Python. Not part of the model's value: equality, hash and copies ignore it.
+    origin: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",

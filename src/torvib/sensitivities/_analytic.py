@@ -34,6 +34,7 @@ import numpy as np
 
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
 from ..model._records import Tabular
 from ..model._types import Model
@@ -129,10 +130,17 @@ class Sensitivity(ParameterColumns, Tabular):
         return 8.0 * np.pi**2 * self.frequencies_hz[:, None] * self.derivatives
 
     @property
+    def unresolved(self) -> np.ndarray:
+        """True for rows whose mode is lost in the solver's round-off (no sensitivity: 0)."""
+        return self.modes.unresolved[self.numbers - 1]
+
+    @property
     def relative(self) -> np.ndarray:
-        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes."""
-        f = np.where(self.rigid, 1.0, self.frequencies_hz)
-        return np.where(self.rigid[:, None], 0.0, self.derivatives * self.values / f[:, None])
+        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes and modes lost in
+        round-off."""
+        none = self.rigid | self.unresolved
+        f = np.where(none, 1.0, self.frequencies_hz)
+        return np.where(none[:, None], 0.0, self.derivatives * self.values / f[:, None])
 
     @property
     def clustered(self) -> np.ndarray:
@@ -201,7 +209,7 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
         A mode number outside 1..n, or the highest mode of a partial solution.
     """
     n = len(modes.eigenvalues)
-    partial = n < modes.system.n_dof
+    partial = n < modes.system.n_free
     if numbers is None:
         return np.arange(n - 1 if partial else n)
     index = []
@@ -230,7 +238,7 @@ def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted[g].any())
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top < modes.system.n_dof - 1 and top in g:  # (a full solution has no such top)
+        if top < modes.system.n_free - 1 and top in g:  # (a full solution has no such top)
             raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
@@ -259,6 +267,7 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
     return frequency_derivatives(modes, dlam), rotations
 
 
+@located
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
                 numbers: Sequence[int] | None = None, method: str = "analytic",
                 step: float | None = None, cluster_tol: float = CLUSTER_TOL) -> Sensitivity:
@@ -305,13 +314,16 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         df, rotations = _analytic(modes, chosen, plan)
     else:
         step = DEFAULT_STEP[method] if step is None else float(step)
-        if not step > 0:
-            raise ArgumentError(f"the step must be positive, not {step}")
+        if not 0 < step < 1:  # also NaN and inf; a relative step of 1 would reach p = 0
+            raise ArgumentError(f"the relative step must lie between 0 and 1 (e.g. "
+                                f"{DEFAULT_STEP[method]:g}), not {step:g}")
         if method == "complex-step":
             df = numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step)
         else:
             df = numerical.finite_differences(modes, chosen, plan.groups, step=step,
                                               scheme=method)
+    # a mode lost in round-off has a frequency without a digit, and so no derivative
+    df = np.where(modes.unresolved[:, None], 0.0, df)
     found = tuple(Cluster(tuple(int(i) + 1 for i in g), r)
                   for g, r in zip(plan.groups, rotations, strict=True))
     return Sensitivity(modes=modes, numbers=index + 1, parameters=chosen, derivatives=df[index],
@@ -370,6 +382,7 @@ class StepStudy:
         return relative_difference(values, np.full_like(values, self.analytic))
 
 
+@located
 def step_study(modes: Modes, *, number: int, parameter: str,
                steps: Sequence[float] | None = None,
                cluster_tol: float = CLUSTER_TOL) -> StepStudy:
