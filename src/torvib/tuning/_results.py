@@ -1,0 +1,105 @@
+"""The result of a tuning: the changed parameters, the modes left in a band, the verdict."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis._resonance import ModeCheck, Resonance
+from ..model._types import Model
+
+
+@dataclass(frozen=True)
+class Change:
+    """One tuned parameter: initial and tuned value [SI], its bounds, step and weight."""
+
+    path: str
+    unit: str
+    initial: float
+    tuned: float
+    low: float
+    high: float
+    step: float | None
+    weight: float
+
+    @property
+    def field(self) -> str:
+        return self.path.rpartition(".")[2]
+
+    @property
+    def relative(self) -> float:
+        """(tuned - initial) / initial."""
+        return (self.tuned - self.initial) / self.initial
+
+    @property
+    def at_bound(self) -> str | None:
+        """``"low"`` or ``"high"`` where the tuned value sits on a bound."""
+        tol = 1e-6 * (self.high - self.low)
+        if self.tuned <= self.low + tol:
+            return "low"
+        if self.tuned >= self.high - tol:
+            return "high"
+        return None
+
+
+@dataclass(frozen=True)
+class Uncleared:
+    """A chosen mode that the tuning could not clear, and why."""
+
+    mode: int
+    frequency_hz: float
+    tuned_frequency_hz: float
+    margin: float
+    reason: str
+
+
+@dataclass(frozen=True, eq=False)
+class Tuning:
+    """The outcome of :func:`tune`.
+
+    Attributes
+    ----------
+    feasible : bool
+        True when the exact re-analysis of the tuned model shows every chosen mode outside
+        every exclusion band and no new violation.
+    model : Model
+        The tuned model (the best compromise when not feasible).
+    changes : tuple of Change
+    targets : tuple of int
+        The chosen modes (1-based numbers of the original model).
+    before, after : Resonance
+        Exact resonance checks of the original and the tuned model.
+    pairing : numpy.ndarray
+        For each mode of ``before`` (0-based), the index of the same mode (by shape, MAC) in
+        ``after``; ``pairing_mac`` the MAC of each pair.
+    uncleared : tuple of Uncleared
+    new_violations : tuple of int
+        Modes of the tuned model (1-based) that violate the margin while their counterparts
+        in the original model kept it.
+    objective : float
+        sum_j w_j x_j^2 of the tuned values.
+    problems : int
+        Side choices solved; ``evaluations``: exact modal analyses done by the optimiser.
+    """
+
+    feasible: bool
+    model: Model
+    changes: tuple[Change, ...]
+    targets: tuple[int, ...]
+    before: Resonance
+    after: Resonance
+    pairing: np.ndarray
+    pairing_mac: np.ndarray
+    uncleared: tuple[Uncleared, ...]
+    new_violations: tuple[int, ...]
+    objective: float
+    problems: int
+    evaluations: int
+
+    def after_of(self, mode: int) -> ModeCheck | None:
+        """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""
+        return self.after.check_of(int(self.pairing[mode - 1]) + 1)
+
+
+__all__ = ["Change", "Tuning", "Uncleared"]
