@@ -62,7 +62,7 @@ def test_tuning_arguments_and_tuning_section(mill_model):
     (["tune", str(MILL), "--vary", "nothing=1:2"], "--vary nothing=1:2: 'nothing' is not"),
     (["tune", str(MILL), "--weight", "nothing=2", "--vary", "stage_1.face_width=0.15:0.32"],
      "--weight nothing=2: 'nothing' is not"),
-    (["modal", str(MILL), "--json", "/nonexistent-folder/x.json"], "cannot write"),
+    (["modal", str(MILL), "--json", "/nonexistent-folder/x.json"], "does not exist"),
 ])
 def test_cli_turns_argument_errors_into_exit_2(capsys, args, message):
     assert main(args) == 2

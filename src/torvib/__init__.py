@@ -15,15 +15,13 @@ The stages live in subpackages, each importing only those below it: :mod:`torvib
 then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .analysis import (
     Crossing,
     ExcitationLine,
     Excitations,
     FrequencyBands,
     LeftOut,
+    ModalDamping,
     ModeCheck,
     Modes,
     Resonance,
@@ -34,6 +32,7 @@ from .analysis import (
     frequency_bands,
     mac,
     modal,
+    modal_damping,
     pair_modes,
     paired_mac,
     passes,
@@ -42,18 +41,27 @@ from .analysis import (
 )
 from .errors import ArgumentError, ModelError, ModelWarning
 from .fe import (
+    DampingMatrices,
     Element,
     Kinematics,
     Pattern,
+    StaticTorques,
     Structure,
     System,
+    TorqueRows,
     Triplets,
     assemble,
     coefficients,
+    damping_coefficients,
+    damping_matrices,
     kinematics,
+    static_torques,
+    torque_rows,
 )
 from .model import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -69,7 +77,10 @@ from .model import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
     load,
@@ -100,10 +111,20 @@ from .sensitivities import (
 )
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-try:
-    __version__ = _version("torvib")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+
+def __getattr__(name: str):
+    """``__version__``, looked up on first use (the lookup scans the installed packages)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'torvib' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        value = version("torvib")
+    except PackageNotFoundError:  # running from a source tree that was never installed
+        value = "0+unknown"
+    globals()["__version__"] = value
+    return value
+
 
 __all__ = [
     "GROUND",
@@ -111,6 +132,9 @@ __all__ = [
     "Change",
     "Cluster",
     "Crossing",
+    "Damper",
+    "Damping",
+    "DampingMatrices",
     "Disk",
     "Element",
     "Excitation",
@@ -124,6 +148,7 @@ __all__ = [
     "Kinematics",
     "LeftOut",
     "Material",
+    "ModalDamping",
     "ModeCheck",
     "Model",
     "ModelError",
@@ -142,10 +167,15 @@ __all__ = [
     "Shaft",
     "ShapeSensitivity",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "StaticTorques",
     "StepStudy",
     "Structure",
     "System",
+    "TorqueLoad",
+    "TorqueRows",
+    "TransmissionError",
     "Triplets",
     "Tuning",
     "TuningSpec",
@@ -158,6 +188,8 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
+    "damping_coefficients",
+    "damping_matrices",
     "excitations",
     "exclusion_gaps",
     "find_clusters",
@@ -169,6 +201,7 @@ __all__ = [
     "loads",
     "mac",
     "modal",
+    "modal_damping",
     "model_from_dict",
     "model_text",
     "pair_modes",
@@ -182,7 +215,9 @@ __all__ = [
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",
+    "static_torques",
     "step_study",
+    "torque_rows",
     "tune",
     "validate",
     "with_values",

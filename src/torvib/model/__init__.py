@@ -9,6 +9,8 @@ from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
 from ._types import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -21,7 +23,10 @@ from ._types import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
 )
@@ -31,6 +36,8 @@ from ._writer import model_text, write_model
 
 __all__ = [
     "GROUND",
+    "Damper",
+    "Damping",
     "Disk",
     "Excitation",
     "Gear",
@@ -46,7 +53,10 @@ __all__ = [
     "Section",
     "Shaft",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "TorqueLoad",
+    "TransmissionError",
     "TuningSpec",
     "Variable",
     "load",

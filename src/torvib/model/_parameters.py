@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ArgumentError, ModelError
+from . import _limits as limits
 from . import _units as units
 from ._types import Model, Variable
 
@@ -167,11 +168,31 @@ def convert_ranges(model: Model) -> Model:
     for name, bounds in model.resonance.ranges.items():
         where = f"resonance.ranges.{name}"
         parameter = resolve(model, name, path=where)
-        low, high = (units.parse(b, parameter.kind, path=f"{where}.{i}")
+        low, high = (limits.quantity(b, parameter.kind, path=f"{where}.{i}")
                      for i, b in enumerate(bounds))
         ranges[parameter.path] = (low, high)
     return dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
                                                                     ranges=ranges))
+
+
+def check_start(parameter: Parameter, low: float, high: float, *, path: str) -> None:
+    """Tuning starts from the model's value: bounds [SI] must contain it.
+
+    Raises
+    ------
+    ModelError
+        The bounds miss the start value (with the unit that would fit, where one does).
+    """
+    if low <= parameter.value <= high or not low < high:
+        return  # bounds out of order are reported by the checks of the tuning section
+    shown, unit = units.in_display_unit(parameter.value, parameter.kind)
+    lo, _ = units.in_display_unit(low, parameter.kind)
+    hi, _ = units.in_display_unit(high, parameter.kind)
+    raise ModelError(
+        f"the bounds {lo:.6g} .. {hi:.6g} {unit} do not contain the start value "
+        f"{shown:.6g} {unit} of '{parameter.path}'"
+        + units.bounds_hint(low, high, parameter.value, parameter.kind, key=parameter.field),
+        path=path)
 
 
 def convert_tuning(model: Model) -> Model:
@@ -182,10 +203,11 @@ def convert_tuning(model: Model) -> Model:
         parameter = resolve(model, name, path=where)
         if parameter.path in vary:
             raise ModelError(f"'{parameter.path}' is listed twice", path=where)
-        low, high = (units.parse(value, parameter.kind, path=f"{where}.{key}")
+        low, high = (limits.quantity(value, parameter.kind, path=f"{where}.{key}")
                      for key, value in (("low", v.low), ("high", v.high)))
-        step = None if v.step is None else units.parse(v.step, parameter.kind,
-                                                        path=f"{where}.step")
+        step = None if v.step is None else limits.quantity(v.step, parameter.kind,
+                                                            path=f"{where}.step")
+        check_start(parameter, low, high, path=where)
         vary[parameter.path] = dataclasses.replace(v, low=low, high=high, step=step)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
 

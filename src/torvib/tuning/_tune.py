@@ -33,7 +33,7 @@ import numpy as np
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
 from ..errors import ArgumentError, ModelError
-from ..model._parameters import Parameter, resolve, with_values
+from ..model._parameters import Parameter, check_start, resolve, with_values
 from ..model._types import Model, Variable
 from ..model._validate import variable_problem
 from ._problem import Gaps, Problem, exclusion_gaps
@@ -74,8 +74,19 @@ def _variables(model: Model, vary: Mapping[str, Variable] | None):
             raise fault(problem[1], f"{name}.{problem[0]}")
         if parameter.value == 0:
             raise fault("a parameter at 0 has no relative change", name)
+        try:
+            check_start(parameter, v.low, v.high, path=f"tuning.vary.{name}")
+        except ModelError as exc:
+            if from_model:
+                raise
+            raise fault(exc.message, name) from None
         out.append((parameter, v))
     return out
+
+
+MAC_CLEARED = 0.8
+"""The least MAC between a chosen mode and its tuned counterpart for the mode to count as
+cleared: below it the pairing is ambiguous (the mode may have become another one)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,7 +139,9 @@ def _judge(setup: _Setup, result: Resonance, values: np.ndarray,
         check = result.check_of(int(pairing[number - 1]) + 1)
         margin = check.margin if check is not None else math.inf
         margins.append(abs(margin) - separation)
-        if check is not None and not check.ok:
+        # A mode counts as cleared only where its tuned counterpart is certain: MAC of the
+        # pair at least MAC_CLEARED (above 0.5 no other mode can pair as well).
+        if (check is not None and not check.ok) or pairing_mac[number - 1] < MAC_CLEARED:
             fails.append(number)
     inverse = {int(after): i for i, after in enumerate(pairing)}
     new = []
@@ -194,6 +207,16 @@ def _explain(setup: _Setup, number: int) -> str:
                 f"bounds that limit it: " + "; ".join(limiting))
     return ("it can leave its band only by pushing another checked mode into one (or its "
             "neighbour holds it: modes veer rather than cross)")
+
+
+def _ambiguous(candidate: _Candidate, number: int) -> str:
+    """The reason a mode is not cleared where its pairing is ambiguous (else '')."""
+    value = float(candidate.pairing_mac[number - 1])
+    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
+    if value >= MAC_CLEARED or (check is not None and not check.ok):
+        return ""
+    return (f"its tuned counterpart is ambiguous: the best pairing by shape has MAC "
+            f"{value:.2f}, below {MAC_CLEARED:g}, so it may have turned into another mode")
 
 
 def _solve(setup: _Setup, choices: list[dict[int, str]], tag: str) -> list[_Candidate]:
@@ -308,7 +331,8 @@ def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
     uncleared = tuple(
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
-                  _margin_after(best, number), _explain(setup, number))
+                  _margin_after(best, number),
+                  _ambiguous(best, number) or _explain(setup, number))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     setup.report("feasible" if feasible else "not feasible: best compromise kept")
