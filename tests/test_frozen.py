@@ -124,3 +124,24 @@ def test_construction_from_plain_dicts_and_lists_keeps_working():
 
     assert json.loads(json.dumps(dict(shaft.stations))) == {"end": 1}
     assert torvib.modal(torvib.assemble(model)).frequencies_hz[0] > 0
+
+
+def test_every_public_dataclass_is_frozen_and_compares_safely():
+    # Generic over torvib.__all__ (stages added later are covered): frozen, and a class that
+    # holds arrays compares by identity (eq=False), since == of arrays raises.
+    import typing
+
+    from .test_api import _Lenient
+
+    names = _Lenient(vars(torvib))
+    offenders = []
+    for name in torvib.__all__:
+        cls = getattr(torvib, name)
+        if not (isinstance(cls, type) and dataclasses.is_dataclass(cls)):
+            continue
+        params = cls.__dataclass_params__
+        hints = typing.get_type_hints(cls, localns=names)
+        arrays = [f for f, t in hints.items() if "ndarray" in repr(t) or "matrix" in repr(t)]
+        if not params.frozen or (arrays and params.eq):
+            offenders.append(f"{name} (frozen={params.frozen}, eq={params.eq}, arrays={arrays})")
+    assert offenders == []

@@ -190,22 +190,16 @@ def _discrete_layout(model: Model, nodes: Nodes) -> None:
             dofs = _refs(nodes, disk.at, f"disks.{name}.at")
             if len(set(dofs)) != len(dofs):
                 raise ModelError("the same node is listed twice", path=f"disks.{name}.at")
-    for name, spring in model.springs.items():
-        path = f"springs.{name}.between"
-        a, b = _refs(nodes, spring.between, path, ground=True)
-        if a is None and b is None:
-            raise ModelError("a spring cannot join the ground to itself", path=path)
-        if a == b:
-            raise ModelError("a spring joins two different nodes; both ends are "
-                             f"'{spring.between[0]}' and '{spring.between[1]}'", path=path)
-    for name, damper in model.dampers.items():
-        path = f"dampers.{name}.between"
-        a, b = _refs(nodes, damper.between, path, ground=True)
-        if a is None and b is None:
-            raise ModelError("a damper cannot join the ground to itself", path=path)
-        if a == b:
-            raise ModelError("a damper joins two different nodes; both ends are "
-                             f"'{damper.between[0]}' and '{damper.between[1]}'", path=path)
+    for group, what in (("springs", "spring"), ("dampers", "damper")):
+        for name, element in getattr(model, group).items():
+            path = f"{group}.{name}.between"
+            a, b = _refs(nodes, element.between, path, ground=True)
+            if a is None and b is None:
+                raise ModelError(f"a {what} cannot join the ground to itself", path=path)
+            if a == b:
+                raise ModelError(f"a {what} joins two different nodes; both ends are "
+                                 f"'{element.between[0]}' and '{element.between[1]}'",
+                                 path=path)
 
 
 def _discrete_values(model: Model) -> None:
