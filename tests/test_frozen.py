@@ -145,3 +145,17 @@ def test_every_public_dataclass_is_frozen_and_compares_safely():
         if not params.frozen or (arrays and params.eq):
             offenders.append(f"{name} (frozen={params.frozen}, eq={params.eq}, arrays={arrays})")
     assert offenders == []
+
+
+def test_result_arrays_are_read_only(results):
+    # A result's arrays cannot be changed behind the values derived from them (energies,
+    # sensitivities, cached dense matrices): they are handed over read-only.
+    modes, system, kin = results["modes"], results["system"], results["kinematics"]
+    for array in (modes.shapes, modes.eigenvalues, modes.rigid, system.k_values,
+                  system.m_values, system.rigid_shapes, kin.ratio):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = array[0]
+    # derived arrays are the caller's own
+    f = modes.frequencies_hz
+    f[0] = 1.0
+    assert modes.frequencies_hz[0] != 1.0 or modes.eigenvalues[0] == (2 * np.pi) ** 2

@@ -16,6 +16,7 @@ import scipy.linalg
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
+from ..model._frozen import freeze_arrays
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -71,6 +72,9 @@ class Modes:
     shapes: np.ndarray
     rigid: np.ndarray
     solver: str
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self, "eigenvalues", "shapes", "rigid")
 
     @cached_property
     def strain_energy(self) -> np.ndarray:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from ..model._frozen import freeze_arrays
 from ..model._nodes import Nodes, number_nodes
 from ..model._types import GROUND, GearMesh, Model
 from ..model._validate import validate
@@ -120,6 +121,9 @@ class System:
     k_values: np.ndarray
     m_values: np.ndarray
     rigid_shapes: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self, "k_values", "m_values", "rigid_shapes")
 
     @property
     def nodes(self) -> Nodes:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model._frozen import freeze_fields
+from ..model._frozen import freeze_arrays, freeze_fields
 from ..model._types import SpeedRange
 from ._assembly import System
 from ._elements import teeth_ratio
@@ -52,6 +52,7 @@ class Kinematics:
 
     def __post_init__(self) -> None:
         freeze_fields(self, "gear_ratio", "mesh_teeth")
+        freeze_arrays(self, "ratio")
 
     def speed_rpm(self, driver_rpm: float | None = None) -> np.ndarray:
         """Signed speed [rpm] of every DOF at a driver speed (default: the operating one)."""

@@ -70,6 +70,16 @@ def frozen(mapping: Mapping[K, V] | Iterable[tuple[K, V]] | None) -> FrozenDict[
     return FrozenDict(mapping or {})
 
 
+def freeze_arrays(obj: object, *names: str) -> None:
+    """In a frozen dataclass's ``__post_init__``: make the named NumPy array fields read-only
+    (``arr.flags.writeable = False``), so that a result cannot be changed behind the values
+    derived from it. Arrays are not copied: the caller hands them over."""
+    for name in names:
+        value = getattr(obj, name)
+        if hasattr(value, "flags"):
+            value.flags.writeable = False
+
+
 def freeze_fields(obj: object, *names: str) -> None:
     """In a frozen dataclass's ``__post_init__``: turn the named dict fields into
     :class:`FrozenDict` and list fields into tuples (in place, past the frozen guard)."""
