@@ -155,7 +155,7 @@ def test_result_arrays_are_read_only(results):
                   system.m_values, system.rigid_shapes, kin.ratio):
         with pytest.raises(ValueError, match="read-only"):
             array[0] = array[0]
-    # derived arrays are the caller's own
+    # derived arrays (computed per access) are the caller's own to change
     f = modes.frequencies_hz
-    f[0] = 1.0
-    assert modes.frequencies_hz[0] != 1.0 or modes.eigenvalues[0] == (2 * np.pi) ** 2
+    f[0] = -1.0
+    assert modes.frequencies_hz[0] >= 0.0
