@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,9 +60,10 @@ def _same_file(a: Path, b: Path) -> bool:
     return os.path.realpath(a) == os.path.realpath(b)
 
 
-def check_output(text: str | None, *, flag: str, what: str, suffixes: Sequence[str] | None,
-                 inputs: Sequence[str | Path | None] = (),
-                 others: Sequence[tuple[str, Path]] = (),
+def check_output(text: str | None, *, flag: str, what: str,
+                 suffixes: Sequence[str] | None,
+                 inputs: Iterable[str | None] = (),
+                 others: Iterable[tuple[str, Path | None]] = (),
                  force: bool = False, stdout: bool = True) -> Output | None:
     """Check one output target before any work; return it (None where not asked for).
 

@@ -31,6 +31,21 @@ def percent(share: float) -> str:
     return f"{100 * share:.0f}%"
 
 
+def finite_json(data: Any) -> Any:
+    """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
+
+    JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
+    is written as null rather than making the whole file fail.
+    """
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    return data
+
+
 def margin_percent(fraction: float) -> str:
     """A separation margin as written in the model file: 0.1 -> '10 %'."""
     return f"{100 * fraction:g} %"
@@ -74,21 +89,6 @@ def mode_list(text: str) -> list[int]:
             raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
         numbers.extend(range(first, last + 1))
     return numbers
-
-
-def finite_json(data: Any) -> Any:
-    """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
-
-    JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
-    is written as null rather than making the whole file fail.
-    """
-    if isinstance(data, float):
-        return data if math.isfinite(data) else None
-    if isinstance(data, dict):
-        return {k: finite_json(v) for k, v in data.items()}
-    if isinstance(data, list | tuple):
-        return [finite_json(v) for v in data]
-    return data
 
 
 def write_json(data: dict, target: str) -> None:

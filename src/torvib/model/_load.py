@@ -8,8 +8,10 @@ from pathlib import Path
 from ..errors import ModelError, ModelWarning
 from . import _files as files
 from . import _units as units
+from ._blanks import with_blanks
 from ._connectivity import layout_warnings
-from ._parameters import convert_ranges, convert_tuning
+from ._discretise import auto_elements
+from ._parameters import convert_groups, convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
 from ._types import Model
 from ._validate import validate
@@ -37,9 +39,13 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
         warnings.simplefilter("always", ModelWarning)
         try:
             with units.explicit(explicit_units(data)):
-                model = convert_tuning(convert_ranges(model_from_dict(data)))
+                model = convert_tuning(convert_ranges(convert_groups(model_from_dict(data))))
             nodes = validate(model)
             layout_warnings(model, nodes)
+            refined = with_blanks(auto_elements(model, nodes))
+            if refined is not model:
+                model = refined
+                validate(model)
         except ModelError as exc:
             raise exc.located(source=source, line=_line(data, exc.path)) from None
     for w in recorded:

@@ -35,6 +35,7 @@ import numpy as np
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._records import Tabular
 from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
@@ -59,7 +60,7 @@ step subtracts nothing and takes any tiny step.
 
 
 @dataclass(frozen=True, eq=False)
-class Sensitivity(ParameterColumns):
+class Sensitivity(ParameterColumns, Tabular):
     """Sensitivities of chosen modes to chosen parameters.
 
     Attributes
@@ -90,6 +91,25 @@ class Sensitivity(ParameterColumns):
     method: str
     step: float | None
     cluster_tol: float
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.numbers)} modes x {len(self.parameters)} parameters, "
+                f"{self.method}")
+
+    def records(self) -> list[dict]:
+        """One row a (mode, parameter), each mode's largest |relative| first."""
+        out = []
+        for row, number in enumerate(self.numbers):
+            for j in self.ranked(int(number)):
+                p = self.parameters[j]
+                out.append({"mode": int(number), "frequency_hz": float(self.frequencies_hz[row]),
+                            "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(), "derivative": float(self.derivatives[row, j]),
+                            "relative": float(self.relative[row, j])})
+        return out
 
     @property
     def units(self) -> tuple[str, ...]:
@@ -133,8 +153,12 @@ class Sensitivity(ParameterColumns):
         return int(hits[0])
 
     def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
-        """Parameter indices of mode ``number``, largest |relative sensitivity| first."""
-        order = np.argsort(-np.abs(self.relative[self.row(number)]), kind="stable")
+        """Parameter indices of mode ``number``, largest |relative sensitivity| first (equal
+        ones, to 1e-9, by name)."""
+        from ..analysis._modal import ranked_by_share
+
+        order = np.array(ranked_by_share(np.abs(self.relative[self.row(number)]), self.names),
+                         dtype=np.intp)
         return order[:top]
 
     def rotated_shapes(self, number: int, parameter: int) -> np.ndarray:
@@ -201,16 +225,18 @@ class _Plan:
 
 
 def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
-    wanted = set(index.tolist())
-    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted.intersection(g.tolist()))
+    wanted = np.zeros(len(modes.eigenvalues), dtype=bool)
+    wanted[index] = True
+    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted[g].any())
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top in g and top < modes.system.n_dof - 1:
+        if top < modes.system.n_dof - 1 and top in g:  # (a full solution has no such top)
             raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
-    needed = np.unique(np.concatenate([index, *groups])).astype(np.intp)
-    return _Plan(needed, groups)
+    for g in groups:
+        wanted[g] = True
+    return _Plan(np.flatnonzero(wanted), groups)
 
 
 def _analytic(modes: Modes, chosen, plan: _Plan):

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis._resonance import ModeCheck, Resonance
+from ..model._records import Tabular
 from ..model._types import Model
 
 
@@ -55,7 +56,7 @@ class Uncleared:
 
 
 @dataclass(frozen=True, eq=False)
-class Tuning:
+class Tuning(Tabular):
     """The outcome of :func:`tune`.
 
     Attributes
@@ -96,6 +97,20 @@ class Tuning:
     objective: float
     problems: int
     evaluations: int
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        state = "feasible" if self.feasible else "not feasible"
+        return (f"{state}, {len(self.changes)} parameter(s), modes "
+                f"{', '.join(map(str, self.targets)) or 'none'} to clear")
+
+    def records(self) -> list[dict]:
+        """One row a changed parameter."""
+        return [{"parameter": c.path, "initial": c.initial, "tuned": c.tuned, "unit": c.unit,
+                 "relative_change": c.relative, "low": c.low, "high": c.high,
+                 "at_bound": c.at_bound} for c in self.changes]
 
     def after_of(self, mode: int) -> ModeCheck | None:
         """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""
