@@ -40,9 +40,9 @@ def _ref(nodes: Nodes, ref: str | None) -> int | None:
         return None
 
 
-def parts(model: Model, nodes: Nodes) -> tuple[list[list[int]], set[int]]:
-    """The connected parts (lists of DOF indices, in DOF order) and the DOFs held by the
-    frame (a spring to ``ground`` or a mesh with a ground gear)."""
+def rigid_bodies(model: Model, nodes: Nodes) -> tuple[_Union, set[int]]:
+    """DOFs joined into rigidly turning bodies (shaft elements, disks spread over several
+    nodes, springs between nodes), and the DOFs a spring holds to ``ground``."""
     union = _Union(nodes.n_dof)
     grounded: set[int] = set()
     for name, shaft in model.shafts.items():
@@ -59,6 +59,13 @@ def parts(model: Model, nodes: Nodes) -> tuple[list[list[int]], set[int]]:
             union.join(a, b)
         elif a is not None or b is not None:
             grounded.add(a if a is not None else b)  # type: ignore[arg-type]
+    return union, grounded
+
+
+def parts(model: Model, nodes: Nodes) -> tuple[list[list[int]], set[int]]:
+    """The connected parts (lists of DOF indices, in DOF order) and the DOFs held by the
+    frame (a spring to ``ground`` or a mesh with a ground gear)."""
+    union, grounded = rigid_bodies(model, nodes)
     for mesh in model.gear_meshes.values():
         p = None if mesh.pinion.ground else _ref(nodes, mesh.pinion.at)
         w = None if mesh.wheel.ground else _ref(nodes, mesh.wheel.at)

@@ -80,21 +80,9 @@ def doubled(model: Model) -> Model:
 def speed_ratios(model: Model, nodes: Nodes) -> tuple[list[float], dict[str, float]]:
     """|speed / driver speed| of every DOF (NaN where the driver does not turn it) and of
     every mesh gear (``"mesh.pinion"``), from the teeth alone (theory.md section 4)."""
-    from ._connectivity import _ref, _Union
+    from ._connectivity import _ref, rigid_bodies
 
-    union = _Union(nodes.n_dof)
-    for name, shaft in model.shafts.items():
-        first = nodes.shaft_offsets[name]
-        for k in range(shaft.n_elements):
-            union.join(first + k, first + k + 1)
-    for disk in model.disks.values():
-        dofs = [d for d in (_ref(nodes, r) for r in disk.at or ()) if d is not None]
-        for d in dofs[1:]:
-            union.join(dofs[0], d)
-    for spring in model.springs.values():
-        a, b = (_ref(nodes, r) for r in spring.between)
-        if a is not None and b is not None:
-            union.join(a, b)
+    union, _ = rigid_bodies(model, nodes)
     ratio: dict[int, float] = {}
     driver = _ref(nodes, model.operation.driver) if model.operation is not None else None
     if driver is not None:
