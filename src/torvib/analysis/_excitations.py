@@ -27,6 +27,7 @@ from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
 from ..model._frozen import freeze_fields
+from ..model._origin import located
 from ..model._records import Tabular
 
 _SAME = 1e-9
@@ -284,6 +285,7 @@ def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     return low, high
 
 
+@located
 def excitations(system: System, *, speed_rpm: float | None = None,
                 speed_range_rpm: tuple[float, float] | None = None) -> Excitations:
     """The excitation lines of a model at its operating speed or over its speed range.

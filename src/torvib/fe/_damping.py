@@ -43,6 +43,8 @@ def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, n
     for disk in model.disks.values():
         c_coef.append(disk.damping / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
+        if spring.rigid:  # a constraint: no K or C coefficient
+            continue
         c_coef.append(spring.damping)
         eta.append(spring.hysteretic_loss_factor)
     for mesh in model.gear_meshes.values():

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model._frozen import freeze_arrays, freeze_fields
+from ..model._origin import located
 from ..model._types import SpeedRange
 from ._assembly import System
 from ._elements import teeth_ratio
@@ -68,6 +69,7 @@ class Kinematics:
                 for name, teeth in self.mesh_teeth.items()}
 
 
+@located
 def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics:
     """Speeds of all nodes and gears from the model's ``operation`` section.
 

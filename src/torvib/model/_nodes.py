@@ -124,7 +124,7 @@ def layout_key(model: Model) -> tuple:
                tuple((k, _exact(v)) for k, v in s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
-        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, s.between, s.rigid) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
         tuple((n, d.between) for n, d in model.dampers.items()),

@@ -228,10 +228,25 @@ def _between(data: dict, path: Path) -> tuple[str, str]:
     return between
 
 
+_SPRING_DAMPING = ("loss_factor", "relative_damping", "damping", "rated_vibratory_torque")
+
+
 def _spring(data, path: Path) -> Spring:
     data = _mapping(data, path)
-    _keys(data, path, required=("between", "stiffness"),
-          optional=("loss_factor", "relative_damping", "damping", "rated_vibratory_torque"))
+    _keys(data, path, required=("between",), optional=("stiffness", "rigid", *_SPRING_DAMPING))
+    rigid = data.get("rigid", False)
+    if not isinstance(rigid, bool):
+        raise ModelError(f"expected true or false, got {_describe(rigid)}",
+                         path=dotted((*path, "rigid")))
+    if rigid:
+        for key in ("stiffness", *_SPRING_DAMPING):
+            if key in data:
+                raise ModelError(f"a rigid joint has no stiffness and no damping: give "
+                                 f"'{key}' or 'rigid: true', not both", path=dotted((*path, key)))
+        return Spring(between=_between(data, path), stiffness=None, rigid=True)
+    if "stiffness" not in data:
+        raise ModelError("missing key 'stiffness' (or 'rigid: true' for a joint that turns "
+                         "both nodes as one)", path=dotted((*path, "stiffness")))
     if "loss_factor" in data and "relative_damping" in data:
         raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = 2 pi "
                          "eta), not both", path=dotted((*path, "relative_damping")))

@@ -1,0 +1,93 @@
+"""Odd command-line values are refused with one line and exit 2 (or, for --modes beyond the
+model, a clear note); --compare chooses steps that suit each parameter."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import torvib
+from torvib.cli import main
+
+from .conftest import EXAMPLES, MILL
+
+COMPRESSOR = EXAMPLES / "compressor-train.toml"
+VARY = "springs.pencoflex.stiffness=1MN*m/rad:5MN*m/rad"
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    (["resonance", "{m}", "--speed", "1e999rpm"], "finite"),
+    (["resonance", "{m}", "--speed", "1e12rpm"], "too large"),
+    (["resonance", "{m}", "--speed-range", "0rpm:1e999rpm"], "finite"),
+    (["resonance", "{m}", "--max-frequency", "1e999Hz"], "finite"),
+    (["resonance", "{m}", "--margin", "nan"], "nan"),
+    (["sensitivity", "{m}", "--step", "inf"], "finite"),
+    (["sensitivity", "{m}", "--step", "1e300"], "below 1"),
+    (["sensitivity", "{m}", "--step", "nan"], "finite"),
+    (["sensitivity", "{m}", "--parameters", ","], "expected parameter names"),
+    (["sensitivity", "{m}", "--cluster-tol", "inf"], "finite"),
+    (["tune", "{m}", "--vary", VARY, "--vary", VARY], "given twice"),
+    (["tune", "{m}", "--vary", "springs.pencoflex.stiffness=1MN*m/rad:2MN*m/rad:5MN*m/rad"],
+     "no multiple of the step"),
+    (["tune", "{m}", "--vary", "gear_meshes.stage_1.face_width=150mm:160mm:1m"],
+     "no multiple of the step"),
+    (["tune", "{m}", "--vary", "springs.pencoflex.stiffness=5MN*m/rad:1MN*m/rad"], "LOW < HIGH"),
+    (["tune", "{m}", "--vary", VARY, "--weight", "pencoflex.stiffness=inf"], "finite"),
+    (["tune", "{m}", "--vary", VARY, "--weight", "pencoflex.stiffness=0"], "positive"),
+    (["tune", "{m}", "--vary", VARY, "--modes", ","], "expected mode numbers"),
+    (["tune", "{m}", "--vary", VARY, "--modes", "0"], "mode numbers start at 1"),
+])
+def test_odd_values_are_refused(argv, fragment, capsys, monkeypatch):
+    def no_work(*args, **kwargs):
+        raise AssertionError("the work started despite a bad option")
+
+    if "=0" not in " ".join(argv):  # a weight of 0 is the tuning's own check
+        monkeypatch.setattr("torvib.tuning._tune.tune", no_work)
+    try:
+        status = main([a.format(m=MILL) for a in argv])
+    except SystemExit as exc:  # a usage error of argparse
+        status = exc.code
+    assert status == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert any(fragment in line for line in err), err
+    assert all("Traceback" not in line for line in err)
+
+
+def test_modes_beyond_the_model_get_a_note(capsys, tmp_path):
+    target = tmp_path / "m.json"
+    assert main(["modal", str(COMPRESSOR), "--modes", "999", "--json", str(target)]) == 0
+    err = capsys.readouterr().err
+    # the count of nodes: every shaft's elements + 1, and a node per disk without 'at'
+    model = torvib.load(COMPRESSOR)
+    n = (sum(s.n_elements + 1 for s in model.shafts.values())
+         + sum(1 for d in model.disks.values() if d.at is None))
+    assert f"torvib: note: --modes 999: the model has only {n} modes" in err
+    assert len(json.loads(target.read_text())["modes"]) == n
+
+
+def test_compare_steps_suit_an_ill_conditioned_parameter(tmp_path, capsys):
+    # The compressor with a near-rigid disc coupling (1.6e12 N m/rad instead of 1.6e6): at
+    # the default central step 1e-4 some values drown in round-off; --compare takes those
+    # from a larger step and keeps the default elsewhere.
+    stiff = tmp_path / "stiff.toml"
+    stiff.write_text(COMPRESSOR.read_text().replace('stiffness = "1.6 MN*m/rad"',
+                                                    'stiffness = "1.6e12 N*m/rad"'))
+    chosen, fixed = tmp_path / "chosen.json", tmp_path / "fixed.json"
+    assert main(["sensitivity", str(stiff), "--compare", "--top", "99", "--json",
+                 str(chosen)]) == 0
+    assert main(["sensitivity", str(stiff), "--compare", "--top", "99", "--step", "1e-4", "--json",
+                 str(fixed)]) == 0
+    capsys.readouterr()
+    data = json.loads(chosen.read_text())
+    assert max(data["central steps"].values()) > 1e-4
+    assert min(data["central steps"].values()) == 1e-4
+    rows = {(r["mode"], r["parameter"]): r for r in data["compare"] if not r["clustered"]}
+    old = {(r["mode"], r["parameter"]): r for r in json.loads(fixed.read_text())["compare"]
+           if not r["clustered"]}
+    worst = max(r["central difference"] for r in rows.values())
+    worst_old = max(r["central difference"] for r in old.values())
+    assert worst < worst_old / 10, (worst, worst_old)
+    for key, r in rows.items():  # no value that mattered got worse
+        if abs(r["analytic"]) >= 0.01:
+            assert r["central difference"] <= old[key]["central difference"] * 1.01 + 1e-12
