@@ -79,7 +79,7 @@ def test_check_and_modal_json_carry_the_estimate(tmp_path):
     assert data["mesh_frequencies_hz"]["stage_1"] == pytest.approx(27 * 990 / 60)  # z n / 60
     assert data["speeds_rpm"]["input"] == data["nodes"][0]["speed_rpm"] == 990
     assert [c["mode"] for c in data["convergence"]] == list(range(1, 14))
-    assert main(["modal", str(MILL), "--convergence", "--json", str(target)]) == 0
+    assert main(["modal", str(MILL), "--convergence", "--json", str(target), "--force"]) == 0
     modal = json.loads(target.read_text())
     assert len(modal["convergence"]) == 54
 
@@ -153,3 +153,19 @@ resonance: {max_frequency: 3 kHz}
     with pytest.raises(torvib.ModelError, match="give 'resonance.max_frequency' or an "
                                                 "'operation'"):
         torvib.loads(text.replace("resonance: {max_frequency: 3 kHz}", ""))
+
+
+def test_refinement_renumbers_every_node_reference():
+    # dampers, loads, the driver and the absorbed power follow the refined numbering:
+    # node k of the given shaft is node 2k of the doubled one (the same physical node)
+    from torvib.model._discretise import doubled
+
+    from .test_damping_model import BASE
+
+    model = torvib.loads(BASE, source="m.yaml")
+    fine = doubled(model)
+    assert fine.dampers["d1"].between == ("s.2", "ground")
+    assert fine.loads["table"].at == "s.2" and fine.loads["fixed"].at == "b"
+    assert fine.operation.driver == "s.0" and fine.springs["cp"].between == ("s.4", "b")
+    assert fine.disks["a"].at == ("s.0",)
+    torvib.validate(fine)

@@ -138,6 +138,23 @@ def _to_refine(modes: Modes, i: int) -> tuple[str, ...]:
     return tuple(picked)
 
 
+def _greedy_pairs(score: np.ndarray) -> np.ndarray:
+    """For each row, a distinct column: the highest remaining score first."""
+    counterpart = np.zeros(score.shape[0], dtype=np.intp)
+    rows_done: set[int] = set()
+    cols_done: set[int] = set()
+    for flat in np.argsort(-score, axis=None, kind="stable"):
+        row, col = divmod(int(flat), score.shape[1])
+        if row in rows_done or col in cols_done:
+            continue
+        counterpart[row] = col
+        rows_done.add(row)
+        cols_done.add(col)
+        if len(rows_done) == score.shape[0]:
+            break
+    return counterpart
+
+
 def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -> Convergence:
     """Estimate the discretisation error of modes by re-solving with elements doubled.
 
@@ -166,15 +183,20 @@ def convergence(modes: Modes, *, numbers=None, tolerance: float | None = None) -
     refined = modal(refined_system, n_modes=max(count, 1))
     rows = _shared_rows(system, refined_system)
     index = np.array(numbers, dtype=np.intp) - 1
-    values = mac(modes.shapes[:, index], refined.shapes[rows, :], system.mass)
+    weight = system.dense()[1] if modes.solver == "dense" else system.mass  # no sparse M
+    values = mac(modes.shapes[:, index], refined.shapes[rows, :], weight)
     values[:, refined.rigid] = 0.0
-    # Each mode's counterpart: the assignment of largest total MAC (as in tuning).
-    from scipy.optimize import linear_sum_assignment  # slow to import: only here
-
+    # Each mode's counterpart: pairs taken greedily, best score first (the pairs of a halved
+    # element are sharp, MAC near 1, so a full assignment would add nothing but the import
+    # of scipy.optimize, which `torvib check` would pay at every start). Sampled at the
+    # shared nodes, a refined mode k and its alias (2 n - k on a doubled uniform shaft) have
+    # the same shape, MAC 1 for both: the nearer frequency breaks such ties, with a penalty
+    # far below any real difference in MAC.
     f_h = modes.frequencies_hz[index]
-    counterpart = np.zeros(len(index), dtype=np.intp)
-    picked_rows, picked_cols = linear_sum_assignment(-values)
-    counterpart[picked_rows] = picked_cols
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distance = np.abs(np.log(refined.frequencies_hz[None, :] / f_h[:, None]))
+    score = values - 1e-3 * np.where(np.isfinite(distance), distance, 1e3)
+    counterpart = _greedy_pairs(score)
     f_half = refined.frequencies_hz[counterpart]
     extrapolated = f_half + (f_half - f_h) / 3.0
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -5,13 +5,15 @@ Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :clas
 
 from __future__ import annotations
 
+import functools
 import json
+import re
 import tomllib
 from pathlib import Path
 
-import yaml
-
 from ..errors import ModelError
+from ._limits import MAX_DEPTH, check_data, short_text
+from ._safe_io import read_model_text
 
 
 class Mapping(dict):
@@ -26,15 +28,17 @@ class Sequence(list):
     lines: list
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that records lines and refuses duplicate keys (anchors and ``<<`` work)."""
+def _construct_mapping(loader, node) -> Mapping:
+    import yaml  # loaded already: this runs inside a YAML load
 
-
-def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
     seen: dict = {}
     for key_node, _ in node.value:
         if key_node.tag == "tag:yaml.org,2002:merge":
             continue
+        if not isinstance(key_node, yaml.ScalarNode):  # a complex key (`? [a, b]`)
+            raise ModelError(f"a key must be a name, not a "
+                             f"{'list' if isinstance(key_node, yaml.SequenceNode) else 'mapping'}",
+                             line=key_node.start_mark.line + 1)
         key = loader.construct_object(key_node)
         if key in seen:
             raise ModelError(
@@ -52,14 +56,29 @@ def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> Mapping:
     return data
 
 
-def _construct_sequence(loader: _Loader, node: yaml.SequenceNode) -> Sequence:
+def _construct_sequence(loader, node) -> Sequence:
     data = Sequence(loader.construct_object(item, deep=True) for item in node.value)
     data.lines = [item.start_mark.line + 1 for item in node.value]
     return data
 
 
-_Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
-_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
+@functools.cache
+def _loader(c_parser: bool = True):
+    """A safe YAML loader that records lines and refuses duplicate keys (anchors and ``<<``
+    work): on libyaml's C parser where PyYAML has it (several times faster), else on the
+    pure-Python one. Both give the nodes' ``start_mark``, so the lines are the same.
+    PyYAML is imported here, on the first YAML file (a TOML or JSON model never needs it).
+    """
+    import yaml
+
+    base = (getattr(yaml, "CSafeLoader", None) if c_parser else None) or yaml.SafeLoader
+
+    class Loader(base):  # type: ignore[valid-type, misc]
+        pass
+
+    Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
+    Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
+    return Loader
 
 
 def _read_json(text: str):
@@ -118,14 +137,9 @@ def read(path: str | Path) -> dict:
         empty file or a file whose top level is not a mapping.
     """
     path = Path(path)
-    source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot read the file: {exc.strerror}", source=source) from None
-    except UnicodeDecodeError:
-        raise ModelError("the file is not UTF-8 text", source=source) from None
-    return parse_text(text, path.suffix.lower(), source=source)
+    # suffix, kind (regular file) and size are checked before a byte is read
+    text = read_model_text(path)
+    return parse_text(text, path.suffix.lower(), source=str(path))
 
 
 def parse_text(text: str, suffix: str, *, source: str) -> dict:
@@ -144,9 +158,16 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
     except ModelError as exc:
         raise exc.located(source=source, line=None) from None
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"malformed TOML: {exc}", source=source) from None
+        raise ModelError(f"malformed TOML: {short_text(str(exc), 200)}", source=source) from None
     except json.JSONDecodeError as exc:
         raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
+    except RecursionError:
+        # the parsers recurse per level; a file this deep is no model (limit: MAX_DEPTH)
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels",
+                         source=source) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ModelError(f"cannot read the file: {short_text(str(exc), 200)}",
+                         source=source) from None
     if data is None or data == {}:
         raise ModelError("the file is empty: a model needs at least a name and shafts or disks",
                          source=source)
@@ -156,12 +177,34 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
             f"{type(data).__name__}",
             source=source,
         )
+    check_data(data, source=source)  # depth, expanded size, lengths: before any other work
     return data
 
 
-def _read_yaml(text: str):
+_BRACKETS = re.compile(r"[\[\]{}]")
+_FLOW_DEPTH = 256
+"""Bracket depth from which a YAML text is refused unparsed (PyYAML's scanner is quadratic
+in the depth of flow collections). Far above MAX_DEPTH, so a bracket inside a quoted text
+never trips it; the depth check of the parsed data applies MAX_DEPTH itself."""
+
+
+def _flow_depth_exceeds(text: str, limit: int) -> bool:
+    depth = 0
+    for match in _BRACKETS.finditer(text):
+        depth += 1 if match.group() in "[{" else -1
+        if depth > limit:
+            return True
+    return False
+
+
+def _read_yaml(text: str, *, c_parser: bool = True):
+    if _flow_depth_exceeds(text, _FLOW_DEPTH):
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels")
+    loader = _loader(c_parser)
+    import yaml
+
     try:
-        return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+        return yaml.load(text, Loader=loader)  # noqa: S506 - a SafeLoader
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or "syntax error"

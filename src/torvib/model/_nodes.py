@@ -10,17 +10,21 @@ import difflib
 from dataclasses import dataclass
 
 from ..errors import ModelError
+from ._frozen import freeze_fields
 from ._types import GROUND, Model
 
 
 @dataclass(frozen=True)
 class Nodes:
-    """DOF labels and the map from node references to DOF indices."""
+    """DOF labels and the map from node references to DOF indices (read-only mappings)."""
 
     labels: tuple[str, ...]
     index: dict[str, int]
     shaft_offsets: dict[str, int]
     stations: dict[str, int]
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "labels", "index", "shaft_offsets", "stations")
 
     @property
     def n_dof(self) -> int:
@@ -83,25 +87,43 @@ def number_nodes(model: Model) -> Nodes:
     for name, disk in model.disks.items():
         if disk.at is None:
             labels.append(name)
-    nodes = Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
-                  shaft_offsets=offsets, stations=stations)
+    index = {label: i for i, label in enumerate(labels)}
+    shafts_only = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                        stations=stations)
     # A disk placed at a single node may be named as that node (``between: [propeller, ...]``).
+    aliases = {}
     for name, disk in model.disks.items():
-        if disk.at is not None and len(disk.at) == 1 and name not in nodes.index:
+        if disk.at is not None and len(disk.at) == 1 and name not in index:
             try:
-                stations[name] = nodes.resolve(disk.at[0], path="")
+                aliases[name] = shafts_only.resolve(disk.at[0], path="")
             except ModelError:
                 pass  # reported where the disk's 'at' is checked
+    nodes = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                  stations={**stations, **aliases})
     return nodes
 
 
+def _exact(value: object) -> tuple[type, object]:
+    """A value with its type, for cache keys: 1, 1.0 and True are equal in Python but are
+    not the same input (validation refuses 1.0 and True where a whole number is due)."""
+    return type(value), value
+
+
 def layout_key(model: Model) -> tuple:
-    """Everything the layout depends on (and nothing that is a parameter value)."""
+    """Everything the layout depends on (and nothing that is a parameter value).
+
+    Names and order of all elements, each shaft's material and element counts per section,
+    stations, disks' ``at``, springs' ``between``, and where each gear sits. Section lengths,
+    diameters and every other value are not in it: the layout built from this key
+    (:mod:`torvib.fe`) holds nothing that depends on them.
+    """
     return (
-        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
+        tuple((n, s.material, tuple(_exact(x.elements) for x in s.sections),
+               tuple((k, _exact(v)) for k, v in s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
         tuple((n, s.between) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
+        tuple((n, d.between) for n, d in model.dampers.items()),
     )

@@ -24,10 +24,11 @@ import json
 import math
 from pathlib import Path
 
-from ..errors import ModelError
+from ..errors import ArgumentError
 from . import _files as files
 from . import _units as units
 from ._parameters import FIELD_KINDS
+from ._safe_io import write_atomic
 
 
 def _unit_of(written: object) -> str:
@@ -364,7 +365,8 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
     lines become comments at the top (YAML and TOML).
     """
     if suffix not in (*_YAML, ".toml", ".json"):
-        raise ModelError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or .json")
+        raise ArgumentError(f"cannot write a model as '{suffix}': use .yaml, .yml, .toml or "
+                            f".json")
     steps = steps or {}
     source = Path(source)
     files.read(source)  # the source must still be a valid model file
@@ -390,9 +392,6 @@ def write_model(source: str | Path, values: dict[str, float], target: str | Path
     """Write ``source`` with changed parameter values to ``target`` (format by suffix)."""
     target = Path(target)
     text = model_text(source, values, suffix=target.suffix.lower(), header=header, steps=steps)
-    try:
-        target.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+    write_atomic(target, text)  # a temporary file beside it, then a rename
 
 

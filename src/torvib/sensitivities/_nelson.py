@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
+from ..errors import ArgumentError
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
 from ._clusters import CLUSTER_TOL, find_clusters
@@ -77,6 +77,8 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
         a = (k - lam * m)[np.ix_(keep, keep)]
         return scipy.linalg.solve(a, rhs, assume_a="sym", check_finite=False)
     a = (system.stiffness - lam * system.mass).tocsr()[keep][:, keep].tocsc()
+    from scipy.sparse.linalg import splu
+
     return splu(a).solve(rhs)
 
 
@@ -99,18 +101,16 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
 
     Raises
     ------
-    ModelError
-        Unknown parameter or mode number.
-    ValueError
-        A rigid-body mode or a mode in a cluster.
+    ArgumentError
+        Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
     """
     index = int(choose_modes(modes, [number])[0])
     if modes.rigid[index]:
-        raise ValueError(f"mode {number} is a rigid-body mode: its shape follows the gear "
+        raise ArgumentError(f"mode {number} is a rigid-body mode: its shape follows the gear "
                          f"ratios, not Nelson's method")
     for group in find_clusters(modes, tol=cluster_tol):
         if index in group:
-            raise ValueError(
+            raise ArgumentError(
                 f"mode {number} is in a cluster with modes "
                 f"{', '.join(str(i + 1) for i in group if i != index)} (relative gap within "
                 f"{cluster_tol:g}): its shape is not defined on its own")
