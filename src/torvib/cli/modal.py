@@ -110,10 +110,9 @@ def run_modal(args) -> int:
     modes = modal(system, n_modes=args.modes)
     conv = None
     if args.convergence:
-        from ..analysis._convergence import convergence, convergence_warnings
+        from ..analysis._convergence import convergence
 
-        conv = convergence(modes)
-        convergence_warnings(conv, source=args.model)
+        conv = convergence(modes)  # no verdict depends on them here: the table flags them
     if args.json:
         data = modal_json(modes)
         if conv is not None:
@@ -211,7 +210,7 @@ def run_check(args) -> int:
     speeds = None
     if model.operation is None:
         warnings.warn(ModelWarning("the model has no 'operation' section (driver and speed): "
-                                   "modal works, but resonance, sensitivity of a check and "
+                                   "modal and sensitivity work, but resonance and "
                                    "tune need one", path="operation", source=args.model),
                       stacklevel=1)
         from .. import modal
@@ -227,7 +226,8 @@ def run_check(args) -> int:
         modes = result.modes
         numbers = [c.mode for c in result.checks]
     conv = convergence(modes, numbers=numbers)
-    convergence_warnings(conv, resonance=result, source=args.model)
+    if result is not None:  # warnings for the modes a verdict depends on: the checked ones
+        convergence_warnings(conv, resonance=result, source=args.model)
     if args.json:
         write_json(check_json(system, speeds, conv), args.json)
     if args.json != "-":

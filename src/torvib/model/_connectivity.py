@@ -114,7 +114,7 @@ def layout_warnings(model: Model, nodes: Nodes) -> None:
         driven = (f", and the driver does not turn {'them' if several else 'it'}: no running "
                   f"or mesh line" if driver is not None else "")
         warnings.warn(ModelWarning(
-            f"{text} {is_} not connected to {against}: no shaft, spring or gear mesh joins "
-            f"{'them' if several else 'it'} to it, so {how}{driven}; connect "
+            f"{text} {is_} not connected to {against}: no shaft, spring or gear mesh leads "
+            f"from {'them' if several else 'it'} to the rest, so {how}{driven}; connect "
             f"{'them' if several else 'it'} (a disk on a shaft needs 'at', a coupling a "
             f"spring)", path=path), stacklevel=2)
