@@ -104,6 +104,13 @@ def test_yaml_alias_is_expanded_only_where_twins_differ(tmp_path):
     assert model.shafts["a"].sections[1].length == 0.45
     assert model.shafts["b"].sections[1].length == 0.4  # the twin keeps its value
     assert "# a comment inside a sequence" in text and "<<: *mesh" in text
+    # the alias alone is written out (its anchored block copied); nothing else changes
+    block = COMMENTED.split("  a: &shaft   # anchored shaft\n")[1].split("  b: *shaft")[0]
+    expected = COMMENTED.replace("  b: *shaft   # alias: the same shaft again\n",
+                                 "  b:   # alias: the same shaft again\n" + block)
+    expected = expected.replace("      - length: 0.4        # plain SI number",
+                                "      - length: 0.45        # plain SI number", 1)
+    assert text == expected
 
 
 def test_mill_round_trip_keeps_everything_else(tmp_path):

@@ -124,7 +124,64 @@ def _split(path: str) -> tuple:
 
 
 class _Fallback(Exception):
-    """The text cannot be edited in place (an aliased node that must differ)."""
+    """The text cannot be edited in place."""
+
+
+class _Alias(Exception):
+    """Two paths read one aliased node but must differ: that alias is to be expanded."""
+
+    def __init__(self, doc, first: tuple, second: tuple) -> None:
+        super().__init__()
+        self.doc, self.first, self.second = doc, first, second
+
+
+def _expanded_alias(text: str, error: _Alias) -> str:
+    """The text with the alias that two paths share written out as a copy of its anchored
+    block (block mappings only; anything else is a :class:`_Fallback`)."""
+    def trail(path):
+        node, out = error.doc, []
+        for key in path:
+            out.append((node, key))
+            node = node[key]
+        return out
+
+    pairs = zip(trail(error.first), trail(error.second), strict=False)
+    for (pa, ka), (pb, kb) in pairs:
+        if pa[ka] is pb[kb] and (pa is not pb or ka != kb):
+            break
+    else:
+        raise _Fallback
+    (anchored, a_key), (alias, b_key) = sorted(
+        [(pa, ka), (pb, kb)], key=lambda x: x[0].lc.key(x[1]))
+    node = anchored[a_key]
+    if not isinstance(node, dict) or node.fa.flow_style() or isinstance(anchored, list):
+        raise _Fallback
+    lines = text.splitlines(keepends=True)
+    key_line, key_col = anchored.lc.key(a_key)
+    block = []
+    for line in lines[key_line + 1:]:
+        stripped = line.strip()
+        if stripped and not stripped.startswith("#") and len(line) - len(line.lstrip()) <= key_col:
+            break
+        block.append(line)
+    while block and (not block[-1].strip() or block[-1].strip().startswith("#")):
+        block.pop()
+    # ruamel gives an alias the position of its anchor: the token follows the key
+    alias_line, key_at = alias.lc.key(b_key)
+    alias_col = lines[alias_line].find("*", key_at)
+    if alias_col < 0 or any("&" in b or " *" in b or ": *" in b for b in block):
+        raise _Fallback
+    shift = alias.lc.key(b_key)[1] - key_col
+    if shift < 0 and any(b.strip() and not b.startswith(" " * -shift) for b in block):
+        raise _Fallback
+    copied = [(" " * shift + b if shift >= 0 else b[-shift:]) if b.strip() else b
+              for b in block]
+    head = lines[alias_line][:alias_col].rstrip()
+    rest = lines[alias_line][alias_col:].split(None, 1)
+    comment = "   " + rest[1].rstrip("\r\n") if len(rest) > 1 and rest[1].startswith("#") \
+        else ""
+    lines[alias_line:alias_line + 1] = [head + comment + "\n", *copied]
+    return "".join(lines)
 
 
 def _scalar_end(line: str, col: int, flow: bool) -> int:
@@ -194,7 +251,7 @@ def _yaml_text(text: str, values: dict[str, float], steps: dict[str, float]) -> 
         # The paths that read the value through the owner itself (one, or aliases of it)
         owner_values = {tuned.get(path) for path, _, _ in holder}
         if len(owner_values) > 1:
-            raise _Fallback
+            raise _Alias(doc, holder[0][0], holder[1][0])
         owner_value = owner_values.pop() if holder else None
         line, col, end = token(owner, key)
         original = lines[line][col:end]
@@ -373,9 +430,20 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
     own = source.suffix.lower()
     text = source.read_text(encoding="utf-8")
     if suffix in _YAML and own in _YAML:
-        try:
-            body = _yaml_text(text, values, steps)
-        except _Fallback:
+        body = None
+        current = text
+        for _ in range(20):  # each round writes out one alias that must differ
+            try:
+                body = _yaml_text(current, values, steps)
+                break
+            except _Alias as error:
+                try:
+                    current = _expanded_alias(current, error)
+                except _Fallback:
+                    break
+            except _Fallback:
+                break
+        if body is None:
             body = _yaml_dump(text, values, steps)
     elif suffix == ".toml" and own == ".toml":
         body = _toml_text(text, values, steps)
