@@ -8,11 +8,13 @@ the round-off of a zero eigenvalue, so their count is exact and K may be singula
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.linalg
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
@@ -132,7 +134,7 @@ class Modes(Tabular):
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
 
 
-def ranked_by_share(shares, names) -> list[int]:
+def ranked_by_share(shares: ArrayLike, names: Sequence[str]) -> list[int]:
     """Indices of ``shares`` largest first; shares equal to 1e-9 (twins such as girth_a and
     girth_b, equal but for round-off) in the order of their names, so that every run lists
     them alike."""
@@ -223,8 +225,9 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     vectors = np.array(vectors, dtype=float)
     values[:n_rigid] = 0.0
     if n_rigid:
-        # the dense path keeps to the dense M it has (no scipy.sparse for a small model)
-        mass = system.dense()[1] if solver == "dense" else system.mass
+        # a small model keeps to the dense M it has (no scipy.sparse); from a few hundred
+        # DOF the sparse products are far cheaper (M @ V dense is n^3)
+        mass = system.dense()[1] if solver == "dense" and n <= SPARSE_FROM else system.mass
         rigid_basis = _rigid_basis(system, mass)
         vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
         # The solver's flexible modes carry round-off along the (exactly known) null space

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ModelError
 from ._modal import Modes
@@ -53,7 +54,7 @@ class ModalDamping:
             else self.factor @ (self.weights * (self.factor.T @ x))
 
 
-def modal_damping(modes: Modes, ratios=None) -> ModalDamping:
+def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping:
     """Modal damping on computed modes.
 
     Parameters

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ArgumentError, ModelWarning
 from ._files import approved, write_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..model._units import Kind
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -20,10 +27,11 @@ def model_warnings() -> list[dict]:
 
 
 def percent(share: float) -> str:
+    """An energy share as a whole percentage: 0.449 -> '45%'."""
     return f"{100 * share:.0f}%"
 
 
-def finite_json(data):
+def finite_json(data: Any) -> Any:
     """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
 
     JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
@@ -36,6 +44,51 @@ def finite_json(data):
     if isinstance(data, list | tuple):
         return [finite_json(v) for v in data]
     return data
+
+
+def margin_percent(fraction: float) -> str:
+    """A separation margin as written in the model file: 0.1 -> '10 %'."""
+    return f"{100 * fraction:g} %"
+
+
+def signed_percent(fraction: float) -> str:
+    """A signed margin of a mode from an excitation: -0.0153 -> '-1.53%'."""
+    return f"{100 * fraction:+.2f}%"
+
+
+def unit_option(text: str, kind: Kind, flag: str) -> float:
+    """A command-line value with a unit (``--margin 10%``, ``--speed 990rpm``) in SI.
+
+    Raises
+    ------
+    ArgumentError
+        The text is no value of ``kind``; the message names the option.
+    """
+    from ..errors import ModelError
+    from ..model import _units as units
+
+    try:
+        return units.parse(text, kind, path=flag)
+    except ModelError as exc:
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
+
+
+def mode_list(text: str) -> list[int]:
+    """``--modes``: 1-based mode numbers, '3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
+    import argparse
+
+    numbers: list[int] = []
+    for part in text.split(","):
+        low, dash, high = part.strip().partition("-")
+        try:
+            first, last = int(low), int(high) if dash else int(low)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
+        if first < 1 or last < first:
+            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
+        numbers.extend(range(first, last + 1))
+    return numbers
 
 
 def write_json(data: dict, target: str) -> None:
@@ -54,7 +107,7 @@ def write_json(data: dict, target: str) -> None:
     write_atomic(output.path, text)
 
 
-def save_figure(figure, target: str) -> None:
+def save_figure(figure: Figure, target: str) -> None:
     """Save a figure atomically to a checked target (format from the suffix)."""
     output = approved(target)
     fmt = output.path.suffix.lower().lstrip(".")
@@ -70,7 +123,7 @@ def save_figure(figure, target: str) -> None:
         plt.close(figure)
 
 
-def out(text: str, args) -> None:
+def out(text: str, args: argparse.Namespace) -> None:
     """Print the human-readable table, to stderr when stdout carries JSON."""
     stream = sys.stderr if getattr(args, "json", None) == "-" else sys.stdout
     print(text, file=stream)

@@ -2,7 +2,7 @@
 
 This is the input boundary: key names, types and unit strings are checked and converted
 here, and every problem is reported with its key path. Values are checked (sizes, references)
-afterwards by :func:`torvib.validate.validate`, the same for file and Python-built models.
+afterwards by :func:`torvib.validate`, the same for file and Python-built models.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import dataclasses
 import re
 import warnings
 from collections.abc import Callable
+from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _limits as limits
@@ -40,6 +41,7 @@ from ._types import (
 )
 
 Path = tuple
+T = TypeVar("T")
 
 
 def dotted(path: Path) -> str:
@@ -89,9 +91,16 @@ def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     return value
 
 
-def _integer(data: dict, key: str, path: Path, default=None, *, field: str | None = None
-             ) -> int | None:
-    """A whole number, finite and within its range (:data:`limits.WHOLE_RANGES`)."""
+@overload
+def _integer(data: dict, key: str, path: Path, default: int, *,
+             field: str | None = None) -> int: ...
+@overload
+def _integer(data: dict, key: str, path: Path, default: None = None, *,
+             field: str | None = None) -> int | None: ...
+def _integer(data: dict, key: str, path: Path, default: int | None = None, *,
+             field: str | None = None) -> int | None:
+    """A whole number at ``key`` (``default`` where the key is absent), finite and within its
+    range (:data:`limits.WHOLE_RANGES`)."""
     if key not in data:
         return default
     return limits.whole(data[key], field or key, path=dotted((*path, key)))
@@ -108,13 +117,25 @@ def _name(key: object, path: Path) -> str:
     return str(key)
 
 
-def _string(data: dict, key: str, path: Path, default=None) -> str | None:
+@overload
+def _string(data: dict, key: str, path: Path, default: str) -> str: ...
+@overload
+def _string(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
+def _string(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
+    """A name at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
     return _name(value, (*path, key))
+
+
+def _required(value: T | None, key: str, path: Path) -> T:
+    """A required key's value (``_keys`` checked that it is there)."""
+    if value is None:
+        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+    return value
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -167,10 +188,11 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[_name(name, (*path, "stations"))] = _integer(
-                raw, name, (*path, "stations"), field="stations")
+            stations[_name(name, (*path, "stations"))] = _required(
+                _integer(raw, name, (*path, "stations"), field="stations"), name,
+                (*path, "stations"))
     return Shaft(
-        material=_string(data, "material", path),
+        material=_required(_string(data, "material", path), "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
         stations=stations,
     )
@@ -241,7 +263,7 @@ def _gear(data, path: Path) -> Gear:
                              f"the gear's node", path=dotted((*path, "inertia")))
         rim = 1.0
         if "rim" in data:
-            rim = _number(data, "rim", path)
+            rim = _number_at(data, "rim", path)
             if not 0 < rim <= 1:
                 raise ModelError(f"the rim factor (the blank's inertia over a solid disk's) "
                                  f"lies in (0, 1], got {rim:g}", path=dotted((*path, "rim")))
@@ -265,7 +287,7 @@ def _gear(data, path: Path) -> Gear:
         raise ModelError("a gear on the ground has no node to carry an inertia",
                          path=dotted((*path, "inertia")))
     return Gear(
-        teeth=_integer(data, "teeth", path),
+        teeth=_required(_integer(data, "teeth", path), "teeth", path),
         at=at[0] if at else None,
         radius=_value(data, "radius", units.LENGTH, path),
         ground=ground,
@@ -355,7 +377,8 @@ def _damping(data, path: Path) -> Damping:
     return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
 
 
-def _number(data: dict, key: str, path: Path, default=None) -> float | None:
+def _number_at(data: dict, key: str, path: Path, default=None) -> float | None:
+    """A plain number at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
@@ -364,7 +387,7 @@ def _number(data: dict, key: str, path: Path, default=None) -> float | None:
     return float(value)
 
 
-def speed_torque(data, path: Path) -> SpeedTorque:
+def speed_torque(data: object, path: Path) -> SpeedTorque:
     """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
     table ``{speeds: [...], values: [...]}``."""
     if not isinstance(data, dict):
@@ -390,7 +413,7 @@ def speed_torque(data, path: Path) -> SpeedTorque:
                          path=dotted((*path, "at_speed")))
     return SpeedTorque(value=_value(data, "value", units.TORQUE, path),
                        at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
-                       exponent=_number(data, "exponent", path, 0.0))
+                       exponent=_number_at(data, "exponent", path, 0.0))
 
 
 def _load(data, path: Path) -> TorqueLoad | TransmissionError:
@@ -418,7 +441,7 @@ def _load(data, path: Path) -> TorqueLoad | TransmissionError:
     return TorqueLoad(at=_nodes(data["at"], (*path, "at"))[0],
                       torque=speed_torque(data["torque"], (*path, "torque")),
                       frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
-                      order=_number(data, "order", path), phase=phase)
+                      order=_number_at(data, "order", path), phase=phase)
 
 
 def _frequencies(data, path: Path) -> dict[str, Excitation]:
@@ -556,7 +579,7 @@ def _resonance(data, path: Path) -> ResonanceSpec:
         mesh_harmonics=_integer(data, "mesh_harmonics", path, ResonanceSpec.mesh_harmonics),
         separation_margin=_value(data, "separation_margin", units.FRACTION, path,
                                  ResonanceSpec.separation_margin),
-        running_orders=tuple(orders),
+        running_orders=tuple(float(o) for o in orders),
         frequencies=_expanded(data, "frequencies", path, _frequencies),
         orders=_expanded(data, "orders", path, _orders),
         max_frequency_hz=_value(data, "max_frequency", units.FREQUENCY, path),
@@ -594,8 +617,8 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning", "dampers", "damping", "loads", "units",
-             "discretisation", "parameter_groups")
+             "resonance", "tuning", "dampers", "damping", "loads", "units", "discretisation",
+             "parameter_groups")
 
 #: True while a model with a ``discretisation`` section is parsed: sections that give no
 #: ``elements`` are then ``auto``.
@@ -633,7 +656,7 @@ def model_from_dict(data: dict) -> Model:
     """Build a model from plain data laid out as a model file (see ``docs/model-file.md``).
 
     Values may be SI numbers or unit strings. The result is not yet validated: use
-    :func:`torvib.load` or :func:`torvib.validate.validate`.
+    :func:`torvib.load` or :func:`torvib.validate`.
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)

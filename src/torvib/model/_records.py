@@ -9,6 +9,7 @@ same as a pandas DataFrame (``pip install 'torvib[pandas]'``), and Jupyter shows
 from __future__ import annotations
 
 import html
+from typing import Any
 
 HTML_ROWS = 30
 """Rows an HTML table shows (the rest are counted)."""
@@ -27,7 +28,7 @@ class Tabular:
     def short_repr(self) -> str:
         return f"<{type(self).__name__}: {self.summary()}>"
 
-    def to_frame(self):
+    def to_frame(self) -> Any:
         """The records as a pandas DataFrame (pandas is an optional extra)."""
         try:
             import pandas

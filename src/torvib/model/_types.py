@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._frozen import FrozenDict, freeze_fields
 
@@ -316,7 +317,7 @@ class SpeedTorque:
     def constant(self) -> bool:
         return self.speeds_rpm is None and (self.at_speed_rpm is None or self.exponent == 0)
 
-    def at(self, speed_rpm):
+    def at(self, speed_rpm: ArrayLike) -> np.ndarray:
         """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
         n = np.abs(np.asarray(speed_rpm, dtype=float))
         if self.speeds_rpm is not None:
@@ -369,6 +370,9 @@ class Model:
     damping: Damping = field(default_factory=Damping)
     loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",
+                      "dampers", "loads", "written_units", "parameter_groups", "gear_blanks")
     #: The unit each value was written in (key path -> unit such as ``"mm"``), for display
     #: only; the values themselves are SI.
     written_units: dict[str, str] = field(default_factory=FrozenDict, compare=False, repr=False)
@@ -381,7 +385,3 @@ class Model:
     #: Disks that are gear blanks (``inertia: auto``): disk name -> (mesh, "pinion"/"wheel");
     #: their inertia follows the mesh's geometry whenever it changes.
     gear_blanks: dict[str, tuple[str, str]] = field(default_factory=FrozenDict)
-
-    def __post_init__(self) -> None:
-        freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",
-                      "dampers", "loads", "written_units", "parameter_groups", "gear_blanks")

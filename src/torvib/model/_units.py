@@ -16,8 +16,10 @@ import contextlib
 import contextvars
 import math
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from ..errors import ModelError, ModelWarning
 
@@ -66,7 +68,7 @@ _WRITTEN: contextvars.ContextVar[dict | None] = contextvars.ContextVar("torvib_u
 
 
 @contextlib.contextmanager
-def recording():
+def recording() -> Iterator[dict[str, str]]:
     """Within the block, :func:`parse` records the unit each value was written in
     (key path -> unit, e.g. ``"mm"``), yielded as a dict."""
     written: dict[str, str] = {}
@@ -85,7 +87,7 @@ def convert(value: float, kind: Kind, unit: str) -> float:
 
 
 @contextlib.contextmanager
-def explicit(flag: bool = True):
+def explicit(flag: bool = True) -> Iterator[None]:
     """Within the block, a plain number for a dimensioned value is an error
     (the model file's ``units: explicit``)."""
     token = _EXPLICIT.set(bool(flag))
@@ -121,14 +123,15 @@ _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecon
 
 
 @lru_cache(maxsize=1)
-def registry():
+def registry() -> Any:
     """The shared pint registry (created on first use: pint is slow to start)."""
     import pint
 
     try:
         # pint's on-disk cache of its parsed definitions (the user's cache folder, as
         # matplotlib keeps its font cache) saves most of the registry's start-up time.
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True,
+                                      cache_folder=":auto:")
     except (OSError, RuntimeError, ValueError):
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("rev = revolution")
