@@ -169,3 +169,12 @@ def test_refinement_renumbers_every_node_reference():
     assert fine.operation.driver == "s.0" and fine.springs["cp"].between == ("s.4", "b")
     assert fine.disks["a"].at == ("s.0",)
     torvib.validate(fine)
+
+
+def test_resonance_json_carries_the_estimate(tmp_path):
+    target = tmp_path / "r.json"
+    assert main(["resonance", str(MILL), "--json", str(target)]) == 0
+    data = json.loads(target.read_text())
+    assert [c["mode"] for c in data["convergence"]] == [c["mode"] for c in data["checks"]]
+    assert max(abs(c["relative_error"]) for c in data["convergence"]) < 0.01  # no warning
+    assert data["warnings"] == []

@@ -263,10 +263,13 @@ def run_resonance(args: argparse.Namespace) -> int:
         raise ModelError("the model has no 'operation' section (driver and speed), which the "
                          "resonance check needs", path="operation", source=args.model)
     result = resonance(model, **kwargs)
-    convergence_warnings(convergence(result.modes, numbers=[c.mode for c in result.checks]),
-                         resonance=result, source=args.model)
+    conv = convergence(result.modes, numbers=[c.mode for c in result.checks])
+    convergence_warnings(conv, resonance=result, source=args.model)
     if args.json:
-        write_json(resonance_json(result), args.json)
+        from .modal import convergence_json
+
+        write_json({**resonance_json(result), "convergence": convergence_json(conv)},
+                   args.json)
     if args.json != "-":
         out(resonance_text(result), args)
     if args.plot:

@@ -209,6 +209,12 @@ def run_tune(args: argparse.Namespace) -> int:
     margin = unit_option(args.margin, FRACTION, "--margin") if args.margin else None
     result = tune(model, vary=_vary(model, args.vary, args.weight), modes=args.modes,
                   margin=margin, progress=progress)
+    # the verdict is about the tuned model's checked modes: their discretisation error
+    from ..analysis._convergence import convergence, convergence_warnings
+
+    convergence_warnings(convergence(result.after.modes,
+                                     numbers=[c.mode for c in result.after.checks]),
+                         resonance=result.after, source=args.model)
     if args.output:
         # a parameter group is written as its members' values
         values = expand_groups(model, {c.path: c.tuned for c in result.changes})
