@@ -246,8 +246,8 @@ def convergence_warnings(result: Convergence, *, resonance: Resonance | None = N
                   if sections else "the shafts")
         why = ("; its verdict changes at the converged frequency" if flips else "")
         warnings.warn(ModelWarning(
-            f"mode {n} ({result.frequencies_hz[k]:.2f} Hz) is not converged: with every "
-            f"shaft element halved it moves to {result.refined_hz[k]:.2f} Hz, an estimated "
+            f"mode {n} ({result.frequencies_hz[k]:.6g} Hz) is not converged: with every "
+            f"shaft element halved it moves to {result.refined_hz[k]:.6g} Hz, an estimated "
             f"discretisation error of {100 * error:+.2f} % (tolerance "
             f"{100 * result.tolerance:g} %){why}; refine {refine} (more 'elements', or "
             f"'elements: auto')",
