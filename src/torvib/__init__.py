@@ -16,6 +16,7 @@ then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
 from .analysis import (
+    Conditioning,
     Crossing,
     ExcitationLine,
     Excitations,
@@ -131,6 +132,7 @@ __all__ = [
     "ArgumentError",
     "Change",
     "Cluster",
+    "Conditioning",
     "Crossing",
     "Damper",
     "Damping",

@@ -22,8 +22,12 @@ RECORDED_WARNINGS: list = []
 
 def model_warnings() -> list[dict]:
     """The model warnings issued so far by the current command, in JSON form."""
-    return [w.message.as_dict() for w in RECORDED_WARNINGS
-            if isinstance(w.message, ModelWarning)]
+    out, seen = [], set()
+    for w in RECORDED_WARNINGS:
+        if isinstance(w.message, ModelWarning) and str(w.message) not in seen:
+            seen.add(str(w.message))
+            out.append(w.message.as_dict())
+    return out
 
 
 def percent(share: float) -> str:
@@ -65,10 +69,10 @@ def unit_option(text: str, kind: Kind, flag: str) -> float:
         The text is no value of ``kind``; the message names the option.
     """
     from ..errors import ModelError
-    from ..model import _units as units
+    from ..model import _limits as limits
 
-    try:
-        return units.parse(text, kind, path=flag)
+    try:  # finite and within the magnitude range of its kind (1e999rpm is refused)
+        return limits.quantity(text, kind, path=flag)
     except ModelError as exc:
         raise ArgumentError(f"{flag} {text}: {exc.message}") from None
 

@@ -52,9 +52,9 @@ def add_parsers(subparsers: Any) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ArgumentError, ModelError
+    from ..model._limits import plain, quantity
     from ..model._parameters import check_start, resolve
     from ..model._types import Variable
-    from ..model._units import parse
 
     def parameter_of(flag: str, item: str, name: str):
         try:
@@ -67,9 +67,16 @@ def _vary(model, items: list[str], weights: list[str]):
         name, sep, text = item.partition("=")
         parameter = parameter_of("--weight", item, name)
         try:
-            weight_of[parameter.path] = float(text)
+            number = float(text)
         except ValueError:
             raise ArgumentError(f"--weight {item}: expected P=NUMBER") from None
+        try:  # finite, within 1e-6..1e6 (a weight of 0 or less is the tuning's own check)
+            weight = plain(number, "weight", path=f"--weight {parameter.path}")
+        except ModelError as exc:
+            raise ArgumentError(f"--weight {item}: {exc.message}") from None
+        if parameter.path in weight_of:
+            raise ArgumentError(f"--weight {item}: '{parameter.path}' is given a weight twice")
+        weight_of[parameter.path] = weight
     vary = {}
     for item in items:
         name, sep, bounds = item.partition("=")
@@ -78,9 +85,12 @@ def _vary(model, items: list[str], weights: list[str]):
             raise ArgumentError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
                                 f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
         parameter = parameter_of("--vary", item, name)
+        if parameter.path in vary:
+            raise ArgumentError(f"--vary {item}: '{parameter.path}' is given twice")
         try:
-            low, high, *step = (parse(x.strip(), parameter.kind, path="--vary")
+            low, high, *step = (quantity(x.strip(), parameter.kind, path="--vary")
                                 for x in parts)
+            _check_bounds(item, low, high, step[0] if step else None)
             check_start(parameter, low, high, path=f"--vary {parameter.path}")
         except ModelError as exc:
             raise ArgumentError(f"--vary {item}: {exc.message}") from None
@@ -95,6 +105,22 @@ def _vary(model, items: list[str], weights: list[str]):
 def _value(value: float, parameter) -> str:
     """A value [SI] in the unit the model file wrote the parameter in."""
     return parameter.text(value, digits=6)
+
+
+def _check_bounds(item: str, low: float, high: float, step: float | None) -> None:
+    """The checks of a file's tuning.vary for a --vary option: positive, ordered, a step
+    with a multiple inside the bounds."""
+    import math
+
+    from ..errors import ModelError
+
+    if not 0 < low < high:
+        raise ModelError("the bounds need 0 < LOW < HIGH")
+    if step is not None:
+        if not step > 0:
+            raise ModelError("the step must be positive")
+        if math.floor(high / step) * step < low - 1e-12 * high:
+            raise ModelError("no multiple of the step lies within the bounds")
 
 
 def _margin(x: float) -> str:

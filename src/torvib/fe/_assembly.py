@@ -14,12 +14,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
+from ..model._origin import located
 from ..model._types import GROUND, GearMesh, Model
 from ..model._validate import validate
 from . import _elements as el
@@ -43,7 +44,8 @@ class Triplets:
 class Element:
     """One named model element and its contributions to K and M.
 
-    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"`` or ``"gear mesh"``; ``name`` is
+    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"``, ``"rigid joint"`` (no
+    triplets: a constraint) or ``"gear mesh"``; ``name`` is
     the element's key path without its group (``input.sections.2``, ``motor``,
     ``pencoflex``, ``stage_1``).
     """
@@ -72,7 +74,8 @@ def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarra
     for disk in model.disks.values():
         m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
-        k_coef.append(spring.stiffness)
+        if not spring.rigid:  # a rigid joint is a constraint, not a coefficient
+            k_coef.append(spring.stiffness)
     for mesh in model.gear_meshes.values():
         block = el.mesh_block(mesh)
         k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
@@ -136,6 +139,41 @@ class System:
     @property
     def n_rigid(self) -> int:
         return self.rigid_shapes.shape[1]
+
+    @property
+    def n_free(self) -> int:
+        """Independent DOFs: ``n_dof`` less those removed by rigid joints (the modes)."""
+        return self.layout.n_free
+
+    @property
+    def constrained(self) -> bool:
+        """True where rigid joints tie DOFs together (or to the ground)."""
+        return self.layout.n_free != self.layout.nodes.n_dof
+
+    @cached_property
+    def constraint(self) -> csr_matrix:
+        """T, ``n_dof x n_free``: theta = T q. Row i has a 1 in the column of the independent
+        DOF that node i turns with (no entry for a node rigidly fixed to the ground)."""
+        from scipy.sparse import csr_matrix
+
+        free = np.flatnonzero(self.layout.reduced >= 0)
+        return csr_matrix((np.ones(len(free)), (free, self.layout.reduced[free])),
+                          shape=(self.n_dof, self.n_free))
+
+    def reduce(self, matrix: Any) -> Any:
+        """T^T A T for a full ``n_dof x n_dof`` matrix (dense or sparse, real or complex)."""
+        t = self.constraint
+        if isinstance(matrix, np.ndarray):
+            return np.asarray(t.T @ (t.T @ matrix.T).T)
+        return (t.T @ matrix @ t).tocsr()
+
+    def expand(self, reduced_shapes: np.ndarray) -> np.ndarray:
+        """theta = T q: shapes over the independent DOFs to every node (``n_dof x k``)."""
+        return np.asarray(self.constraint @ reduced_shapes)
+
+    def restrict(self, shapes: np.ndarray) -> np.ndarray:
+        """q from theta = T q (one representative node per independent DOF)."""
+        return shapes[self.layout.representative]
 
     @property
     def element_names(self) -> tuple[str, ...]:
@@ -242,6 +280,7 @@ def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
     return np.column_stack(shapes)
 
 
+@located
 def assemble(model: Model, *, check: bool = True) -> System:
     """Assemble the global mass and stiffness matrices of a model.
 
@@ -266,14 +305,44 @@ def assemble(model: Model, *, check: bool = True) -> System:
         on_diagonal = layout.m.diagonal
         diagonal = np.bincount(layout.m.rows[on_diagonal], weights=m_values[on_diagonal],
                                minlength=nodes.n_dof)
-        if np.any(diagonal <= 0):
-            label = nodes.labels[int(np.argmin(diagonal))]
-            shaft = label.partition(".")[0]
-            path = f"shafts.{shaft}" if shaft in model.shafts else f"disks.{label}"
-            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular",
-                             path=path)
-    return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
-                  rigid_shapes=_rigid_shapes(model, layout))
+        if not np.all(diagonal > 0):
+            label = nodes.labels[int(np.argmin(np.nan_to_num(diagonal, nan=-1.0)))]
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular "
+                             f"(its mass {float(diagonal[nodes.index[label]]):.3g} kg*m^2; "
+                             f"the shaft's density, diameters or element lengths are too small)"
+                             if "." in label else
+                             f"node '{label}' has no inertia: the mass matrix is singular",
+                             path=_node_path(model, label))
+    system = System(model=model, layout=layout, k_values=k_values, m_values=m_values,
+                    rigid_shapes=_rigid_shapes(model, layout))
+    if check:
+        _check_loops(system)
+    return system
+
+
+def _node_path(model: Model, label: str) -> str:
+    """The key path of the element that owns a node: a shaft, or a rigid body's disk."""
+    shaft, dot, _ = label.rpartition(".")
+    if dot and shaft in model.shafts:
+        return f"shafts.{shaft}"
+    return f"disks.{label}.inertia"
+
+
+def _check_loops(system: System) -> None:
+    """Refuse a locked train: meshes in a closed loop whose teeth ratios do not close.
+
+    Such a train cannot turn (theory.md 4); its modes would be those of a pre-loaded,
+    over-constrained structure. Checked for every command, with or without an operation.
+    """
+    links = list(system.mesh_links)
+    if len(links) < 2:
+        return
+    n_bodies = int(system.body.max()) + 1
+    seen = np.zeros(n_bodies, dtype=bool)
+    for start in sorted({link.a for link in links}):
+        if not seen[start]:
+            values = propagate(n_bodies, links, start, what="teeth ratios")
+            seen |= ~np.isnan(values)
 
 
 __all__ = ["GROUND", "Element", "System", "Triplets", "assemble", "coefficients"]

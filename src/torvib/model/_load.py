@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from pathlib import Path
 
@@ -11,6 +12,7 @@ from . import _units as units
 from ._blanks import with_blanks
 from ._connectivity import layout_warnings
 from ._discretise import auto_elements
+from ._origin import Origin
 from ._parameters import convert_groups, convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
 from ._types import Model
@@ -33,13 +35,16 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
     """A validated model from plain data (as read from a model file).
 
     Warnings (implausible values, loose parts) are issued as located
-    :class:`~torvib.errors.ModelWarning`: with the file and line of their key.
+    :class:`~torvib.errors.ModelWarning`: with the file and line of their key. The model
+    carries its origin (file and lines), so that later stages locate their messages too.
     """
+    origin = Origin(source=source, data=data)
     with warnings.catch_warnings(record=True) as recorded:
         warnings.simplefilter("always", ModelWarning)
         try:
             with units.explicit(explicit_units(data)):
                 model = convert_tuning(convert_ranges(convert_groups(model_from_dict(data))))
+            model = dataclasses.replace(model, origin=origin)
             nodes = validate(model)
             layout_warnings(model, nodes)
             refined = with_blanks(auto_elements(model, nodes))
@@ -47,11 +52,13 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
                 model = refined
                 validate(model)
         except ModelError as exc:
-            raise exc.located(source=source, line=_line(data, exc.path)) from None
+            line = _line(data, exc.path) or origin.line(exc.path)
+            raise exc.located(source=source, line=line) from None
     for w in recorded:
         message = w.message
         if isinstance(message, ModelWarning):
-            message = message.located(source=source, line=_line(data, message.path))
+            message = message.located(source=source, line=_line(data, message.path)
+                                      or origin.line(message.path))
             warnings.warn(message, stacklevel=3)
         else:
             warnings.warn_explicit(message, w.category, w.filename, w.lineno)
