@@ -65,11 +65,18 @@ def refine(model: Model, factors: dict[str, tuple[int, ...]]) -> Model:
               for n, m in model.gear_meshes.items()}
     operation = model.operation
     if operation is not None:
-        operation = dataclasses.replace(operation, driver=ref(operation.driver))
+        operation = dataclasses.replace(
+            operation, driver=ref(operation.driver),
+            absorbed={ref(k): v for k, v in operation.absorbed.items()})
     orders = {n: dataclasses.replace(o, of=ref(o.of)) for n, o in model.resonance.orders.items()}
+    dampers = {n: dataclasses.replace(d, between=tuple(ref(r) for r in d.between))
+               for n, d in model.dampers.items()}
+    loads = {n: dataclasses.replace(x, at=ref(x.at)) if hasattr(x, "at") else x
+             for n, x in model.loads.items()}
     return dataclasses.replace(
         model, shafts=shafts, disks=disks, springs=springs, gear_meshes=meshes,
-        operation=operation, resonance=dataclasses.replace(model.resonance, orders=orders))
+        operation=operation, resonance=dataclasses.replace(model.resonance, orders=orders),
+        dampers=dampers, loads=loads)
 
 
 def doubled(model: Model) -> Model:
