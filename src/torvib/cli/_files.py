@@ -34,6 +34,10 @@ OUTPUT_OPTIONS = {
     "json": ("--json", "the JSON output", None),
     "plot": ("--plot", "the plot", PLOT_SUFFIXES),
     "output": ("-o/--output", "the tuned model", MODEL_SUFFIXES),
+    # outputs of commands still to come (reports, tables): checked the same way
+    "html": ("--html", "the HTML report", (".html", ".htm")),
+    "report": ("--report", "the report", None),
+    "csv": ("--csv", "the table", (".csv",)),
 }
 
 
