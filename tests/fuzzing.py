@@ -97,9 +97,11 @@ def _replacement(rng: random.Random, key, value):
 def _structural(rng: random.Random, data: dict) -> str:
     """Mutations of the train's structure: loose parts, locked loops, extreme elements."""
     choice = rng.randrange(7)
-    springs = data.get("springs") or {}
-    disks = data.get("disks") or {}
-    meshes = data.get("gear_meshes") or {}
+    def group(key):  # a group that an earlier mutation left a mapping
+        value = data.get(key)
+        return value if isinstance(value, dict) else {}
+
+    springs, disks, meshes = group("springs"), group("disks"), group("gear_meshes")
     if choice == 0 and springs:
         name = rng.choice(sorted(springs))
         del springs[name]
