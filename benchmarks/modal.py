@@ -78,7 +78,9 @@ def run_case(n_dof: int, n_modes: int | None, repeat: int) -> dict:
         def bare():
             eigsh(k, k=len(modes.eigenvalues), M=m, sigma=sigma, which="LM")
 
-    t_ours, t_bare = best_of(ours, repeat), best_of(bare, repeat)
+    t_ours = t_bare = float("inf")
+    for _ in range(repeat):  # interleaved, so that both see the same load of a shared machine
+        t_ours, t_bare = min(t_ours, best_of(ours, 1)), min(t_bare, best_of(bare, 1))
     return {"name": model.name, "dof": system.n_dof, "modes": len(modes.eigenvalues),
             "solver": modes.solver, "torvib_s": t_ours, "bare_s": t_bare,
             "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
@@ -93,8 +95,14 @@ def in_subprocess(n_dof: int, n_modes: int | None, repeat: int) -> dict:
     return json.loads(out.stdout)
 
 
-def process_time(command: list[str], repeat: int) -> float:
-    return best_of(lambda: subprocess.run(command, capture_output=True, check=True), repeat)
+def process_times(commands: list[list[str]], repeat: int) -> list[float]:
+    """Best wall time of each command, the commands run in turn, round after round."""
+    best = [float("inf")] * len(commands)
+    for _ in range(repeat):
+        for i, command in enumerate(commands):
+            best[i] = min(best[i], best_of(
+                lambda c=command: subprocess.run(c, capture_output=True, check=True), 1))
+    return best
 
 
 def main() -> None:
@@ -114,7 +122,7 @@ def main() -> None:
               f"{r['torvib_s'] / r['bare_s']:>6.2f} {r['peak_mb']:>7.0f}MB")
     cli = [sys.executable, "-m", "torvib", "modal", str(EXAMPLE)]
     bare = [sys.executable, "-c", "import scipy.linalg"]
-    t_cli, t_bare = process_time(cli, repeat), process_time(bare, repeat)
+    t_cli, t_bare = process_times([cli, bare], repeat)
     print(f"\ntorvib modal examples/mill-side-drive.yaml: {t_cli:.3f} s;  python -c "
           f"'import scipy.linalg': {t_bare:.3f} s;  ratio {t_cli / t_bare:.2f}")
 

@@ -201,15 +201,20 @@ class _Plan:
 def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     wanted = np.zeros(len(modes.eigenvalues), dtype=bool)
     wanted[index] = True
-    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted[g].any())
+    found = find_clusters(modes, tol=tol)
+    if found and not wanted.all():
+        hit = np.logical_or.reduceat(wanted[np.concatenate(found)],
+                                     np.cumsum([0] + [len(g) for g in found[:-1]]))
+        found = tuple(g for g, h in zip(found, hit.tolist(), strict=True) if h)
+    groups = found
     top = len(modes.eigenvalues) - 1
     for g in groups:
         if top < modes.system.n_dof - 1 and top in g:  # (a full solution has no such top)
             raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
-    for g in groups:
-        wanted[g] = True
+    if groups:
+        wanted[np.concatenate(groups)] = True
     return _Plan(np.flatnonzero(wanted), groups)
 
 

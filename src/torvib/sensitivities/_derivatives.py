@@ -335,11 +335,15 @@ def _sparse(plan: _Plan, which: str, data: np.ndarray, rows: np.ndarray, n_param
         # CSR straight from entries sorted by parameter (no duplicates: distinct triplets)
         keep = keep[np.argsort(rows[keep], kind="stable")]
         indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[keep], minlength=n_params))])
-        known = plan.sparsity[which] = (nonzero, keep, indptr)
-    _, keep, indptr = known
-    triplets = plan.k_triplets if which == "k" else plan.m_triplets
+        triplets = (plan.k_triplets if which == "k" else plan.m_triplets)[keep]
+        # the index type scipy would choose (it scans int64 indices to downcast them)
+        small = max(n_triplets, len(keep)) < np.iinfo(np.int32).max
+        index_type = np.int32 if small else np.int64
+        known = plan.sparsity[which] = (nonzero, keep, triplets.astype(index_type),
+                                        indptr.astype(index_type))
+    _, keep, triplets, indptr = known
     # copies: a matrix may sort its indices in place, and the plan's must stay as they are
-    return csr_matrix((data[keep], triplets[keep], indptr.copy()),
+    return csr_matrix((data[keep], triplets.copy(), indptr.copy()),
                       shape=(n_params, n_triplets))
 
 
