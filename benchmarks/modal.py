@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _timing import best_of  # noqa: E402
+from _timing import best_of, user_environment  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "mill-side-drive.yaml"
@@ -100,8 +100,8 @@ def process_times(commands: list[list[str]], repeat: int) -> list[float]:
     best = [float("inf")] * len(commands)
     for _ in range(repeat):
         for i, command in enumerate(commands):
-            best[i] = min(best[i], best_of(
-                lambda c=command: subprocess.run(c, capture_output=True, check=True), 1))
+            best[i] = min(best[i], best_of(lambda c=command: subprocess.run(
+                c, capture_output=True, check=True, env=user_environment()), 1))
     return best
 
 

@@ -8,9 +8,9 @@ first node and a 50 kg m^2 disk on its last; free-free, n DOF. torvib runs as a 
 ``torvib modal chain.yaml`` (a model file in plain SI numbers; the default solution: every
 mode of a model up to 1,500 DOF, the lowest 20 above), and openTorsion as a script that
 builds the same ``Assembly`` and calls ``modal_analysis()`` (its usual undamped modal entry,
-every mode). Both are whole processes with one BLAS thread (OMP/OPENBLAS/MKL_NUM_THREADS=1);
-times are the best of N interleaved rounds (openTorsion at 3,000 DOF once: it takes
-minutes), peak memory is each process's maximum resident set. The lowest flexible
+every mode). Both are whole processes with one BLAS thread (OMP/OPENBLAS/MKL_NUM_THREADS=1)
+and byte-code caching on; times are the best of N interleaved rounds (openTorsion at 3,000
+DOF once: it takes minutes), peak memory is each process's maximum resident set. The lowest flexible
 eigenfrequency of each is printed as a check that both solve the same model.
 
 openTorsion lives in its own environment: ``python3 -m venv /tmp/ot && /tmp/ot/bin/pip
@@ -30,6 +30,9 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import user_environment  # noqa: E402
 
 GOALS = {1000: 25.0, 3000: 250.0}
 SHEAR_MODULUS, DENSITY, DIAMETER, LENGTH = 80.8e9, 7850.0, 0.2, 10.0
@@ -109,7 +112,7 @@ def main() -> None:
     parser.add_argument("--peer-once-from", type=int, default=2000,
                         help="from this size on, run openTorsion once (it takes minutes)")
     args = parser.parse_args()
-    env = {**os.environ, **ONE_THREAD}
+    env = user_environment(**ONE_THREAD)
     why = peer_available(args.peer_python, env)
     if why:
         print(f"openTorsion is unavailable ({args.peer_python}: {why}); torvib's times only")
