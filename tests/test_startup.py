@@ -62,7 +62,8 @@ def test_import_torvib_is_light():
 def test_modal_on_the_example_takes_the_dense_path_only():
     loaded = _modules_after(_cli("modal", str(MILL)))
     assert "scipy.linalg" in loaded  # it did solve
-    assert sorted(loaded & set(NEVER + DENSE_PATH_SPARES)) == []
+    # the example's unit strings are all common spellings (model/_units.COMMON_UNITS)
+    assert sorted(loaded & set(NEVER + DENSE_PATH_SPARES + ("pint",))) == []
 
 
 def test_modal_on_a_plain_number_model_never_imports_pint(tmp_path):
