@@ -78,7 +78,9 @@ def test_common_units_read_without_pint_exactly_as_pint_reads_them(kind_name):
                           "-3.25", ".5", "6.02e+23"):
             for text in (f"{magnitude} {unit}", f" {magnitude}{unit} ", f"{magnitude}  {unit}"):
                 fast = units.parse(text, kind, path="x")
-                assert fast == units._parse_with_pint(text, kind, path="x"), (text, factor)
+                number, unit_text = units._strict_split(text, kind, "x")
+                assert fast == units._parse_with_pint(text, number, unit_text, kind,
+                                                      path="x"), (text, factor)
 
 
 def test_common_units_need_no_pint():

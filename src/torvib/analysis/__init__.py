@@ -1,8 +1,10 @@
 """Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._conditioning import Conditioning
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
+from ._modal_damping import ModalDamping, modal_damping
 from ._pairing import mac, pair_modes, paired_mac
 from ._resonance import (
     Crossing,
@@ -17,11 +19,13 @@ from ._resonance import (
 )
 
 __all__ = [
+    "Conditioning",
     "Crossing",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
     "LeftOut",
+    "ModalDamping",
     "ModeCheck",
     "Modes",
     "Resonance",
@@ -32,6 +36,7 @@ __all__ = [
     "frequency_bands",
     "mac",
     "modal",
+    "modal_damping",
     "pair_modes",
     "paired_mac",
     "passes",

@@ -8,13 +8,19 @@ the round-off of a zero eigenvalue, so their count is exact and K may be singula
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.linalg
+from numpy.typing import ArrayLike
 
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
+from ..model._origin import located, warn
+from ..model._records import Tabular
+from ._conditioning import ERROR_LIMIT, Conditioning, conditioning, diagnosis
 
 DENSE_LIMIT = 1500
 """Largest model [DOF] solved densely when the solver is chosen automatically."""
@@ -25,9 +31,26 @@ SPARSE_FROM = 300
 SPARSE_DEFAULT_MODES = 20
 """Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
 
+DENSE_MAX = 4000
+"""Largest model [DOF] ever solved densely: K and M take 128 MB each, and eigh minutes."""
+
+SPARSE_MEMORY = 1e9
+"""Memory [bytes] the Lanczos vectors of a sparse solution may take (n_dof x (2k + 1))."""
+
+
+def max_modes(n_dof: int) -> int:
+    """Most modes :func:`modal` computes for a model of ``n_dof`` DOF, within its limits.
+
+    All modes up to :data:`DENSE_MAX` DOF; above, as many as the Lanczos vectors of the
+    sparse solver hold in :data:`SPARSE_MEMORY` (with fewer than n - 1 modes).
+    """
+    if n_dof <= DENSE_MAX:
+        return n_dof
+    return max(1, min(n_dof - 2, int((SPARSE_MEMORY / (8.0 * n_dof) - 1) // 2)))
+
 
 @dataclass(frozen=True, eq=False)
-class Modes:
+class Modes(Tabular):
     """Eigen-solution of a model. Modes are numbered from 1, rigid-body modes included.
 
     Attributes
@@ -42,6 +65,11 @@ class Modes:
         True for rigid-body modes.
     solver : str
         ``"dense"`` or ``"sparse"``.
+    conditioning : Conditioning or None
+        lambda_max / lambda_1, the estimated error of the lowest flexible frequency and the
+        modes lost in round-off (for a dense solution of every mode; None otherwise). A
+        :class:`~torvib.errors.ModelWarning` names the cause where the error exceeds
+        :data:`~torvib.analysis._conditioning.ERROR_LIMIT`.
     strain_energy, kinetic_energy : numpy.ndarray
         ``n_modes x n_elements``: share of each element in the mode's strain energy
         v^T K_e v / lambda and kinetic energy v^T M_e v (each row sums to 1; the strain row
@@ -53,6 +81,33 @@ class Modes:
     shapes: np.ndarray
     rigid: np.ndarray
     solver: str
+    conditioning: Conditioning | None = None
+
+    @property
+    def unresolved(self) -> np.ndarray:
+        """Flexible modes lost in the solver's round-off (computed at about 0 Hz)."""
+        if self.conditioning is None:
+            return np.zeros(len(self.eigenvalues), dtype=bool)
+        return self.conditioning.unresolved
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        f = self.frequencies_hz
+        return (f"{len(f)} modes of {self.system.model.name!r} ({self.system.n_dof} DOF), "
+                f"{f[0]:.4g} .. {f[-1]:.4g} Hz, {self.solver} solver")
+
+    def records(self) -> list[dict]:
+        """One row a mode: number, frequency, rigid, the largest strain and kinetic shares."""
+        out = []
+        for i, f in enumerate(self.frequencies_hz):
+            strain = self.dominant(i + 1, count=1)
+            kinetic = self.dominant(i + 1, energy="kinetic", count=1)
+            out.append({"mode": i + 1, "frequency_hz": float(f), "rigid": bool(self.rigid[i]),
+                        "strain_energy_largest": strain[0][0] if strain else "",
+                        "kinetic_energy_largest": kinetic[0][0] if kinetic else ""})
+        return out
 
     @cached_property
     def strain_energy(self) -> np.ndarray:
@@ -90,8 +145,18 @@ class Modes:
         Returns ``[(element name, share), ...]``, largest first, zero shares left out.
         """
         shares = (self.strain_energy if energy == "strain" else self.kinetic_energy)[mode - 1]
-        order = np.argsort(shares)[::-1][:count]
+        order = ranked_by_share(shares, self.element_names)[:count]
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
+
+
+def ranked_by_share(shares: ArrayLike, names: Sequence[str]) -> list[int]:
+    """Indices of ``shares`` largest first; shares equal to 1e-9 (twins such as girth_a and
+    girth_b, equal but for round-off) in the order of their names, so that every run lists
+    them alike."""
+    shares = np.asarray(shares, dtype=float)
+    scale = float(np.max(np.abs(shares))) if shares.size else 0.0
+    key = np.round(shares / scale, 9) if scale > 0 else shares
+    return sorted(range(len(shares)), key=lambda i: (-key[i], names[i]))
 
 
 def _rigid_basis(system: System, mass=None) -> np.ndarray:
@@ -106,7 +171,9 @@ def _rigid_basis(system: System, mass=None) -> np.ndarray:
 
 def _dense(system: System, n_modes: int):
     k, m = system.dense()
-    if n_modes == system.n_dof:
+    if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
+        k, m = system.reduce(k), system.reduce(m)
+    if n_modes == system.n_free:
         return scipy.linalg.eigh(k, m, driver="gvd", check_finite=False)
     return scipy.linalg.eigh(k, m, subset_by_index=(0, n_modes - 1), driver="gvx",
                              check_finite=False)
@@ -118,14 +185,17 @@ def _sparse(system: System, n_modes: int):
     # Shift slightly below zero: K - sigma M is then positive definite even where K is
     # singular (free parts); the shift is tiny against the lowest flexible eigenvalue of any
     # practical model, so shift-invert still converges fast.
-    diag_ratio = system.stiffness.diagonal() / system.mass.diagonal()
+    k, m = system.stiffness, system.mass
+    if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
+        k, m = system.reduce(k), system.reduce(m)
+    diag_ratio = k.diagonal() / m.diagonal()
     sigma = -1e-12 * float(np.max(diag_ratio))
-    values, vectors = eigsh(system.stiffness.tocsc(), k=n_modes, M=system.mass.tocsc(),
-                            sigma=sigma, which="LM")
+    values, vectors = eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=sigma, which="LM")
     order = np.argsort(values)
     return values[order], vectors[:, order]
 
 
+@located
 def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -> Modes:
     """Eigenfrequencies, mass-normalised mode shapes and modal energies of a model.
 
@@ -145,11 +215,11 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     -------
     Modes
     """
-    n = system.n_dof
+    n = system.n_free  # independent DOFs (fewer than n_dof with rigid joints)
     if solver not in ("auto", "dense", "sparse"):
-        raise ValueError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
+        raise ArgumentError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
     if n_modes is not None and not 1 <= n_modes:
-        raise ValueError(f"n_modes must be 1 or more, not {n_modes}")
+        raise ArgumentError(f"n_modes must be 1 or more, not {n_modes}")
     if solver == "auto":
         # All modes of a small model: dense. A few lowest modes: shift-invert Lanczos pays
         # off from a few hundred DOF on (a 1,000-DOF chain: 5 ms against 70 ms dense).
@@ -163,10 +233,18 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     n_modes = min(n_modes, n)
     if solver == "sparse" and n_modes >= n - 1:
         solver = "dense"
+    if solver == "dense" and n > DENSE_MAX and n_modes <= max_modes(n):
+        solver = "sparse"  # too large for a dense solution, and few enough modes for Lanczos
+    if n_modes > max_modes(n) or (solver == "dense" and n > DENSE_MAX):
+        raise ModelError(f"{n_modes} modes of a model of {n} DOF would take more memory "
+                         f"than torvib allows: at most {max_modes(n)} modes of it are "
+                         f"computed (dense solutions up to {DENSE_MAX} DOF)")
     values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
     n_rigid = min(system.n_rigid, n_modes)
     values = np.array(values, dtype=float)
     vectors = np.array(vectors, dtype=float)
+    if system.constrained:
+        vectors = system.expand(vectors)  # every node, the joined ones moving as one
     values[:n_rigid] = 0.0
     if n_rigid:
         # a small model keeps to the dense M it has (no scipy.sparse); from a few hundred
@@ -184,5 +262,11 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     # A sign convention makes shapes comparable across runs: largest entry positive.
     peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
     vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
+    cond = None
+    if solver == "dense" and n_modes == n:  # the whole spectrum: lambda_max is known
+        cond = conditioning(values, rigid, n, float(values[-1]))
+        if cond.error > ERROR_LIMIT:
+            message, path = diagnosis(system, cond)
+            warn(message, model=system.model, path=path)
     return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
-                 solver=solver)
+                 solver=solver, conditioning=cond)

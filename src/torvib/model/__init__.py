@@ -4,10 +4,13 @@ The lowest stage: imports nothing from the rest of torvib but :mod:`torvib.error
 """
 
 from ._load import load, loads
+from ._nodes import Nodes
 from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
 from ._types import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -20,21 +23,29 @@ from ._types import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
 )
+from ._units import Kind
 from ._validate import validate
 from ._writer import model_text, write_model
 
 __all__ = [
     "GROUND",
+    "Damper",
+    "Damping",
     "Disk",
     "Excitation",
     "Gear",
     "GearMesh",
+    "Kind",
     "Material",
     "Model",
+    "Nodes",
     "Operation",
     "Order",
     "Parameter",
@@ -42,7 +53,10 @@ __all__ = [
     "Section",
     "Shaft",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "TorqueLoad",
+    "TransmissionError",
     "TuningSpec",
     "Variable",
     "load",

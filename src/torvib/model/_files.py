@@ -1,35 +1,44 @@
 """Reading model files (YAML, TOML, JSON) into plain data, with the line of every key.
 
-Only the syntax is handled here; :mod:`torvib.parse` turns the data into a :class:`Model`.
+Only the syntax is handled here; :mod:`torvib.model._parse` turns the data into a :class:`Model`.
 """
 
 from __future__ import annotations
 
 import functools
 import json
+import re
 import tomllib
 from pathlib import Path
 
 from ..errors import ModelError
+from ._limits import MAX_DEPTH, check_data, short_text
+from ._safe_io import read_model_text
 
 
 class Mapping(dict):
-    """A dict that remembers the 1-based line of each key (YAML only)."""
+    """A dict that remembers the 1-based line of each key (YAML and JSON)."""
 
     lines: dict
 
 
 class Sequence(list):
-    """A list that remembers the 1-based line of each item (YAML only)."""
+    """A list that remembers the 1-based line of each item (YAML and JSON)."""
 
     lines: list
 
 
 def _construct_mapping(loader, node) -> Mapping:
+    import yaml  # loaded already: this runs inside a YAML load
+
     seen: dict = {}
     for key_node, _ in node.value:
         if key_node.tag == "tag:yaml.org,2002:merge":
             continue
+        if not isinstance(key_node, yaml.ScalarNode):  # a complex key (`? [a, b]`)
+            raise ModelError(f"a key must be a name, not a "
+                             f"{'list' if isinstance(key_node, yaml.SequenceNode) else 'mapping'}",
+                             line=key_node.start_mark.line + 1)
         key = loader.construct_object(key_node)
         if key in seen:
             raise ModelError(
@@ -72,13 +81,50 @@ def _loader(c_parser: bool = True):
     return Loader
 
 
-def _no_duplicates(pairs: list) -> dict:
-    out: dict = {}
-    for key, value in pairs:
-        if key in out:
-            raise ModelError(f"duplicate key '{key}'")
-        out[key] = value
-    return out
+def _read_json(text: str):
+    """JSON with the line of every key and item (Python's own scanner, its object and
+    array parsers wrapped to record where each value starts), duplicate keys refused."""
+    import bisect
+    from json import decoder, scanner
+
+    newlines = [i for i, c in enumerate(text) if c == "\n"]
+
+    def line(index: int) -> int:
+        return bisect.bisect_left(newlines, index) + 1
+
+    def recording(scan_once, positions):
+        def scan(string, index):
+            positions.append(index)
+            return scan_once(string, index)
+        return scan
+
+    def parse_object(s_and_end, strict, scan_once, object_hook, object_pairs_hook, memo=None,
+                     _w=decoder.WHITESPACE.match, _ws=decoder.WHITESPACE_STR):
+        positions: list[int] = []
+        pairs, end = decoder.JSONObject(s_and_end, strict, recording(scan_once, positions),
+                                        None, list, memo, _w, _ws)
+        data = Mapping()
+        data.lines = {}
+        for (key, value), at in zip(pairs, positions, strict=True):
+            if key in data:
+                raise ModelError(f"duplicate key '{key}' (first on line {data.lines[key]})",
+                                 line=line(at))
+            data[key] = value
+            data.lines[key] = line(at)
+        return data, end
+
+    def parse_array(s_and_end, scan_once, _w=decoder.WHITESPACE.match):
+        positions: list[int] = []
+        values, end = decoder.JSONArray(s_and_end, recording(scan_once, positions), _w)
+        data = Sequence(values)
+        data.lines = [line(at) for at in positions[:len(values)]]
+        return data, end
+
+    parser = json.JSONDecoder()
+    parser.parse_object = parse_object
+    parser.parse_array = parse_array
+    parser.scan_once = scanner.py_make_scanner(parser)
+    return parser.decode(text)
 
 
 def read(path: str | Path) -> dict:
@@ -91,14 +137,9 @@ def read(path: str | Path) -> dict:
         empty file or a file whose top level is not a mapping.
     """
     path = Path(path)
-    source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot read the file: {exc.strerror}", source=source) from None
-    except UnicodeDecodeError:
-        raise ModelError("the file is not UTF-8 text", source=source) from None
-    return parse_text(text, path.suffix.lower(), source=source)
+    # suffix, kind (regular file) and size are checked before a byte is read
+    text = read_model_text(path)
+    return parse_text(text, path.suffix.lower(), source=str(path))
 
 
 def parse_text(text: str, suffix: str, *, source: str) -> dict:
@@ -109,7 +150,7 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
         elif suffix == ".toml":
             data = tomllib.loads(text)
         elif suffix == ".json":
-            data = json.loads(text, object_pairs_hook=_no_duplicates) if text.strip() else None
+            data = _read_json(text) if text.strip() else None
         else:
             raise ModelError(
                 f"unknown model file type '{suffix}': use .yaml, .yml, .toml or .json"
@@ -117,9 +158,16 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
     except ModelError as exc:
         raise exc.located(source=source, line=None) from None
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"malformed TOML: {exc}", source=source) from None
+        raise ModelError(f"malformed TOML: {short_text(str(exc), 200)}", source=source) from None
     except json.JSONDecodeError as exc:
         raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
+    except RecursionError:
+        # the parsers recurse per level; a file this deep is no model (limit: MAX_DEPTH)
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels",
+                         source=source) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ModelError(f"cannot read the file: {short_text(str(exc), 200)}",
+                         source=source) from None
     if data is None or data == {}:
         raise ModelError("the file is empty: a model needs at least a name and shafts or disks",
                          source=source)
@@ -129,10 +177,29 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
             f"{type(data).__name__}",
             source=source,
         )
+    check_data(data, source=source)  # depth, expanded size, lengths: before any other work
     return data
 
 
+_BRACKETS = re.compile(r"[\[\]{}]")
+_FLOW_DEPTH = 256
+"""Bracket depth from which a YAML text is refused unparsed (PyYAML's scanner is quadratic
+in the depth of flow collections). Far above MAX_DEPTH, so a bracket inside a quoted text
+never trips it; the depth check of the parsed data applies MAX_DEPTH itself."""
+
+
+def _flow_depth_exceeds(text: str, limit: int) -> bool:
+    depth = 0
+    for match in _BRACKETS.finditer(text):
+        depth += 1 if match.group() in "[{" else -1
+        if depth > limit:
+            return True
+    return False
+
+
 def _read_yaml(text: str, *, c_parser: bool = True):
+    if _flow_depth_exceeds(text, _FLOW_DEPTH):
+        raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels")
     loader = _loader(c_parser)
     import yaml
 

@@ -6,39 +6,50 @@ order the shafts are listed, then one node per rigid body (a disk without ``at``
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 
 from ..errors import ModelError
+from ._frozen import freeze_fields
 from ._types import GROUND, Model
 
 
 @dataclass(frozen=True)
 class Nodes:
-    """DOF labels and the map from node references to DOF indices."""
+    """DOF labels and the map from node references to DOF indices (read-only mappings)."""
 
     labels: tuple[str, ...]
     index: dict[str, int]
     shaft_offsets: dict[str, int]
     stations: dict[str, int]
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "labels", "index", "shaft_offsets", "stations")
+
     @property
     def n_dof(self) -> int:
         return len(self.labels)
 
-    def resolve(self, ref: str, *, path: str) -> int:
+    def resolve(self, ref: str | None, *, path: str) -> int:
         """DOF index of a node reference (``input.8``, ``input.pinion``, ``motor``).
 
         Raises
         ------
         ModelError
-            The reference names no node of the model.
+            The reference names no node of the model (or is missing: None).
         """
+        if ref is None:
+            raise ModelError("missing node reference", path=path)
         if ref in self.index:
             return self.index[ref]
         if ref in self.stations:
             return self.stations[ref]
         if ref == GROUND:
             raise ModelError("'ground' is not a node here", path=path)
+        if ref.strip().lower() in ("frame", "earth") or difflib.get_close_matches(
+                ref.strip().lower(), [GROUND], cutoff=0.7):
+            raise ModelError(f"'{ref}' is no node; the rigid frame is written 'ground' "
+                             f"(lower case, in a spring's 'between')", path=path)
         shaft, _, node = ref.rpartition(".")
         if shaft in self.shaft_offsets:
             n_nodes = sum(1 for label in self.labels if label.startswith(shaft + "."))
@@ -56,8 +67,9 @@ class Nodes:
             )
         rigid = [label for label in self.labels if "." not in label]
         raise ModelError(
-            f"'{ref}' is no node: write 'shaft.NUMBER', 'shaft.STATION' or the name of a "
-            f"disk without 'at' (shafts: {', '.join(self.shaft_offsets) or 'none'}; "
+            f"'{ref}' is no node: write 'shaft.NUMBER', 'shaft.STATION', the name of a "
+            f"disk (without 'at', or at one node), or in a spring 'ground' "
+            f"(shafts: {', '.join(self.shaft_offsets) or 'none'}; "
             f"rigid bodies: {', '.join(rigid) or 'none'})",
             path=path,
         )
@@ -77,17 +89,43 @@ def number_nodes(model: Model) -> Nodes:
     for name, disk in model.disks.items():
         if disk.at is None:
             labels.append(name)
-    return Nodes(labels=tuple(labels), index={label: i for i, label in enumerate(labels)},
-                 shaft_offsets=offsets, stations=stations)
+    index = {label: i for i, label in enumerate(labels)}
+    shafts_only = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                        stations=stations)
+    # A disk placed at a single node may be named as that node (``between: [propeller, ...]``).
+    aliases = {}
+    for name, disk in model.disks.items():
+        if disk.at is not None and len(disk.at) == 1 and name not in index:
+            try:
+                aliases[name] = shafts_only.resolve(disk.at[0], path="")
+            except ModelError:
+                pass  # reported where the disk's 'at' is checked
+    nodes = Nodes(labels=tuple(labels), index=index, shaft_offsets=offsets,
+                  stations={**stations, **aliases})
+    return nodes
+
+
+def _exact(value: object) -> tuple[type, object]:
+    """A value with its type, for cache keys: 1, 1.0 and True are equal in Python but are
+    not the same input (validation refuses 1.0 and True where a whole number is due)."""
+    return type(value), value
 
 
 def layout_key(model: Model) -> tuple:
-    """Everything the layout depends on (and nothing that is a parameter value)."""
+    """Everything the layout depends on (and nothing that is a parameter value).
+
+    Names and order of all elements, each shaft's material and element counts per section,
+    stations, disks' ``at``, springs' ``between``, and where each gear sits. Section lengths,
+    diameters and every other value are not in it: the layout built from this key
+    (:mod:`torvib.fe`) holds nothing that depends on them.
+    """
     return (
-        tuple((n, s.material, tuple(x.elements for x in s.sections), tuple(s.stations.items()))
+        tuple((n, s.material, tuple(_exact(x.elements) for x in s.sections),
+               tuple((k, _exact(v)) for k, v in s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
-        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, s.between, s.rigid) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
+        tuple((n, d.between) for n, d in model.dampers.items()),
     )

@@ -5,11 +5,11 @@ Analytic (paper eq. 23-25), for a simple eigenvalue and a mass-normalised mode v
     d lambda / d p = v^T (dK/dp - lambda dM/dp) v,   d f / d p = (d lambda / d p) / (8 pi^2 f)
     relative sensitivity  S = (d f / d p) p / f
 
-with dK/dp and dM/dp exact at element level (:mod:`torvib.derivatives`). A rigid-body mode
+with dK/dp and dM/dp exact at element level (:mod:`._derivatives`). A rigid-body mode
 has derivative 0: its frequency stays 0 whatever the parameters (v^T dK v = 0 because K v = 0
 for every parameter value, and lambda = 0).
 
-Repeated and close eigenvalues (:mod:`torvib.clusters`). Modes whose frequencies lie within
+Repeated and close eigenvalues (:mod:`._clusters`). Modes whose frequencies lie within
 a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1}, chained) form a *cluster*. For a
 cluster the eigenvectors are not defined one by one, and the derivative of a repeated
 eigenvalue is an eigenvalue mu_k of the small matrix D = V^T (dK/dp - lambda dM/dp) V over
@@ -22,7 +22,7 @@ mode shapes that the modes continue into. For a pair split by a gap much smaller
 design change, this is what the frequencies do; the simple formula holds only for changes
 small against the gap. Clustered modes are flagged in the result.
 
-Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`torvib.numerical`.
+Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`.
 """
 
 from __future__ import annotations
@@ -33,8 +33,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis._modal import Modes
-from ..errors import ModelError
+from ..errors import ArgumentError
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._records import Tabular
+from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
     CLUSTER_TOL,
@@ -43,7 +46,7 @@ from ._clusters import (
     eigenspace_derivatives,
     find_clusters,
 )
-from ._derivatives import parameter_derivatives
+from ._derivatives import frequency_derivatives, parameter_derivatives
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 
@@ -58,7 +61,7 @@ step subtracts nothing and takes any tiny step.
 
 
 @dataclass(frozen=True, eq=False)
-class Sensitivity(ParameterColumns):
+class Sensitivity(ParameterColumns, Tabular):
     """Sensitivities of chosen modes to chosen parameters.
 
     Attributes
@@ -90,6 +93,25 @@ class Sensitivity(ParameterColumns):
     step: float | None
     cluster_tol: float
 
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.numbers)} modes x {len(self.parameters)} parameters, "
+                f"{self.method}")
+
+    def records(self) -> list[dict]:
+        """One row a (mode, parameter), each mode's largest |relative| first."""
+        out = []
+        for row, number in enumerate(self.numbers):
+            for j in self.ranked(int(number)):
+                p = self.parameters[j]
+                out.append({"mode": int(number), "frequency_hz": float(self.frequencies_hz[row]),
+                            "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(), "derivative": float(self.derivatives[row, j]),
+                            "relative": float(self.relative[row, j])})
+        return out
+
     @property
     def units(self) -> tuple[str, ...]:
         return tuple(p.unit for p in self.parameters)
@@ -108,10 +130,17 @@ class Sensitivity(ParameterColumns):
         return 8.0 * np.pi**2 * self.frequencies_hz[:, None] * self.derivatives
 
     @property
+    def unresolved(self) -> np.ndarray:
+        """True for rows whose mode is lost in the solver's round-off (no sensitivity: 0)."""
+        return self.modes.unresolved[self.numbers - 1]
+
+    @property
     def relative(self) -> np.ndarray:
-        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes."""
-        f = np.where(self.rigid, 1.0, self.frequencies_hz)
-        return np.where(self.rigid[:, None], 0.0, self.derivatives * self.values / f[:, None])
+        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes and modes lost in
+        round-off."""
+        none = self.rigid | self.unresolved
+        f = np.where(none, 1.0, self.frequencies_hz)
+        return np.where(none[:, None], 0.0, self.derivatives * self.values / f[:, None])
 
     @property
     def clustered(self) -> np.ndarray:
@@ -127,12 +156,17 @@ class Sensitivity(ParameterColumns):
         """Row index of mode ``number`` (1-based)."""
         hits = np.flatnonzero(self.numbers == number)
         if not len(hits):
-            raise KeyError(f"mode {number} is not in this result")
+            raise ArgumentError(f"mode {number} is not in this result (modes: "
+                                f"{', '.join(map(str, self.numbers.tolist()))})")
         return int(hits[0])
 
     def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
-        """Parameter indices of mode ``number``, largest |relative sensitivity| first."""
-        order = np.argsort(-np.abs(self.relative[self.row(number)]), kind="stable")
+        """Parameter indices of mode ``number``, largest |relative sensitivity| first (equal
+        ones, to 1e-9, by name)."""
+        from ..analysis._modal import ranked_by_share
+
+        order = np.array(ranked_by_share(np.abs(self.relative[self.row(number)]), self.names),
+                         dtype=np.intp)
         return order[:top]
 
     def rotated_shapes(self, number: int, parameter: int) -> np.ndarray:
@@ -142,18 +176,18 @@ class Sensitivity(ParameterColumns):
         """
         cluster = self.cluster_of(number)
         if cluster is None or cluster.rotations is None:
-            raise ValueError(f"mode {number} has no rotated shapes: it is not in a cluster, "
+            raise ArgumentError(f"mode {number} has no rotated shapes: it is not in a cluster, "
                              f"or the method is not analytic")
         shapes = self.modes.shapes[:, np.array(cluster.numbers) - 1]
         return shapes @ cluster.rotations[parameter]
 
 
-def choose_parameters(model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
+def choose_parameters(model: Model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
     """Parameters by full or short path (default all), duplicates dropped.
 
     Raises
     ------
-    ModelError
+    ArgumentError
         A name that is no parameter of the model, or an ambiguous short name.
     """
     if names is None:
@@ -171,26 +205,26 @@ def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
 
     Raises
     ------
-    ModelError
+    ArgumentError
         A mode number outside 1..n, or the highest mode of a partial solution.
     """
     n = len(modes.eigenvalues)
-    partial = n < modes.system.n_dof
+    partial = n < modes.system.n_free
     if numbers is None:
         return np.arange(n - 1 if partial else n)
     index = []
     for number in numbers:
         if not 1 <= int(number) <= n:
-            raise ModelError(f"mode {number} does not exist: the modes are numbered 1..{n}")
+            raise ArgumentError(f"mode {number} does not exist: the modes are numbered 1..{n}")
         if partial and int(number) == n:
-            raise ModelError(f"mode {n} is the highest of the {n} modes computed: whether it "
+            raise ArgumentError(f"mode {n} is the highest of the {n} modes computed: whether it "
                              f"has a close neighbour is unknown; compute more modes")
         if int(number) - 1 not in index:
             index.append(int(number) - 1)
     return np.array(index, dtype=np.intp)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Plan:
     """Which modes a computation needs: the rows plus the clusters they belong to."""
 
@@ -209,8 +243,8 @@ def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
     groups = found
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top < modes.system.n_dof - 1 and top in g:  # (a full solution has no such top)
-            raise ModelError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
+        if top < modes.system.n_free - 1 and top in g:  # (a full solution has no such top)
+            raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
     if groups:
@@ -235,12 +269,10 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
             plan.groups, dk[:, n:], dm[:, n:], lam), strict=True):
         dlam[members] = mu.T
         rotations.append(q)
-    f = modes.frequencies_hz
-    with np.errstate(divide="ignore", invalid="ignore"):
-        df = np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
-    return df, rotations
+    return frequency_derivatives(modes, dlam), rotations
 
 
+@located
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
                 numbers: Sequence[int] | None = None, method: str = "analytic",
                 step: float | None = None, cluster_tol: float = CLUSTER_TOL) -> Sensitivity:
@@ -258,7 +290,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         but the highest, see :func:`choose_modes`).
     method
         ``"analytic"`` (eq. 23-25), ``"forward"`` (eq. 18), ``"central"`` differences, or
-        ``"complex-step"`` (see :mod:`torvib.numerical`).
+        ``"complex-step"`` (see :mod:`torvib.sensitivities._numerical`).
     step
         Relative step of a numerical method; default :data:`DEFAULT_STEP`.
     cluster_tol
@@ -271,12 +303,13 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
 
     Raises
     ------
-    ModelError
-        An unknown or ambiguous parameter, a mode number that does not exist, or a cluster
-        that reaches the highest mode of a partial solution.
+    ArgumentError
+        An unknown or ambiguous parameter, a mode number that does not exist, a cluster
+        that reaches the highest mode of a partial solution, an unknown method or a step
+        that is not positive.
     """
     if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+        raise ArgumentError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     chosen = choose_parameters(modes.system.model, parameters)
     index = choose_modes(modes, numbers)
     plan = _plan(modes, index, cluster_tol)
@@ -286,13 +319,16 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         df, rotations = _analytic(modes, chosen, plan)
     else:
         step = DEFAULT_STEP[method] if step is None else float(step)
-        if not step > 0:
-            raise ValueError(f"the step must be positive, not {step}")
+        if not 0 < step < 1:  # also NaN and inf; a relative step of 1 would reach p = 0
+            raise ArgumentError(f"the relative step must lie between 0 and 1 (e.g. "
+                                f"{DEFAULT_STEP[method]:g}), not {step:g}")
         if method == "complex-step":
             df = numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step)
         else:
             df = numerical.finite_differences(modes, chosen, plan.groups, step=step,
                                               scheme=method)
+    # a mode lost in round-off has a frequency without a digit, and so no derivative
+    df = np.where(modes.unresolved[:, None], 0.0, df)
     found = tuple(Cluster(tuple(int(i) + 1 for i in g), r)
                   for g, r in zip(plan.groups, rotations, strict=True))
     return Sensitivity(modes=modes, numbers=index + 1, parameters=chosen, derivatives=df[index],
@@ -351,6 +387,7 @@ class StepStudy:
         return relative_difference(values, np.full_like(values, self.analytic))
 
 
+@located
 def step_study(modes: Modes, *, number: int, parameter: str,
                steps: Sequence[float] | None = None,
                cluster_tol: float = CLUSTER_TOL) -> StepStudy:
@@ -369,18 +406,19 @@ def step_study(modes: Modes, *, number: int, parameter: str,
     cluster_tol
         As in :func:`sensitivity`.
     """
-    steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
+    relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
 
-    def relative(method, step=None):
+    def relative(method: str, step: float | None = None) -> tuple[float, Sensitivity]:
         result = sensitivity(modes, parameters=[parameter], numbers=[number], method=method,
                              step=step, cluster_tol=cluster_tol)
         return float(result.relative[0, 0]), result
 
     analytic, reference = relative("analytic")
-    runs = {method: np.array([relative(method, s)[0] for s in steps])
+    runs = {method: np.array([relative(method, float(s))[0] for s in relative_steps])
             for method in ("forward", "central", "complex-step")}
     return StepStudy(number=int(reference.numbers[0]), parameter=reference.parameters[0],
                      frequency_hz=float(reference.frequencies_hz[0]),
-                     clustered=bool(reference.clustered[0]), analytic=analytic, steps=steps,
+                     clustered=bool(reference.clustered[0]), analytic=analytic,
+                     steps=relative_steps,
                      forward=runs["forward"], central=runs["central"],
                      complex_step=runs["complex-step"])

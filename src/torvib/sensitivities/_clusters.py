@@ -1,17 +1,19 @@
 """Clusters of repeated and close eigenvalues, and the derivatives over their eigenspace.
 
 Modes whose frequencies lie within a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1},
-chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivity`.
+chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivities._analytic`.
 """
 
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis._modal import Modes
+from ..errors import ArgumentError
 
 CLUSTER_TOL = 1e-3
 """Default relative frequency gap below which neighbouring modes form a cluster."""
@@ -42,7 +44,7 @@ def find_clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[np.ndarray
     groups chain. Rigid-body modes are left out (their derivative is 0 in any case).
     """
     if tol < 0:
-        raise ValueError(f"the cluster tolerance must be 0 or more, not {tol}")
+        raise ArgumentError(f"the cluster tolerance must be 0 or more, not {tol}")
     flexible = np.flatnonzero(~modes.rigid)
     f = modes.frequencies_hz[flexible]
     edges = np.concatenate([[0], np.flatnonzero(np.diff(f) > tol * f[1:]) + 1, [len(f)]])
@@ -113,13 +115,14 @@ def _key(groups) -> tuple[tuple[int, ...], ...]:
     return tuple(tuple(np.asarray(g).tolist()) for g in groups)
 
 
-def cluster_pairs(groups) -> tuple[np.ndarray, np.ndarray]:
+def cluster_pairs(groups: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """0-based mode indices (a, b), a <= b, of every entry of every cluster's D, in order."""
     first, second, _ = _bookkeeping(_key(groups))
     return first, second
 
 
-def eigenspace_derivatives(groups, dk: np.ndarray, dm: np.ndarray, lam: np.ndarray) -> list:
+def eigenspace_derivatives(groups: Sequence[np.ndarray], dk: np.ndarray, dm: np.ndarray,
+                           lam: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """Derivatives of repeated eigenvalues over their eigenspaces (theory.md 6).
 
     Parameters

@@ -2,7 +2,7 @@
 
 A design parameter touches a few elements only: a section's diameter one shaft section, a
 material every section made of it, a face width one gear mesh. Every triplet of the assembly
-(:mod:`torvib.assembly`) is one of its element's coefficients times a fixed pattern, so the
+(:mod:`torvib.fe._assembly`) is one of its element's coefficients times a fixed pattern, so the
 derivative of a triplet's value is the value times a logarithmic derivative,
 
     d(value_t)/dp = value_t * d ln(coefficient)/dp,
@@ -19,12 +19,14 @@ from __future__ import annotations
 from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..analysis._modal import Modes
 from ..fe._assembly import System
-from ..model._parameters import Parameter, parameters
+from ..model._blanks import log_derivatives
+from ..model._parameters import GROUPS, Parameter, group_members, parameters
 from ..model._types import GearMesh, Model
 
 if TYPE_CHECKING:  # scipy.sparse is imported on first use, not with torvib
@@ -48,15 +50,16 @@ class ParameterDerivatives:
     """
 
     parameters: tuple[Parameter, ...]
-    stiffness: csr_matrix
-    mass: csr_matrix
+    stiffness: Any  # scipy.sparse.csr_matrix (imported on use)
+    mass: Any  # scipy.sparse.csr_matrix
     stiffness_rows: np.ndarray
     stiffness_cols: np.ndarray
     mass_rows: np.ndarray
     mass_cols: np.ndarray
     n_dof: int
 
-    def quadratic(self, a: np.ndarray, b: np.ndarray | None = None):
+    def quadratic(self, a: np.ndarray,
+                  b: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """a_k^T (dK/dp_j) b_k and a_k^T (dM/dp_j) b_k for every column pair and parameter.
 
         Parameters
@@ -74,12 +77,12 @@ class ParameterDerivatives:
         dm = self.mass @ (a[self.mass_rows] * b[self.mass_cols])
         return np.asarray(dk), np.asarray(dm)
 
-    def times(self, v: np.ndarray):
+    def times(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dK/dp_j) v and (dM/dp_j) v for every parameter: two ``P x n_dof`` arrays."""
         return (_times(self.stiffness, self.stiffness_rows, self.stiffness_cols, v, self.n_dof),
                 _times(self.mass, self.mass_rows, self.mass_cols, v, self.n_dof))
 
-    def matrices(self, j: int):
+    def matrices(self, j: int) -> tuple[csr_matrix, csr_matrix]:
         """dK/dp_j and dM/dp_j as sparse ``n_dof x n_dof`` matrices (for checks and tests)."""
         from scipy.sparse import csr_matrix
 
@@ -88,6 +91,14 @@ class ParameterDerivatives:
         m = self.mass[[j]].toarray().ravel()
         return (csr_matrix((k, (self.stiffness_rows, self.stiffness_cols)), shape=shape),
                 csr_matrix((m, (self.mass_rows, self.mass_cols)), shape=shape))
+
+
+def frequency_derivatives(modes: Modes, dlam: np.ndarray) -> np.ndarray:
+    """d f / d p = (d lambda / d p) / (8 pi^2 f) (paper eq. 24) of every mode row of ``dlam``
+    (``n_modes x P``); exactly 0 for rigid-body modes (their frequency stays 0)."""
+    f = modes.frequencies_hz
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
 
 
 def _times(derivative: csr_matrix, rows, cols, v, n_dof) -> np.ndarray:
@@ -347,6 +358,38 @@ def _sparse(plan: _Plan, which: str, data: np.ndarray, rows: np.ndarray, n_param
                       shape=(n_params, n_triplets))
 
 
+def _mesh_entries(model: Model, parameter: Parameter, triplets):
+    """Derivatives of a mesh's triplets: entry (a, b) is s_ab c r_a r_b, so its d ln is
+    d ln c + d ln r_a + d ln r_b (theory.md 4)."""
+    name, _, field = parameter.path.removeprefix("gear_meshes.").partition(".")
+    d_c, d_r = _mesh_log_derivatives(model.gear_meshes[name], field, parameter.value)
+    d_r = (float(d_r[0]), float(d_r[1]))
+    _, wheel_row, wheel_col, values = triplets
+    return [v * (d_c + d_r[r] + d_r[c]) for r, c, v in zip(wheel_row, wheel_col, values,
+                                                             strict=True)]
+
+
+def _expand(param, element, log_derivative, span, values, extra, n_params):
+    """The sparse P x N matrix value_t * g over the triplets t of each (parameter, element),
+    plus ``extra`` = (parameters, triplets, derivatives) given entry by entry."""
+    spans = np.asarray(span, dtype=np.intp).reshape(-1, 2)[np.asarray(element, dtype=np.intp)]
+    starts, n = spans[:, 0], spans[:, 1] - spans[:, 0]
+    # pair i covers the triplets starts[i] .. starts[i] + n[i] - 1
+    triplet = np.repeat(starts - (np.cumsum(n) - n), n) + np.arange(int(n.sum()))
+    data = np.concatenate([values[triplet] * np.repeat(np.asarray(log_derivative, float), n),
+                           np.asarray(extra[2], dtype=float)])
+    rows = np.concatenate([np.repeat(np.asarray(param, dtype=np.intp), n),
+                           np.asarray(extra[0], dtype=np.intp)])
+    triplet = np.concatenate([triplet, np.asarray(extra[1], dtype=np.intp)])
+    keep = np.flatnonzero(data != 0.0)
+    # CSR straight from entries sorted by parameter (no duplicates: distinct triplets)
+    keep = keep[np.argsort(rows[keep], kind="stable")]
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[keep], minlength=n_params))])
+    from scipy.sparse import csr_matrix
+
+    return csr_matrix((data[keep], triplet[keep], indptr), shape=(n_params, len(values)))
+
+
 def parameter_derivatives(system: System,
                           chosen: Sequence[Parameter] | None = None) -> ParameterDerivatives:
     """dK/dp and dM/dp of an assembled model for the chosen parameters (default all).
@@ -356,7 +399,7 @@ def parameter_derivatives(system: System,
     system
         The assembled model; its ``model`` gives the parameter values.
     chosen
-        Parameters from :func:`torvib.parameters.parameters` (full paths).
+        Parameters from :func:`torvib.parameters` (full paths).
 
     Returns
     -------
@@ -364,8 +407,16 @@ def parameter_derivatives(system: System,
         Exact derivatives of every triplet value (theory.md 2-4 differentiated in closed
         form); element blocks that a parameter does not touch are left out.
     """
-    model, layout = system.model, system.layout
+    model = system.model
     chosen = tuple(parameters(model) if chosen is None else chosen)
+    if model.gear_blanks or any(p.path.startswith(GROUPS + ".") for p in chosen):
+        return _general(system, chosen)
+    return _planned(system, chosen)
+
+
+def _planned(system: System, chosen: tuple[Parameter, ...]) -> ParameterDerivatives:
+    """:func:`parameter_derivatives` by the plan cached per layout and parameter set."""
+    model, layout = system.model, system.layout
     plan = _plan(system, chosen)
     values = np.array([p.value for p in chosen], dtype=float)
     g_k, g_m = np.zeros(len(plan.pair_param)), np.zeros(len(plan.pair_param))
@@ -388,5 +439,49 @@ def parameter_derivatives(system: System,
         parameters=chosen,
         stiffness=_sparse(plan, "k", k_data, plan.k_rows, n, len(system.k_values)),
         mass=_sparse(plan, "m", m_data, plan.m_rows, n, len(system.m_values)),
+        stiffness_rows=k.rows, stiffness_cols=k.cols, mass_rows=m.rows, mass_cols=m.cols,
+        n_dof=system.n_dof)
+
+
+def _general(system: System, chosen: tuple[Parameter, ...]) -> ParameterDerivatives:
+    """:func:`parameter_derivatives` parameter by parameter, for parameter groups and gear
+    blanks (``inertia: auto``), whose derivatives reach elements the plan does not know."""
+    model, layout = system.model, system.layout
+    index = {name: e for e, name in enumerate(layout.names)}
+    param, element, g_k, g_m = [], [], [], []
+    mesh = ([], [], [])
+    meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
+    for j, chosen_parameter in enumerate(chosen):
+        # a parameter group scales its members alike: d/dv = sum_i (p_i / v) d/dp_i
+        for parameter, weight in group_members(model, chosen_parameter):
+            if parameter.path.startswith("gear_meshes."):
+                name = parameter.path.split(".")[1]
+                if name not in meshes:
+                    meshes[name] = _mesh_triplets(system, index, name)
+                mesh[0].extend([j] * len(meshes[name][0]))
+                mesh[1].extend(meshes[name][0])
+                mesh[2].extend(weight * np.asarray(_mesh_entries(model, parameter,
+                                                                 meshes[name])))
+                for disk, g in log_derivatives(model, parameter.path, parameter.value):
+                    param.append(j)  # a gear blank's inertia moves with the geometry
+                    element.append(index[disk])
+                    g_k.append(0.0)
+                    g_m.append(weight * g)
+                continue
+            terms = list(_terms(model, parameter))
+            if model.gear_blanks and parameter.path.startswith("materials."):
+                terms += [(disk, 0.0, g) for disk, g in
+                          log_derivatives(model, parameter.path, parameter.value)]
+            for name, d_k, d_m in terms:
+                param.append(j)
+                element.append(index[name])
+                g_k.append(weight * d_k)
+                g_m.append(weight * d_m)
+    n = len(chosen)
+    k, m = layout.k, layout.m
+    return ParameterDerivatives(
+        parameters=chosen,
+        stiffness=_expand(param, element, g_k, k.span, system.k_values, mesh, n),
+        mass=_expand(param, element, g_m, m.span, system.m_values, ([], [], []), n),
         stiffness_rows=k.rows, stiffness_cols=k.cols, mass_rows=m.rows, mass_cols=m.cols,
         n_dof=system.n_dof)

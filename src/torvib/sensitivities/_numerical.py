@@ -2,12 +2,12 @@
 
 Finite differences (paper eq. 18-19) re-assemble and re-solve the model at p +- Delta p
 (Delta p = step |p|, or step where p = 0) and pair the perturbed modes with the reference
-modes by shape (MAC, :mod:`torvib.pairing`), so that modes that veer or swap order under the
+modes by shape (MAC, :func:`torvib.pair_modes`), so that modes that veer or swap order under the
 step are still compared with themselves. Within a cluster of close modes the shapes are not
 defined one by one: there the perturbed frequencies of the cluster are sorted, ascending at
 p + Delta p and descending at p - Delta p (the branch with the k-th smallest slope is the
 k-th lowest above p and the k-th highest below), which matches the eigenspace derivatives
-of :mod:`torvib.sensitivity` for steps large against the cluster's gap.
+of :func:`torvib.sensitivity` for steps large against the cluster's gap.
 
 The complex step evaluates the element coefficients at p + i h, so K and M are complex, and
 solves the complex eigenproblem (K - lambda M) v = 0, v^T M v = 1 (no conjugates: the
@@ -16,17 +16,20 @@ the real mode. Im(lambda) / h is d lambda / d p with an error of order h^2 and n
 subtraction, so h can be tiny (default 1e-20 relative) and the result is accurate to
 round-off for simple eigenvalues. For a cluster, the same complex matrices are projected on
 the cluster's modes: the eigenvalues of Im(D) / h, D_ab = v_a^T (K - (lambda_a + lambda_b)/2
-M) v_b (as :func:`torvib.clusters.eigenspace_derivatives`).
+M) v_b (as :func:`torvib.sensitivities._clusters.eigenspace_derivatives`).
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..analysis._pairing import pair_modes
-from ..fe._assembly import System, assemble, coefficients
+from ..fe._assembly import System, assemble, triplet_values
 from ..model._parameters import Parameter, with_values
+from ._derivatives import frequency_derivatives
 
 NEWTON_STEPS = 2
 """Newton steps of the complex eigen-solution: the first gives the O(h) part exactly (the
@@ -52,7 +55,8 @@ def _frequencies(reference: Modes, model, groups, *, descending: bool) -> np.nda
     return f
 
 
-def finite_differences(modes: Modes, chosen, groups, *, step: float,
+def finite_differences(modes: Modes, chosen: Sequence[Parameter],
+                       groups: Sequence[np.ndarray], *, step: float,
                        scheme: str) -> np.ndarray:
     """d f / d p of every mode by forward (eq. 18) or central differences.
 
@@ -61,7 +65,7 @@ def finite_differences(modes: Modes, chosen, groups, *, step: float,
     modes
         Reference solution.
     chosen
-        Parameters (:class:`torvib.parameters.Parameter`).
+        Parameters (:class:`torvib.Parameter`).
     groups
         Clusters as arrays of 0-based mode indices.
     step
@@ -95,11 +99,8 @@ def finite_differences(modes: Modes, chosen, groups, *, step: float,
 def complex_system(system: System, parameter: Parameter, h: float) -> System:
     """The system with parameter p at p + i h: complex K and M values, same layout."""
     model = with_values(system.model, {parameter.path: parameter.value + 1j * h})
-    k_coef, m_coef = coefficients(model, system.layout)
-    layout = system.layout
-    return System(model=model, layout=layout,
-                  k_values=k_coef[layout.k.coefficient] * layout.k.pattern,
-                  m_values=m_coef[layout.m.coefficient] * layout.m.pattern,
+    k_values, m_values = triplet_values(model, system.layout)
+    return System(model=model, layout=system.layout, k_values=k_values, m_values=m_values,
                   rigid_shapes=system.rigid_shapes)
 
 
@@ -154,13 +155,14 @@ def _newton_sparse(k, m, lam, shapes) -> np.ndarray:
     return out
 
 
-def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.ndarray:
+def complex_step(modes: Modes, chosen: Sequence[Parameter], needed: np.ndarray,
+                 groups: Sequence[np.ndarray], *, step: float) -> np.ndarray:
     """d f / d p of the ``needed`` modes (0-based) by the complex step.
 
     Returns ``n_modes x P`` [Hz per SI unit]; rows not needed and rigid-body modes are 0.
     """
     system = modes.system
-    lam, shapes, f = modes.eigenvalues, modes.shapes, modes.frequencies_hz
+    lam, shapes = modes.eigenvalues, modes.shapes
     in_cluster = np.concatenate([np.zeros(0, np.intp), *groups])
     simple = np.setdiff1d(needed, in_cluster)
     simple = simple[~modes.rigid[simple]]
@@ -172,10 +174,13 @@ def complex_step(modes: Modes, chosen, needed, groups, *, step: float) -> np.nda
         k, m = csys.dense() if dense else (csys.stiffness, csys.mass)
         if len(simple):
             solve = _newton_dense if dense else _newton_sparse
-            dlam[simple, j] = solve(k, m, lam[simple], shapes[:, simple]).imag / h
+            if system.constrained:  # Newton on the independent DOFs of the rigid joints
+                dlam[simple, j] = solve(system.reduce(k), system.reduce(m), lam[simple],
+                                        system.restrict(shapes[:, simple])).imag / h
+            else:
+                dlam[simple, j] = solve(k, m, lam[simple], shapes[:, simple]).imag / h
         for members in groups:
             v, pair = shapes[:, members], lam[members]
             projected = v.T @ (k @ v) - 0.5 * np.add.outer(pair, pair) * (v.T @ (m @ v))
             dlam[members, j] = np.linalg.eigvalsh(np.asarray(projected).imag / h)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
+    return frequency_derivatives(modes, dlam)

@@ -1,12 +1,13 @@
 """The smooth sub-problems of tuning: gaps between exclusion bands, constraints, SLSQP.
 
-Used by :mod:`torvib.tuning`; see its docstring for the formulation.
+Used by :func:`torvib.tune`; see :mod:`torvib.tuning._tune` for the formulation.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -16,7 +17,8 @@ from ..analysis._modal import modal
 from ..analysis._resonance import Resonance
 from ..errors import ModelError
 from ..fe._assembly import assemble
-from ..model._parameters import with_values
+from ..model._parameters import Parameter, with_values
+from ..model._types import Model, Variable
 from ..sensitivities._analytic import sensitivity
 
 INSIDE = 1e-4
@@ -28,9 +30,12 @@ ABOVE_CUTOFF = 3
 """Modes just above the cut-off that are kept above it (they must not fall into a band)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Gaps:
-    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz]."""
+    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz].
+
+    Compares by identity (it holds an array).
+    """
 
     intervals: np.ndarray
 
@@ -76,7 +81,8 @@ class Problem:
     for repeatedly at the same points.
     """
 
-    def __init__(self, model, variables, before: Resonance, gaps: Gaps, targets) -> None:
+    def __init__(self, model: Model, variables: Sequence[tuple[Parameter, Variable]],
+                 before: Resonance, gaps: Gaps, targets: Sequence[int]) -> None:
         self.model = model
         self.variables = variables
         self.paths = [p.path for p, _ in variables]
@@ -88,7 +94,7 @@ class Problem:
         self.gaps = gaps
         self.targets = tuple(targets)
         self.evaluations = 0
-        self._cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+        self._cache: dict[bytes, tuple[np.ndarray, np.ndarray | None]] = {}
         self.initial_modes = before.modes
         self.numbers, self.fixed, self.options = self._classify()
         sens = sensitivity(before.modes, parameters=self.paths, numbers=list(self.numbers))
@@ -121,9 +127,13 @@ class Problem:
     def row_of(self, number: int) -> int:
         return int(np.flatnonzero(self.numbers == number)[0])
 
-    def objective(self, values: np.ndarray) -> float:
-        x = values / self.initial_values - 1
+    def cost(self, x: np.ndarray) -> float:
+        """The objective sum_j w_j x_j^2 of relative changes x."""
         return float(np.sum(self.weights * x * x))
+
+    def objective(self, values: np.ndarray) -> float:
+        """The objective of parameter values [SI]: :meth:`cost` of their relative change."""
+        return self.cost(values / self.initial_values - 1)
 
     def side_choices(self, sides: dict[int, tuple[str, ...]] | None = None
                      ) -> list[dict[int, str]]:
@@ -209,7 +219,7 @@ class Problem:
             total += need * need / reach if reach > 0 else math.inf
         return total
 
-    def evaluate(self, x: np.ndarray):
+    def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Frequencies [Hz] of the constrained modes at x, and df/dx (``modes x params``)."""
         key = x.tobytes()
         if key not in self._cache:
@@ -221,24 +231,27 @@ class Problem:
                 self._cache[key] = (np.full(len(self.numbers), np.nan), None)
                 return self._cache[key]
             self.evaluations += 1
-            sens = sensitivity(modes, parameters=self.paths, numbers=list(self.numbers))
+            # Modes are constrained by number, and the gradient of the k-th eigenvalue is the
+            # simple formula wherever the eigenvalues are distinct (cluster_tol=0). The
+            # one-sided eigenspace derivatives of a close pair swap the slopes of two modes
+            # that approach each other, and SLSQP then never converges at a veering.
+            sens = sensitivity(modes, parameters=self.paths, numbers=list(self.numbers),
+                               cluster_tol=0.0)
             f = modes.frequencies_hz[self.numbers - 1]
             self._cache[key] = (f, sens.derivatives * self.initial_values)
         return self._cache[key]
 
     def _constraints(self, bounds):
-        rows, scale, sign = [], [], []
+        entries: list[tuple[int, float, float]] = []  # (row, 1 / bound, +1 lower, -1 upper)
         for n, (lo, hi) in sorted(bounds.items()):
             r = self.row_of(n)
             if lo > 0:
-                rows.append(r)
-                scale.append(1 / lo)
-                sign.append(1.0)
+                entries.append((r, 1 / lo, 1.0))
             if math.isfinite(hi):
-                rows.append(r)
-                scale.append(1 / hi)
-                sign.append(-1.0)
-        rows, scale, sign = np.array(rows, dtype=int), np.array(scale), np.array(sign)
+                entries.append((r, 1 / hi, -1.0))
+        rows = np.array([e[0] for e in entries], dtype=int)
+        scale = np.array([e[1] for e in entries])
+        sign = np.array([e[2] for e in entries])
 
         def fun(x):
             f, _ = self.evaluate(x)
@@ -308,15 +321,16 @@ class Problem:
         best, best_key = None, None
         for x0 in (np.clip(np.zeros(len(self.paths)), self.lower, self.upper),
                    self._start(choice)):
-            result = minimize(lambda x: float(np.sum(self.weights * x * x)), x0,
+            result = minimize(self.cost, x0,
                               jac=lambda x: 2 * self.weights * x, bounds=box,
                               constraints=[constraint], method="SLSQP",
                               options={"maxiter": 50, "ftol": 1e-10})
             x = self._restore(np.clip(result.x, self.lower, self.upper), constraint["fun"])
             g = constraint["fun"](x)
-            key = (max(0.0, -float(np.min(g, initial=0.0))), float(np.sum(self.weights * x * x)))
+            key = (max(0.0, -float(np.min(g, initial=0.0))), self.cost(x))
             if best_key is None or key < best_key:
                 best, best_key = x, key
+        assert best is not None  # two starts were tried
         # SLSQP leaves parameters that do not matter a hair off their start: put them back
         # where the constraints still hold, so that the change names only what matters.
         snapped = np.where(np.abs(best) < 1e-3, 0.0, best)
