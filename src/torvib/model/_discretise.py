@@ -14,7 +14,7 @@ from typing import overload
 
 from ..errors import ModelError
 from ._nodes import Nodes
-from ._types import Model, Shaft
+from ._types import Model, Shaft, TorqueLoad
 
 
 def _node_map(shaft: Shaft, factors: tuple[int, ...]) -> list[int]:
@@ -69,9 +69,9 @@ def refine(model: Model, factors: dict[str, tuple[int, ...]]) -> Model:
             operation, driver=ref(operation.driver),
             absorbed={ref(k): v for k, v in operation.absorbed.items()})
     orders = {n: dataclasses.replace(o, of=ref(o.of)) for n, o in model.resonance.orders.items()}
-    dampers = {n: dataclasses.replace(d, between=tuple(ref(r) for r in d.between))
+    dampers = {n: dataclasses.replace(d, between=(ref(d.between[0]), ref(d.between[1])))
                for n, d in model.dampers.items()}
-    loads = {n: dataclasses.replace(x, at=ref(x.at)) if hasattr(x, "at") else x
+    loads = {n: dataclasses.replace(x, at=ref(x.at)) if isinstance(x, TorqueLoad) else x
              for n, x in model.loads.items()}
     return dataclasses.replace(
         model, shafts=shafts, disks=disks, springs=springs, gear_meshes=meshes,

@@ -278,7 +278,7 @@ def _gear(data, path: Path) -> Gear:
                              f"the gear's node", path=dotted((*path, "inertia")))
         rim = 1.0
         if "rim" in data:
-            rim = _number_at(data, "rim", path)
+            rim = _number_at(data, "rim", path, 1.0)
             if not 0 < rim <= 1:
                 raise ModelError(f"the rim factor (the blank's inertia over a solid disk's) "
                                  f"lies in (0, 1], got {rim:g}", path=dotted((*path, "rim")))

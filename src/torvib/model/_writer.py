@@ -23,6 +23,7 @@ import io
 import json
 import math
 from pathlib import Path
+from typing import Any, cast
 
 from ..errors import ArgumentError
 from . import _files as files
@@ -154,7 +155,8 @@ def _expanded_alias(text: str, error: _Alias) -> str:
     (anchored, a_key), (alias, b_key) = sorted(
         [(pa, ka), (pb, kb)], key=lambda x: x[0].lc.key(x[1]))
     node = anchored[a_key]
-    if not isinstance(node, dict) or node.fa.flow_style() or isinstance(anchored, list):
+    flow = isinstance(node, dict) and cast(Any, node).fa.flow_style()  # ruamel's CommentedMap
+    if not isinstance(node, dict) or flow or isinstance(anchored, list):
         raise _Fallback
     lines = text.splitlines(keepends=True)
     key_line, key_col = anchored.lc.key(a_key)
