@@ -56,7 +56,38 @@ def _torvib_classes(tp, out: set) -> None:
         _torvib_classes(arg, out)
 
 
+class _Opaque:
+    """Stands for a type a module imports only for type checkers (kept lazy)."""
+
+    def __getitem__(self, _item):
+        return self
+
+    def __getattr__(self, name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return self
+
+    def __or__(self, _other):
+        return self
+
+    __ror__ = __or__
+
+    def __call__(self, *_args):
+        return self
+
+
+class _Lenient(dict):
+    """Names for the annotations: torvib's public names; anything else (such as scipy's
+    csr_matrix, imported lazily) stands opaque."""
+
+    def __missing__(self, key):
+        if key.startswith("__"):  # pytest looks for __tracebackhide__ in frame locals
+            raise KeyError(key)
+        return _Opaque()
+
+
 def test_every_type_a_public_name_refers_to_is_public():
+    names = _Lenient(vars(torvib))
     missing, seen, todo = [], set(), [getattr(torvib, n) for n in torvib.__all__]
     while todo:
         obj = todo.pop()
@@ -64,7 +95,7 @@ def test_every_type_a_public_name_refers_to_is_public():
             continue
         seen.add(id(obj))
         found: set = set()
-        for hint in typing.get_type_hints(obj).values():
+        for hint in typing.get_type_hints(obj, localns=names).values():
             _torvib_classes(hint, found)
         for cls in found:
             if getattr(torvib, cls.__name__, None) is not cls:

@@ -36,6 +36,10 @@ OUTPUT_OPTIONS = {
     "json": ("--json", "the JSON output", None),
     "plot": ("--plot", "the plot", PLOT_SUFFIXES),
     "output": ("-o/--output", "the tuned model", MODEL_SUFFIXES),
+    # outputs of commands still to come (reports, tables): checked the same way
+    "html": ("--html", "the HTML report", (".html", ".htm")),
+    "report": ("--report", "the report", None),
+    "csv": ("--csv", "the table", (".csv",)),
     "history": ("--history", "the history", (".csv",)),
 }
 
@@ -121,7 +125,7 @@ def check_outputs(args: argparse.Namespace) -> None:
             continue
         target = check_output(text, flag=flag, what=what, suffixes=suffixes, inputs=inputs,
                               others=seen, force=force, stdout=(dest == "json"))
-        if target is not None:
+        if target is not None and text is not None:
             _APPROVED[text] = target
             if target.path is not None:
                 seen.append((flag, target.path))

@@ -67,10 +67,10 @@ class Structure:
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
     free_starts: tuple[int, ...]
-    c: Pattern | None = None
-    tk: Pattern | None = None
-    tc: Pattern | None = None
-    torque_element: np.ndarray | None = None
+    c: Pattern
+    tk: Pattern
+    tc: Pattern
+    torque_element: np.ndarray
     torque_rows: tuple[tuple[int, int], ...] = ()
     reduced: np.ndarray = None  # type: ignore[assignment]
     n_free: int = 0
@@ -78,7 +78,7 @@ class Structure:
 
     @property
     def n_torques(self) -> int:
-        return 0 if self.torque_element is None else len(self.torque_element)
+        return len(self.torque_element)
 
     def __post_init__(self) -> None:
         freeze_fields(self, "mesh_dofs")
@@ -165,7 +165,8 @@ def _two_node(builder: _Builder, ends) -> None:
 def _build(model: Model, nodes: Nodes) -> Structure:
     k, m, c = _Builder(), _Builder(), _Builder()
     torques = _Torques()
-    names, kinds = [], []
+    names: list[str] = []
+    kinds: list[str] = []
     for name, shaft in model.shafts.items():
         first = nodes.shaft_offsets[name]
         for index, section in enumerate(shaft.sections):

@@ -12,7 +12,7 @@ import dataclasses
 import itertools
 import operator
 from collections import OrderedDict
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -187,8 +187,9 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
         for (_, prefixes), (fields, keep) in zip(runs, kept, strict=True):
             paths = [(prefix, name) for prefix, own in zip(prefixes(), fields, strict=True)
                      for name in own]
-            flags = keep if keep is not None else itertools.repeat(True, len(paths))
-            for (prefix, name), k in zip(paths, flags, strict=True):
+            marks: Iterable[bool] = keep if keep is not None else itertools.repeat(True,
+                                                                                  len(paths))
+            for (prefix, name), k in zip(paths, marks, strict=True):
                 if k:
                     out.append(Parameter(f"{prefix}.{name}", next(value), FIELD_KINDS[name]))
         _CATALOGUES[tuple(key)] = _Catalogue(tuple(out), bits)
@@ -276,9 +277,9 @@ def convert_groups(model: Model) -> Model:
     return dataclasses.replace(model, parameter_groups=groups)
 
 
-def expand_groups(model: Model, values: dict[str, float]) -> dict[str, float]:
+def expand_groups(model: Model, values: Mapping[str, Any]) -> dict[str, Any]:
     """Values [SI] by full path with each group's value turned into its members' values."""
-    out: dict[str, float] = {}
+    out: dict[str, Any] = {}
     catalogue = {p.path: p for p in parameters(model)}
     for path, value in values.items():
         if path.startswith(GROUPS + "."):

@@ -286,7 +286,7 @@ def _gear(data, path: Path) -> Gear:
                              f"the gear's node", path=dotted((*path, "inertia")))
         rim = 1.0
         if "rim" in data:
-            rim = _number(data["rim"], (*path, "rim"))
+            rim = _number_at(data, "rim", path, 1.0)
             if not 0 < rim <= 1:
                 raise ModelError(f"the rim factor (the blank's inertia over a solid disk's) "
                                  f"lies in (0, 1], got {rim:g}", path=dotted((*path, "rim")))
@@ -400,7 +400,11 @@ def _damping(data, path: Path) -> Damping:
     return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
 
 
-def _number_at(data: dict, key: str, path: Path, default=None) -> float | None:
+@overload
+def _number_at(data: dict, key: str, path: Path, default: float) -> float: ...
+@overload
+def _number_at(data: dict, key: str, path: Path, default: None = None) -> float | None: ...
+def _number_at(data: dict, key: str, path: Path, default: float | None = None) -> float | None:
     """A plain number at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
@@ -501,10 +505,9 @@ def _excitation(data, path: Path) -> Excitation:
     return Excitation(frequency_hz=value)
 
 
-def _number(value, path: Path) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ModelError(f"expected a number, got {_describe(value)}", path=dotted(path))
-    return float(value)
+def _order_number(value, path: Path) -> float:
+    """An order or a harmonic: a plain number within the limits of an order."""
+    return limits.plain(value, "order", path=dotted(path))
 
 
 def _orders(data, path: Path) -> dict[str, Order]:
@@ -531,7 +534,7 @@ def _orders(data, path: Path) -> dict[str, Order]:
             raise ModelError(f"poles must be an even whole number of 2 or more, got "
                              f"{data['poles']!r}", path=dotted((*path, "poles")))
         if isinstance(harmonics, list):
-            steps = [_number(h, (*path, "harmonics", i)) for i, h in enumerate(harmonics)]
+            steps = [_order_number(h, (*path, "harmonics", i)) for i, h in enumerate(harmonics)]
         else:
             steps = [float(k) for k in range(1, (_integer(data, "harmonics", path, 1) or 1) + 1)]
         return {f"{name} x{h:g}": Order(of=of, order=h * poles / 2.0) for h in steps}
@@ -542,9 +545,9 @@ def _orders(data, path: Path) -> dict[str, Order]:
                              path=dotted((*path, "harmonics")))
         if not order:
             raise ModelError("expected at least one order", path=dotted((*path, "order")))
-        values = [_number(o, (*path, "order", i)) for i, o in enumerate(order)]
+        values = [_order_number(o, (*path, "order", i)) for i, o in enumerate(order)]
     else:
-        base = _number(order, (*path, "order"))
+        base = _order_number(order, (*path, "order"))
         if harmonics is None:
             return {name: Order(of=of, order=base)}
         count = _integer(data, "harmonics", path)

@@ -137,8 +137,7 @@ def write_atomic(path: str | Path, write: str | Callable[[IO[Any]], object], *,
     except OSError as exc:
         raise ModelError(f"cannot write '{path}': {exc.strerror}") from None
     try:
-        with os.fdopen(fd, "wb" if binary else "w",
-                       **({} if binary else {"encoding": "utf-8"})) as stream:
+        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")) as stream:
             write(stream)
             stream.flush()
             os.fsync(stream.fileno())

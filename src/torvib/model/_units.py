@@ -19,7 +19,7 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 from ..errors import ModelError, ModelWarning
 
@@ -112,6 +112,10 @@ COMMON_UNITS: dict[str, dict[str, float]] = {
     "fraction": {"%": 0.01},
     "frequency": {"Hz": 1.0},
     "speed": {"rpm": 1.0, "rev/s": 60.0, "rad/s": 9.549296585513721},
+    # the transient section's times, torques and S-N stresses
+    "time": {"s": 1.0, "ms": 0.001},
+    "torque": {"N*m": 1.0, "kN*m": 1000.0, "MN*m": 1000000.0},
+    "stress": {"Pa": 1.0, "kPa": 1000.0, "MPa": 1000000.0, "GPa": 1000000000.0},
 }
 """The commonest unit spellings of each kind (by name) and pint's own factor to the unit
 :func:`parse` returns (SI; rpm for a speed), so that a model written in them is read without
@@ -388,7 +392,8 @@ def plausibility(value: object, si: float, kind: Kind, *, key: str,
     else:
         number = f"{value:g}"
         shown = f"{number} is {number} {kind.si_unit}"
-        options = [f"{number} {u}" for u in limits.alternatives if fits(float(value), u)]
+        options = [f"{number} {u}" for u in limits.alternatives
+                   if fits(float(cast(float, value)), u)]
     hint = (f"; did you mean {options[0]}?" if options
             else "; check the value and its unit")
     return ModelWarning(f"{field}: {shown} (drivetrains use {limits.text}){hint}", path=path)

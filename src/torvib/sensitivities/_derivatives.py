@@ -222,8 +222,15 @@ def _plan(system: System, chosen: tuple[Parameter, ...]) -> _Plan:
         return hit
     model, layout = system.model, system.layout
     index = {name: e for e, name in enumerate(layout.names)}
-    pair_param, element, code, sections = [], [], [], []
-    meshes, mesh_entry, mesh_triplet, wheel_row, wheel_col = [], [], [], [], []
+    pair_param: list[Any] = []
+    element: list[Any] = []
+    code: list[Any] = []
+    sections: list[Any] = []
+    meshes: list[Any] = []
+    mesh_entry: list[Any] = []
+    mesh_triplet: list[Any] = []
+    wheel_row: list[Any] = []
+    wheel_col: list[Any] = []
     mesh_layout: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, parameter in enumerate(chosen):
         group, _, rest = parameter.path.partition(".")
@@ -346,11 +353,15 @@ def _sparse(plan: _Plan, which: str, data: np.ndarray, rows: np.ndarray, n_param
         # CSR straight from entries sorted by parameter (no duplicates: distinct triplets)
         keep = keep[np.argsort(rows[keep], kind="stable")]
         indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[keep], minlength=n_params))])
-        known = plan.sparsity[which] = (nonzero, keep, indptr)
-    _, keep, indptr = known
-    triplets = plan.k_triplets if which == "k" else plan.m_triplets
+        triplets = (plan.k_triplets if which == "k" else plan.m_triplets)[keep]
+        # the index type scipy would choose (it scans int64 indices to downcast them)
+        small = max(n_triplets, len(keep)) < np.iinfo(np.int32).max
+        index_type = np.int32 if small else np.int64
+        known = plan.sparsity[which] = (nonzero, keep, triplets.astype(index_type),
+                                        indptr.astype(index_type))
+    _, keep, triplets, indptr = known
     # copies: a matrix may sort its indices in place, and the plan's must stay as they are
-    return csr_matrix((data[keep], triplets[keep], indptr.copy()),
+    return csr_matrix((data[keep], triplets.copy(), indptr.copy()),
                       shape=(n_params, n_triplets))
 
 
@@ -445,7 +456,7 @@ def _general(system: System, chosen: tuple[Parameter, ...]) -> ParameterDerivati
     model, layout = system.model, system.layout
     index = {name: e for e, name in enumerate(layout.names)}
     param, element, g_k, g_m = [], [], [], []
-    mesh = ([], [], [])
+    mesh: tuple[list[int], list[int], list[float]] = ([], [], [])
     meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, chosen_parameter in enumerate(chosen):
         # a parameter group scales its members alike: d/dv = sum_i (p_i / v) d/dp_i
