@@ -4,7 +4,7 @@
 name: Cement mill side drive, 6 MW (representative)
 
 materials:
-  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3}
+  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3, allowable_shear_stress: 30 MPa}
 
 shafts:
   input:
@@ -45,7 +45,8 @@ disks:
 
 springs:
   motor_shaft: {between: [motor, coupling_motor_half], stiffness: 28 MN*m/rad}
-  pencoflex: {between: [coupling_motor_half, input.coupling], stiffness: 2.5 MN*m/rad}
+  pencoflex: {between: [coupling_motor_half, input.coupling], stiffness: 2.5 MN*m/rad,
+              relative_damping: 0.6, rated_vibratory_torque: 20 kN*m}
   # each output pinion sits on its shaft on a gear coupling (an inner gear mesh whose teeth
   # all engage at once: a stiff torsional spring, no mesh-frequency excitation)
   gear_coupling_a: {between: [output_a.gear_coupling, pinion_a], stiffness: 900 MN*m/rad}
@@ -86,7 +87,20 @@ gear_meshes:
 operation:
   driver: motor
   speed: 990 rpm
+  power: 6 MW
 
 resonance:
   mesh_harmonics: 3
   separation_margin: 10 %
+
+damping: {modal: 1.5 %}
+
+# harmonic excitations for `torvib response`: transmission errors of the meshes (amplitudes of
+# mesh harmonics 1, 2, 3) and the motor's torque pulsation at twice the line frequency
+loads:
+  stage_1_te: {mesh: stage_1, transmission_error: [4 um, 1.5 um, 0.6 um]}
+  stage_2a_te: {mesh: stage_2a, transmission_error: [6 um, 2 um, 1 um]}
+  stage_2b_te: {mesh: stage_2b, transmission_error: [6 um, 2 um, 1 um]}
+  girth_a_te: {mesh: girth_a, transmission_error: [15 um, 5 um, 2 um]}
+  girth_b_te: {mesh: girth_b, transmission_error: [15 um, 5 um, 2 um]}
+  motor_2f: {at: motor, torque: 290 N*m, frequency: 100 Hz}

@@ -9,10 +9,11 @@ The pipeline, one function a stage::
     check = torvib.resonance(model)                           # -> separation margins
     sens = torvib.sensitivity(modes)                          # -> df/dp, relative
     tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
+    forced = torvib.response(model)                           # -> vibratory torques, checks
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-then :mod:`torvib.plot` and :mod:`torvib.cli`.
+:mod:`torvib.forced`, then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
 from importlib.metadata import PackageNotFoundError
@@ -20,6 +21,7 @@ from importlib.metadata import version as _version
 
 from .analysis import (
     Crossing,
+    DampedModes,
     ExcitationLine,
     Excitations,
     FrequencyBands,
@@ -30,6 +32,7 @@ from .analysis import (
     Resonance,
     check,
     crossings,
+    damped_modes,
     excitations,
     fixed_bands,
     frequency_bands,
@@ -57,6 +60,17 @@ from .fe import (
     kinematics,
     static_torques,
     torque_rows,
+)
+from .forced import (
+    Contribution,
+    ElementResponse,
+    FrequencyResponse,
+    HarmonicLoad,
+    LimitCheck,
+    ResonanceCrossing,
+    Response,
+    frf,
+    response,
 )
 from .model import (
     GROUND,
@@ -118,21 +132,27 @@ __all__ = [
     "GROUND",
     "Change",
     "Cluster",
+    "Contribution",
     "Crossing",
+    "DampedModes",
     "Damper",
     "Damping",
     "DampingMatrices",
     "Disk",
     "Element",
+    "ElementResponse",
     "Excitation",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
+    "FrequencyResponse",
     "Gaps",
     "Gear",
     "GearMesh",
+    "HarmonicLoad",
     "Kinematics",
     "LeftOut",
+    "LimitCheck",
     "Material",
     "ModalDamping",
     "ModeCheck",
@@ -145,7 +165,9 @@ __all__ = [
     "Parameter",
     "ParameterDerivatives",
     "Resonance",
+    "ResonanceCrossing",
     "ResonanceSpec",
+    "Response",
     "Section",
     "Sensitivity",
     "Shaft",
@@ -170,6 +192,7 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
+    "damped_modes",
     "damping_coefficients",
     "damping_matrices",
     "excitations",
@@ -178,6 +201,7 @@ __all__ = [
     "finite_differences",
     "fixed_bands",
     "frequency_bands",
+    "frf",
     "kinematics",
     "load",
     "loads",
@@ -194,6 +218,7 @@ __all__ = [
     "relative_difference",
     "resolve",
     "resonance",
+    "response",
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",

@@ -1,6 +1,7 @@
 """Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._damped import DampedModes, damped_modes
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
 from ._modal_damping import ModalDamping, modal_damping
@@ -19,6 +20,7 @@ from ._resonance import (
 
 __all__ = [
     "Crossing",
+    "DampedModes",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
@@ -29,6 +31,7 @@ __all__ = [
     "Resonance",
     "check",
     "crossings",
+    "damped_modes",
     "excitations",
     "fixed_bands",
     "frequency_bands",

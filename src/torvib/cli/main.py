@@ -14,10 +14,12 @@ from ..errors import ModelError, ModelWarning
 from . import common
 from . import modal as modal_command
 from . import resonance as resonance_command
+from . import response as response_command
 from . import sensitivity as sensitivity_command
 from . import tune as tune_command
 
-COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
+COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
+            response_command]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -26,7 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
-        "sensitivity and tuning.",
+        "sensitivity, tuning and forced response.",
     )
     parser.add_argument("--version", action="version", version=f"torvib {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)

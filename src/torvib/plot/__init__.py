@@ -4,8 +4,10 @@ matplotlib is imported inside each function (importing torvib never imports it);
 computed here beyond layout, and no function calls ``show()``: each returns its figure.
 """
 
+from .forced import frf_plot, response_plot
 from .modes import mode_shapes
 from .resonance import campbell_diagram, frequency_chart
 from .sensitivity import sensitivity_bars
 
-__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes", "sensitivity_bars"]
+__all__ = ["campbell_diagram", "frequency_chart", "frf_plot", "mode_shapes", "response_plot",
+           "sensitivity_bars"]

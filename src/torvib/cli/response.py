@@ -1,0 +1,230 @@
+"""``torvib response``: damped steady-state vibratory torque and stress, checks, FRF."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .common import out, positive_int, save_figure, write_json
+
+
+def add_parsers(subparsers) -> None:
+    p = subparsers.add_parser(
+        "response", help="damped forced response: vibratory torque and stress per element",
+        description="Steady-state forced response to the model's loads (transmission errors, "
+        "harmonic torques) over the speed range: vibratory torque, stress and static torque "
+        "of every element, the largest contributions and the checks against the limits. "
+        "With --frf: receptances and element torques per unit torque at one node. Exit "
+        "status 1 with --strict when a check fails.")
+    p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
+    p.add_argument("--speeds", metavar="LOW:HIGH:N",
+                   help="driver speeds [rpm], e.g. 600:1000:401 (default: the operating "
+                   "range, 201 speeds, or the operating speed)")
+    p.add_argument("--frf", metavar="NODE",
+                   help="frequency response to a unit harmonic torque at NODE")
+    p.add_argument("--frequencies", metavar="LOW:HIGH:N",
+                   help="frequencies [Hz] of --frf, e.g. 1:500:1000")
+    p.add_argument("--top", type=positive_int, metavar="N",
+                   help="show only the N elements closest to their limits (default: all in "
+                   "the table, 6 in the plot)")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="vibratory torque (or stress over limit) against speed, contributions "
+                   "at the worst speed; with --frf a Bode magnitude plot")
+    p.add_argument("--strict", action="store_true",
+                   help="exit status 1 when a check fails")
+    p.set_defaults(run=run_response)
+
+
+def _range(text: str, flag: str, *, what: str) -> tuple[float, float, int]:
+    from ..errors import ModelError
+
+    parts = text.split(":")
+    try:
+        low, high, count = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ModelError(f"{flag} {text}: expected LOW:HIGH:N with {what}, e.g. "
+                         f"{'600:1000:401' if flag == '--speeds' else '1:500:1000'}") from None
+    if not (math.isfinite(low) and math.isfinite(high) and 0 <= low < high and count >= 2):
+        raise ModelError(f"{flag} {text}: need 0 <= LOW < HIGH and N >= 2")
+    if flag == "--frequencies" and low == 0:
+        raise ModelError(f"{flag} {text}: frequencies start above 0 Hz (0 Hz is static)")
+    return low, high, count
+
+
+def _ranked(result) -> list:
+    """Elements by how close they come to their limit (utilisation), then by torque."""
+    return sorted(result.elements, key=lambda e: (-(e.utilisation or -1.0),
+                                                  -e.max_torque_amplitude))
+
+
+def _contributions(e, count: int = 2) -> str:
+    total = sum(c.torque_amplitude for c in e.contributions) or 1.0
+    parts = []
+    for c in e.contributions[:count]:
+        name = c.load if len([x for x in e.contributions if x.load == c.load]) == 1 and \
+            c.harmonic == 1 else f"{c.load} x{c.harmonic}"
+        parts.append(f"{name} {100 * c.torque_amplitude / total:.0f}%")
+    return ", ".join(parts)
+
+
+def _check_text(e, checks: dict) -> str:
+    c = checks.get(e.name)
+    if c is None:
+        return ""
+    verdict = "ok" if c.ok else "FAIL"
+    if e.kind == "shaft section":
+        return f"{100 * c.value / c.limit:.0f}% of {c.limit / 1e6:g} MPa {verdict}"
+    if e.kind == "spring":
+        return f"{100 * c.value / c.limit:.0f}% of {c.limit / 1e3:g} kN*m {verdict}"
+    return (f"{100 * c.value / c.limit:.0f}% of static: "
+            + ("no reversal ok" if c.ok else "torque reversal FAIL"))
+
+
+def response_table(result, *, top: int | None = None) -> str:
+    speeds = result.speeds_rpm
+    where = (f"at {speeds[0]:g} rpm" if len(speeds) == 1 else
+             f"over {speeds[0]:g}..{speeds[-1]:g} rpm ({len(speeds)} speeds"
+             + (", maxima refined)" if result.refined else ")"))
+    lines = [f"{result.model}: forced response {where}",
+             f"  solver: {result.solver}",
+             f"  damping: {result.damping}"]
+    if result.undamped:
+        lines.append("  UNDAMPED: the model has no damping; the response is undamped")
+    checks = {c.element: c for c in result.checks}
+    rows = _ranked(result)[:top] if top else list(result.elements)
+    table = [("element", "kind", "max torque", "at rpm", "stress", "static", "largest "
+              "contributions", "check")]
+    for e in rows:
+        table.append((
+            e.name, e.kind, f"{e.max_torque_amplitude / 1e3:.4g} kN*m",
+            f"{e.speed_at_max_rpm:.1f}",
+            "" if e.max_stress_amplitude is None else f"{e.max_stress_amplitude / 1e6:.3g} MPa",
+            "" if e.static_torque is None else f"{e.static_torque / 1e3:.4g} kN*m",
+            _contributions(e), _check_text(e, checks)))
+    widths = [max(len(r[i]) for r in table) for i in range(len(table[0]))]
+    right = {2, 3, 4, 5}
+    for r in table:
+        lines.append("  " + "  ".join(
+            (cell.rjust(w) if i in right else cell.ljust(w))
+            for i, (cell, w) in enumerate(zip(r, widths, strict=True))).rstrip())
+    failed = [c for c in result.checks if not c.ok]
+    lines.append(f"  checks: {len(result.checks) - len(failed)} passed, {len(failed)} failed"
+                 + (": " + ", ".join(f"{c.element} ({c.criterion})" for c in failed)
+                    if failed else ""))
+    if any(e.max_torque_peak is not None for e in result.elements):
+        lines.append("  torque peaks: waveform synthesis over one period of the fundamental "
+                     "(JSON torque_peak)")
+    return "\n".join(lines)
+
+
+def _floats(values) -> list | None:
+    if values is None:
+        return None
+    return [float(v) if np.isfinite(v) else None for v in np.asarray(values)]
+
+
+def _opt(value) -> float | None:
+    return None if value is None or not np.isfinite(value) else float(value)
+
+
+def response_json(result) -> dict:
+    return {
+        "model": result.model,
+        "speeds_rpm": _floats(result.speeds_rpm),
+        "solver": result.solver,
+        "damping": result.damping,
+        "undamped": result.undamped,
+        "refined": result.refined,
+        "elements": [{
+            "name": e.name, "kind": e.kind,
+            "torque_amplitude": _floats(e.torque_amplitude),
+            "max_torque_amplitude": _opt(e.max_torque_amplitude),
+            "speed_at_max_rpm": _opt(e.speed_at_max_rpm),
+            "torque_peak": _floats(e.torque_peak),
+            "max_torque_peak": _opt(e.max_torque_peak),
+            "static_torque": _opt(e.static_torque),
+            "stress_amplitude": _floats(e.stress_amplitude),
+            "max_stress_amplitude": _opt(e.max_stress_amplitude),
+            "force_amplitude": _floats(e.force_amplitude),
+            "max_force_amplitude": _opt(e.max_force_amplitude),
+            "limit": _opt(e.limit),
+            "contributions": [{"load": c.load, "harmonic": c.harmonic, "order": c.order,
+                               "frequency_hz": c.frequency_hz,
+                               "torque_amplitude": c.torque_amplitude,
+                               "phase_deg": c.phase_deg} for c in e.contributions],
+        } for e in result.elements],
+        "checks": [{"element": c.element, "criterion": c.criterion, "value": c.value,
+                    "limit": c.limit, "ok": c.ok, "speed_rpm": c.speed_rpm}
+                   for c in result.checks],
+        "crossings": [{"excitation": c.excitation, "mode": c.mode,
+                       "frequency_hz": c.frequency_hz, "speed_rpm": c.speed_rpm}
+                      for c in result.crossings],
+    }
+
+
+def frf_json(result) -> dict:
+    return {
+        "input": result.input,
+        "frequencies_hz": _floats(result.frequencies_hz),
+        "solver": result.solver,
+        "nodes": [{"label": label, "receptance": _floats(np.abs(result.receptance[i])),
+                   "phase_deg": _floats(np.degrees(np.angle(result.receptance[i])))}
+                  for i, label in enumerate(result.labels)],
+        "elements": [{"name": name, "kind": kind,
+                      "torque_per_unit_torque": _floats(result.torque_per_unit_torque[i])}
+                     for i, (name, kind) in enumerate(zip(result.element_names,
+                                                          result.element_kinds, strict=True))],
+    }
+
+
+def frf_table(result, *, top: int | None = None) -> str:
+    f = result.frequencies_hz
+    lines = [f"frequency response to a unit torque at {result.input}, {f[0]:g}..{f[-1]:g} Hz "
+             f"({len(f)} frequencies)", f"  solver: {result.solver}",
+             "  element                      peak |T/T_in|  at Hz"]
+    order = np.argsort(-result.torque_per_unit_torque.max(axis=1))
+    for i in order[:top] if top else order:
+        k = int(np.argmax(result.torque_per_unit_torque[i]))
+        lines.append(f"  {result.element_names[i]:<28} {result.torque_per_unit_torque[i, k]:>13.4g}"
+                     f"  {f[k]:.4g}")
+    return "\n".join(lines)
+
+
+def run_response(args) -> int:
+    from .. import load
+    from ..errors import ModelError
+    from ..forced import frf, response
+
+    model = load(args.model)
+    if args.frf is not None or args.frequencies is not None:
+        if args.frf is None or args.frequencies is None:
+            raise ModelError("--frf NODE and --frequencies LOW:HIGH:N go together")
+        if args.speeds is not None:
+            raise ModelError("--speeds does not apply to --frf (give --frequencies)")
+        result = frf(model, args.frf, _range(args.frequencies, "--frequencies",
+                                             what="frequencies in Hz"))
+        if args.json:
+            write_json(frf_json(result), args.json)
+        if args.json != "-":
+            out(frf_table(result, top=args.top), args)
+        if args.plot:
+            from ..plot import frf_plot
+
+            save_figure(frf_plot(result, top=args.top or 6), args.plot)
+        return 0
+    speeds = None if args.speeds is None else _range(args.speeds, "--speeds",
+                                                    what="speeds in rpm")
+    result = response(model, speeds_rpm=speeds)
+    if args.json:
+        write_json(response_json(result), args.json)
+    if args.json != "-":
+        out(response_table(result, top=args.top), args)
+    if args.plot:
+        from ..plot import response_plot
+
+        save_figure(response_plot(result, top=args.top or 6), args.plot)
+    return 1 if args.strict and not result.passed else 0

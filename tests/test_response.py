@@ -1,0 +1,318 @@
+"""Forced response against closed forms (dynamics.md 2), invariants and cross-checks."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import torvib
+from torvib import ModelError, ModelWarning
+from torvib.analysis import modal_damping
+from torvib.fe import damping_matrices
+from torvib.forced._combine import multiples, waveform_peak
+from torvib.forced._response import Engine
+
+J, K = 2.0, 8.0e5                 # one inertia on a spring to the frame
+F_N = math.sqrt(K / J) / (2 * math.pi)
+
+
+def single(damping: str = "damping: {modal: 2 %}", spring_extra: str = "", load: str = "",
+           speed: str = "speed: 1000 rpm"):
+    return torvib.loads(f"""
+name: single
+{damping}
+disks:
+  j: {{inertia: {J} kg*m^2}}
+springs:
+  k: {{between: [j, ground], stiffness: {K} N*m/rad{spring_extra}}}
+operation: {{driver: j, {speed}}}
+loads:
+{load or f"  t: {{at: j, torque: 100 N*m, frequency: {F_N!r} Hz}}"}
+""")
+
+
+def test_single_inertia_modal_damping_at_resonance():
+    # |T_k / T_0| = 1 / (2 zeta) at r = 1 (modal damping is not attributed to the spring)
+    r = torvib.response(single())
+    assert r.element("k").max_torque_amplitude == pytest.approx(100 / (2 * 0.02), rel=1e-9)
+
+
+def test_single_inertia_sweep_peak_refined_on_a_coarse_grid():
+    # order 1 of the inertia's own speed, 5 speeds only: the peak 1/(2 zeta sqrt(1 - zeta^2))
+    # at r = sqrt(1 - 2 zeta^2) is found by the refinement at the crossing
+    zeta = 0.02
+    n_res = 60 * F_N
+    model = single(load="  t: {at: j, torque: 100 N*m, order: 1}",
+                   speed=f"speed: {{min: {0.5 * n_res}, max: {1.5 * n_res}}}")
+    r = torvib.response(model, speeds_rpm=(0.5 * n_res, 1.5 * n_res, 5))
+    e = r.element("k")
+    assert e.max_torque_amplitude == pytest.approx(100 / (2 * zeta * math.sqrt(1 - zeta**2)),
+                                                   rel=1e-6)
+    assert e.speed_at_max_rpm == pytest.approx(n_res * math.sqrt(1 - 2 * zeta**2), rel=1e-4)
+    assert len(e.torque_amplitude) == 5 and r.refined
+
+
+def test_single_inertia_loss_factor():
+    # hysteretic: Z = k (1 + i eta) - omega^2 J; at r = 1, k |x| / T0 = 1/eta, and the
+    # spring's own torque |k (1 + i eta) x| = sqrt(1 + eta^2) / eta T0
+    eta = 0.05
+    model = single(damping="", spring_extra=f", loss_factor: {eta}")
+    r = torvib.response(model)
+    assert r.element("k").max_torque_amplitude == pytest.approx(
+        100 * math.sqrt(1 + eta**2) / eta, rel=1e-9)
+    h = torvib.frf(model, "j", [F_N])
+    assert K * abs(h.receptance[0, 0]) == pytest.approx(1 / eta, rel=1e-9)
+
+
+def two_inertias(form: str):
+    return torvib.loads(f"""
+name: two
+disks:
+  a: {{inertia: 3 kg*m^2}}
+  b: {{inertia: 5 kg*m^2}}
+springs:
+  k: {{between: [a, b], stiffness: 2e5 N*m/rad{", damping: 40 N*m*s/rad" if form == "spring"
+                                              else ""}}}
+{"dampers: {c: {between: [a, b], coefficient: 40 N*m*s/rad}}" if form == "damper" else ""}
+operation: {{driver: a, speed: 100 rpm}}
+loads:
+  t: {{at: a, torque: 10 N*m, frequency: 30 Hz}}
+""")
+
+
+@pytest.mark.parametrize("form", ["spring", "damper"])
+def test_two_inertias_with_a_shaft_damper(form):
+    # mu D'' + c D' + k D = T J2/(J1+J2), mu = J1 J2/(J1+J2): D = relative twist
+    j1, j2, k, c, t = 3.0, 5.0, 2e5, 40.0, 10.0
+    w = 2 * math.pi * 30
+    mu = j1 * j2 / (j1 + j2)
+    d = t * j2 / (j1 + j2) / (k - w**2 * mu + 1j * w * c)
+    r = torvib.response(two_inertias(form))
+    if form == "spring":   # the spring carries k D + i omega c D
+        assert r.element("k").max_torque_amplitude == pytest.approx(abs((k + 1j * w * c) * d),
+                                                                    rel=1e-9)
+    else:
+        assert r.element("k").max_torque_amplitude == pytest.approx(abs(k * d), rel=1e-9)
+        assert r.element("c").max_torque_amplitude == pytest.approx(abs(1j * w * c * d),
+                                                                    rel=1e-9)
+        assert r.element("c").kind == "damper"
+    assert not r.undamped
+
+
+GEARED = """
+name: geared pair
+damping: {modal: 3 %}
+disks:
+  motor: {inertia: 20 kg*m^2}
+  pinion: {inertia: 0.5 kg*m^2}
+  wheel: {inertia: 8 kg*m^2}
+  load: {inertia: 300 kg*m^2}
+springs:
+  input: {between: [motor, pinion], stiffness: 2e6 N*m/rad}
+  output: {between: [wheel, load], stiffness: 3e7 N*m/rad}
+gear_meshes:
+  g:
+    pinion: {at: pinion, teeth: 20, radius: 100 mm}
+    wheel: {at: wheel, teeth: 80, radius: 400 mm}
+    mesh_stiffness: 2 GN/m
+    pressure_angle: 20 deg
+    helix_angle: 10 deg
+operation: {driver: motor, speed: 900 rpm}
+loads:
+  te: {mesh: g, transmission_error: [5 um]}
+"""
+
+
+def test_geared_pair_against_reflected_equivalent_with_te():
+    # Reflected to the pinion side (i = 4): wheel-side J / i^2, k / i^2, the mesh a spring
+    # k_m = k_G g^2 r_p^2 between the pinion and the reflected wheel psi = r_w phi_w / r_p
+    # (external mesh, s = +1: the wheel turns the other way). The TE e acts as the torque
+    # pair +-k_G g r_p e on them.
+    geared = torvib.loads(GEARED)
+    g = math.cos(math.radians(20)) * math.cos(math.radians(10))
+    k_m = 2e9 * g**2 * 0.1**2
+    t_e = 2e9 * g * 0.1 * 5e-6
+    f_mesh = 20 * 900 / 60
+    # with psi = -phi_w r_w / r_p the mesh twist is phi_p - psi; the TE load is
+    # +t_e on the pinion and -t_e on psi (phase 180 deg)
+    reflected = torvib.loads(f"""
+name: reflected
+damping: {{modal: 3 %}}
+disks:
+  motor: {{inertia: 20 kg*m^2}}
+  pinion: {{inertia: 0.5 kg*m^2}}
+  wheel: {{inertia: {8 / 16} kg*m^2}}
+  load: {{inertia: {300 / 16} kg*m^2}}
+springs:
+  input: {{between: [motor, pinion], stiffness: 2e6 N*m/rad}}
+  mesh: {{between: [wheel, pinion], stiffness: {k_m!r} N*m/rad}}
+  output: {{between: [wheel, load], stiffness: {3e7 / 16!r} N*m/rad}}
+operation: {{driver: motor, speed: 900 rpm}}
+loads:
+  plus: {{at: pinion, torque: {t_e!r} N*m, frequency: {f_mesh} Hz}}
+  minus: {{at: wheel, torque: {t_e!r} N*m, frequency: {f_mesh} Hz, phase: 180 deg}}
+""")
+    a, b = torvib.response(geared), torvib.response(reflected)
+    assert a.element("input").max_torque_amplitude == pytest.approx(
+        b.element("input").max_torque_amplitude, rel=1e-9)
+    # wheel-side torques are i times the reflected ones
+    assert a.element("output").max_torque_amplitude == pytest.approx(
+        4 * b.element("output").max_torque_amplitude, rel=1e-9)
+    # the mesh force is the pinion torque over g r_p
+    assert a.element("g").max_force_amplitude == pytest.approx(
+        a.element("g").max_torque_amplitude / (g * 0.1), rel=1e-12)
+
+
+def _damped_model():
+    return torvib.loads("""
+name: damped chain
+damping: {modal: {default: 2 %, modes: {3: 4 %}}, rayleigh: {mass: 0.3 1/s, stiffness: 1e-5 s}}
+materials:
+  steel: {shear_modulus: 80 GPa, density: 7850 kg/m^3, loss_factor: 0.003}
+shafts:
+  s:
+    material: steel
+    sections: [{length: 1.5 m, outer_diameter: 120 mm, elements: 5}]
+disks:
+  m: {inertia: 30 kg*m^2, damping: 50 N*m*s/rad}
+  l: {inertia: 80 kg*m^2, at: s.5}
+springs:
+  c: {between: [m, s.0], stiffness: 3e5 N*m/rad, relative_damping: 0.5}
+dampers:
+  d: {between: [s.2, ground], coefficient: 200 N*m*s/rad}
+operation: {driver: m, speed: {min: 100 rpm, max: 1500 rpm}}
+loads:
+  ripple: {at: m, order: 6, torque: {speeds: [0 rpm, 1500 rpm], values: [0 N*m, 400 N*m]}}
+  load: {at: s.5, order: 2, torque: {value: 1 kN*m, at_speed: 1500 rpm, exponent: 2}}
+""")
+
+
+def test_power_in_equals_power_dissipated():
+    # (1/2) Re(conj(F)^T i omega x) = (1/2) omega^2 x^H C x + (1/2) omega x^H H x
+    model = _damped_model()
+    system = torvib.assemble(model)
+    d = damping_matrices(system)
+    modes = torvib.modal(system)
+    c, h = d.dense()
+    c = c + modal_damping(modes).matrix()
+    f = np.array([3.0, 17.0, 55.0, 140.0])
+    result = torvib.frf(system, "s.3", f)
+    i = system.nodes.resolve("s.3", path="")
+    for col, freq in enumerate(f):
+        w = 2 * math.pi * freq
+        x = result.receptance[:, col]
+        p_in = 0.5 * (1j * w * x[i]).real
+        p_out = 0.5 * w**2 * (x.conj() @ c @ x).real + 0.5 * w * (x.conj() @ h @ x).real
+        assert p_in == pytest.approx(p_out, rel=1e-9)
+        assert p_in > 0
+
+
+def test_receptance_reciprocity():
+    model = _damped_model()
+    f = [5.0, 40.0, 260.0]
+    a, b = torvib.frf(model, "m", f), torvib.frf(model, "s.4", f)
+    ia = a.labels.index("s.4")
+    ib = b.labels.index("m")
+    assert a.receptance[ia] == pytest.approx(b.receptance[ib], rel=1e-9)
+
+
+@pytest.mark.parametrize("method", ["modal", "sparse"])
+def test_other_solvers_against_dense(method):
+    # modal superposition on the full (coupled) basis and the sparse LU with modal damping
+    # through the Woodbury identity equal the dense direct solve
+    model = _damped_model()
+    a = torvib.response(model, speeds_rpm=np.linspace(100, 1500, 15), method="dense")
+    b = torvib.response(model, speeds_rpm=np.linspace(100, 1500, 15), method=method)
+    for x, y in zip(a.elements, b.elements, strict=True):
+        assert y.torque_amplitude == pytest.approx(x.torque_amplitude, rel=1e-7)
+        assert y.max_torque_amplitude == pytest.approx(x.max_torque_amplitude, rel=1e-6)
+
+
+def test_refined_maximum_against_dense_sampling():
+    # the maxima of a 4-speed sweep, refined, against a 20,001-speed sampling
+    model = _damped_model()
+    coarse = torvib.response(model, speeds_rpm=(100, 1500, 4))
+    engine = Engine(torvib.assemble(model))
+    dense = np.linspace(100, 1500, 20001)
+    amplitude, _ = engine.combine(engine.torques(dense))
+    sampled = engine.per_element(amplitude).max(axis=1)
+    got = np.array([e.max_torque_amplitude for e in coarse.elements])
+    assert np.all(got >= sampled * (1 - 1e-6))
+    assert got == pytest.approx(sampled, rel=1e-3)
+
+
+def test_waveform_peak():
+    # one frequency: the peak is the amplitude; two: against a fine sampling of
+    # cos(theta) + 0.6 cos(3 theta + 1)
+    assert waveform_peak(np.array([[2.0 * np.exp(0.3j)]]), np.array([1]))[0] == pytest.approx(
+        2.0)
+    theta = np.linspace(0, 2 * np.pi, 1_000_001)
+    exact = np.abs(np.cos(theta) + 0.6 * np.cos(3 * theta + 1)).max()
+    got = waveform_peak(np.array([[1.0, 0.6 * np.exp(1j)]]), np.array([1, 3]))[0]
+    assert got == pytest.approx(exact, rel=1e-9)
+    assert list(multiples([(0, 0.5), (0, 1.5), (0, 2.0)])) == [1, 3, 4]
+    assert multiples([(0, 1.0), (100.0, 0)]) is None
+    assert multiples([(0, 1.0), (0, math.sqrt(2))]) is None
+
+
+def test_torque_peak_of_mesh_harmonics():
+    # the harmonics of one mesh are multiples of the mesh frequency: torque_peak is given,
+    # at most the amplitude sum, at least its largest harmonic
+    r = torvib.response(torvib.loads(GEARED.replace("[5 um]", "[5 um, 2 um, 1 um]")))
+    e = r.element("input")
+    assert e.torque_peak is not None
+    assert e.max_torque_peak <= e.max_torque_amplitude * (1 + 1e-12)
+    assert e.max_torque_peak >= max(c.torque_amplitude for c in e.contributions)
+
+
+def test_undamped_exact_resonance_is_an_error():
+    with pytest.raises(ModelError, match="exact resonance") as info:
+        torvib.response(single(damping=""))
+    assert info.value.path == "loads.t"
+    with pytest.raises(ModelError, match="exact resonance"):
+        torvib.frf(single(damping=""), "j", [F_N])
+
+
+def test_undamped_off_resonance_says_so():
+    model = single(damping="", load="  t: {at: j, torque: 100 N*m, frequency: 50 Hz}")
+    r = torvib.response(model)
+    r_ = 50 / F_N
+    assert r.undamped and "undamped" in r.damping
+    assert r.element("k").max_torque_amplitude == pytest.approx(100 / abs(1 - r_**2), rel=1e-9)
+    sweep = single(damping="", load="  t: {at: j, torque: 100 N*m, order: 1}",
+                   speed="speed: {min: 100 rpm, max: 8000 rpm}")
+    with pytest.warns(ModelWarning, match="unbounded"):
+        torvib.response(sweep, speeds_rpm=(100, 8000, 6))
+
+
+def test_no_loads_is_an_error():
+    model = torvib.loads("name: x\ndisks: {a: {inertia: 1}}\nsprings: {k: {between: [a, "
+                         "ground], stiffness: 1}}\n")
+    with pytest.raises(ModelError, match="no loads"):
+        torvib.response(model)
+
+
+def test_damped_modes_of_modal_damping():
+    # modal damping alone: lambda = -zeta omega + i omega sqrt(1 - zeta^2) exactly
+    model = _damped_model()
+    import dataclasses
+
+    only_modal = dataclasses.replace(model, damping=dataclasses.replace(
+        model.damping, rayleigh_mass=0.0, rayleigh_stiffness=0.0), dampers={},
+        disks={k: dataclasses.replace(v, damping=0.0) for k, v in model.disks.items()},
+        springs={k: dataclasses.replace(v, relative_damping=None) for k, v in
+                 model.springs.items()},
+        materials={k: dataclasses.replace(v, loss_factor=0.0) for k, v in
+                   model.materials.items()})
+    modes = torvib.modal(torvib.assemble(only_modal))
+    d = torvib.damped_modes(modes)
+    zeta = np.array([only_modal.damping.modal_ratio(i + 1) for i in range(len(modes.omega))])
+    flex = ~modes.rigid
+    assert d.damping_ratio[flex] == pytest.approx(zeta[flex], rel=1e-8)
+    assert d.damped_frequency_hz[flex] == pytest.approx(
+        modes.frequencies_hz[flex] * np.sqrt(1 - zeta[flex] ** 2), rel=1e-8)
+    assert np.all(d.pairing[flex] > 0.999)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isnan(d.damping_ratio[modes.rigid]).all()
