@@ -188,6 +188,23 @@ loads:
 """)
 
 
+def test_state_space_with_an_undamped_rigid_mode():
+    # a free train with dampers between nodes only: its rigid-body mode is undamped (a Jordan
+    # block of the state space), split off exactly; against the dense direct solve
+    text = """
+name: free
+disks: {a: {inertia: 3}, b: {inertia: 5}, c: {inertia: 2}}
+springs: {k1: {between: [a, b], stiffness: 2e5}, k2: {between: [b, c], stiffness: 1e5}}
+dampers: {d: {between: [a, c], coefficient: 30}}
+"""
+    model = torvib.loads(text)
+    f = np.array([0.3, 7.0, 31.0, 80.0])
+    a = torvib.frf(model, "b", f, method="state space")
+    b = torvib.frf(model, "b", f, method="dense")
+    assert a.receptance == pytest.approx(b.receptance, rel=1e-8)
+    assert a.torque_per_unit_torque == pytest.approx(b.torque_per_unit_torque, rel=1e-8)
+
+
 def test_power_in_equals_power_dissipated():
     # (1/2) Re(conj(F)^T i omega x) = (1/2) omega^2 x^H C x + (1/2) omega x^H H x
     model = _damped_model()
@@ -217,10 +234,10 @@ def test_receptance_reciprocity():
     assert a.receptance[ia] == pytest.approx(b.receptance[ib], rel=1e-9)
 
 
-@pytest.mark.parametrize("method", ["modal", "sparse"])
+@pytest.mark.parametrize("method", ["modal", "sparse", "state space"])
 def test_other_solvers_against_dense(method):
-    # modal superposition on the full (coupled) basis and the sparse LU with modal damping
-    # through the Woodbury identity equal the dense direct solve
+    # modal superposition on the full (coupled) basis, the sparse LU with modal damping
+    # through the Woodbury identity and the state-space expansion equal the dense direct solve
     model = _damped_model()
     a = torvib.response(model, speeds_rpm=np.linspace(100, 1500, 15), method="dense")
     b = torvib.response(model, speeds_rpm=np.linspace(100, 1500, 15), method=method)
@@ -251,6 +268,17 @@ def test_waveform_peak():
     exact = np.abs(np.cos(theta) + 0.6 * np.cos(3 * theta + 1)).max()
     got = waveform_peak(np.array([[1.0, 0.6 * np.exp(1j)]]), np.array([1, 3]))[0]
     assert got == pytest.approx(exact, rel=1e-9)
+    # random waveforms of up to 6 harmonics up to 60: exact against 2,000,001 samples
+    rng = np.random.default_rng(2)
+    theta = np.linspace(0, 2 * np.pi, 2_000_001)
+    for _ in range(20):
+        q = np.sort(rng.choice(np.arange(1, 60), rng.integers(2, 7), replace=False))
+        a = (rng.normal(size=len(q)) + 1j * rng.normal(size=len(q))) * rng.uniform(0.05, 1,
+                                                                                   len(q))
+        sampled = np.abs((a[:, None] * np.exp(1j * np.outer(q, theta))).real.sum(0)).max()
+        # the sampled maximum lies a little below the true peak (spacing 3e-6 rad)
+        got = waveform_peak(a[None], q)[0]
+        assert sampled * (1 - 1e-12) <= got <= sampled * (1 + 1e-7)
     assert list(multiples([(0, 0.5), (0, 1.5), (0, 2.0)])) == [1, 3, 4]
     assert multiples([(0, 1.0), (100.0, 0)]) is None
     assert multiples([(0, 1.0), (0, math.sqrt(2))]) is None

@@ -29,7 +29,18 @@ def _shares(row, names, count=3) -> str:
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes) -> str:
+def _damped_columns(damped, i: int) -> str:
+    if damped is None:
+        return ""
+    zeta, f_d = damped.damping_ratio[i], damped.damped_frequency_hz[i]
+    if not np.isfinite(zeta):
+        return f"  {'-':>8}  {'-':>10}"
+    return f"  {100 * zeta:>8.3f}  {f_d:>10.3f}"
+
+
+def modal_table(modes, damped=None) -> str:
+    """The modal table; with ``damped`` (:class:`torvib.DampedModes`) also each mode's
+    damping ratio and damped natural frequency."""
     system = modes.system
     names = system.element_names
     rows = []
@@ -39,15 +50,34 @@ def modal_table(modes) -> str:
         rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
     title = "strain energy (largest shares)"
     width = max([len(title)] + [len(r[2]) for r in rows])
+    extra = "" if damped is None else f"  {'zeta [%]':>8}  {'f_d [Hz]':>10}"
     lines = [f"{system.model.name}: {system.n_dof} DOF, {len(system.elements)} elements, "
-             f"{modes.solver} solver",
-             f"{'mode':>4}  {'f [Hz]':>10}  {title:<{width}}  kinetic energy (largest shares)"]
-    lines += [f"{n:>4}  {f:>10.3f}  {strain:<{width}}  {kinetic}"
-              for n, f, strain, kinetic in rows]
+             f"{modes.solver} solver"
+             + ("" if damped is None else f"; damped modes: {damped.method}"),
+             f"{'mode':>4}  {'f [Hz]':>10}{extra}  {title:<{width}}  kinetic energy (largest "
+             f"shares)"]
+    lines += [f"{n:>4}  {f:>10.3f}{_damped_columns(damped, n - 1)}  {strain:<{width}}  "
+              f"{kinetic}" for n, f, strain, kinetic in rows]
     return "\n".join(lines)
 
 
-def modal_json(modes) -> dict:
+def _finite(value) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def modal_json(modes, damped=None) -> dict:
+    """The modal JSON; with ``damped`` also ``modes[].damping_ratio`` and
+    ``modes[].damped_frequency_hz`` (null for rigid-body and overdamped modes)."""
+    data = _modal_json(modes)
+    if damped is not None:
+        data["damped_modes"] = damped.method
+        for i, mode in enumerate(data["modes"]):
+            mode["damping_ratio"] = _finite(damped.damping_ratio[i])
+            mode["damped_frequency_hz"] = _finite(damped.damped_frequency_hz[i])
+    return data
+
+
+def _modal_json(modes) -> dict:
     system = modes.system
     names = system.element_names
     return {
@@ -77,15 +107,28 @@ def run_modal(args) -> int:
 
     system = assemble(load(args.model))
     modes = modal(system, n_modes=args.modes)
+    damped = _damped(modes)
     if args.json:
-        write_json(modal_json(modes), args.json)
+        write_json(modal_json(modes, damped), args.json)
     if args.json != "-":
-        out(modal_table(modes), args)
+        out(modal_table(modes, damped), args)
     if args.plot:
         from ..plot import mode_shapes
 
         save_figure(mode_shapes(modes), args.plot)
     return 0
+
+
+def _damped(modes):
+    """The damped modes where the model has damping, else None (output unchanged)."""
+    from ..analysis import damped_modes
+    from ..fe import damping_matrices
+
+    matrices = damping_matrices(modes.system)
+    if not (matrices.has_viscous or matrices.has_hysteretic
+            or modes.system.model.damping.has_modal):
+        return None
+    return damped_modes(modes, matrices=matrices)
 
 
 def check_summary(system, speeds) -> str:

@@ -41,6 +41,10 @@ from ._results import (
 )
 from ._solve import DynamicStiffness
 
+STATE_SPACE_SOLVE_LIMIT = 200
+"""Largest model [DOF] solved by the complete state-space expansion when the method is chosen
+automatically (one eigen-solution of size 2n, then O(n^2) per frequency)."""
+
 DENSE_LIMIT = 400
 """Largest model [DOF] solved by dense LU when the method is chosen automatically."""
 
@@ -63,10 +67,11 @@ class Engine:
         model = system.model
         n = system.n_dof
         if method == "auto":
-            method = "dense" if n <= DENSE_LIMIT else "sparse"
-        if method not in ("dense", "sparse", "modal"):
-            raise ValueError(f"method must be 'auto', 'dense', 'sparse' or 'modal', not "
-                             f"{method!r}")
+            method = ("state space" if n <= STATE_SPACE_SOLVE_LIMIT else
+                      "dense" if n <= DENSE_LIMIT else "sparse")
+        if method not in ("dense", "sparse", "state space", "modal"):
+            raise ValueError(f"method must be 'auto', 'dense', 'sparse', 'state space' or "
+                             f"'modal', not {method!r}")
         self.matrices = damping_matrices(system)
         self.rows = torque_rows(system, self.matrices)
         self.modes: Modes = modal(system, n_modes=n_modes)
@@ -75,9 +80,17 @@ class Engine:
                              or (self.modal is not None and len(self.modal.weights)))
         self.solver = DynamicStiffness(system, self.matrices, self.modal, method, self.modes)
         n_computed = len(self.modes.eigenvalues)
+        state_space = ("exact expansion in all 2n complex modes of the damped state space"
+                       if method != "state space" or self.solver._fallback is None else
+                       "direct dense LU per frequency (exact; the state space was "
+                       "ill-conditioned)")
         self.solver_text = {
+            "state space": state_space,
             "dense": "direct dense LU per frequency (exact)",
-            "sparse": "direct sparse LU per frequency (exact)"
+            "sparse": ("direct banded LU per frequency (exact; bandwidth "
+                       f"{getattr(self.solver, 'bandwidth', 0)} after reverse Cuthill-McKee)"
+                       if getattr(self.solver, "_bands", None) is not None else
+                       "direct sparse LU per frequency (exact)")
             + (", modal damping by a low-rank (Woodbury) update" if self.modal else ""),
             "modal": f"modal superposition on {n_computed} of {n} modes"
             + (" (the full basis: exact)" if n_computed == n else
@@ -196,28 +209,34 @@ class Engine:
         """Waveform peak of every response element ``(n_elements, n_speeds)``, or None.
 
         The peak of a row is at most its amplitude sum: a row's waveform is synthesised only
-        where its amplitude sum exceeds the element's largest peak found so far (the row of
-        the largest amplitude first), which gives the exact maximum over the rows.
+        where its amplitude sum exceeds the element's largest peak found so far (the rows in
+        falling order of amplitude), which gives the exact maximum over the rows. Each pass
+        synthesises the rows of every element at once.
         """
         if self.multiples is None:
             return None
         q = self.multiples
-        out = np.zeros((len(self.elements), amplitude.shape[1]))
-        for index, e in enumerate(self.elements):
-            start, stop = self.rows.spans[e]
-            amp = amplitude[start:stop]
-            order = np.argsort(-amp, axis=0)
-            cols = np.arange(amp.shape[1])
-            best = waveform_peak(grouped[start + order[0], cols], q)
-            for k in range(1, stop - start):
-                rows = start + order[k]
-                need = np.flatnonzero(amplitude[rows, cols] > best)
-                if not len(need):
-                    break
-                best[need] = np.maximum(best[need],
-                                        waveform_peak(grouped[rows[need], need], q))
-            out[index] = best
-        return out
+        n_speeds = amplitude.shape[1]
+        cols = np.arange(n_speeds)
+        spans = [self.rows.spans[e] for e in self.elements]
+        orders = [np.argsort(-amplitude[a:b], axis=0) + a for a, b in spans]
+        best = np.zeros((len(spans), n_speeds))
+        for k in range(max(b - a for a, b in spans)):
+            which, rows, speeds = [], [], []
+            for index, ((a, b), order) in enumerate(zip(spans, orders, strict=True)):
+                if k >= b - a:
+                    continue
+                r = order[k]
+                need = cols if k == 0 else np.flatnonzero(amplitude[r, cols] > best[index])
+                which.append(np.full(len(need), index))
+                rows.append(r[need])
+                speeds.append(need)
+            if not rows or not sum(len(r) for r in rows):
+                break
+            which, rows, speeds = (np.concatenate(x) for x in (which, rows, speeds))
+            peaks = waveform_peak(grouped[rows, speeds], q)
+            np.maximum.at(best, (which, speeds), peaks)
+        return best
 
     def per_element(self, rows: np.ndarray) -> np.ndarray:
         """Largest over each response element's rows: ``(n_elements, ...)``."""
@@ -321,7 +340,7 @@ def _refine(engine: Engine, union: np.ndarray, values: np.ndarray):
 
 
 def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = "auto",
-             n_modes: int | None = None) -> Response:
+             n_modes: int | None = None, refine: bool = True) -> Response:
     """Steady-state vibratory torque and stress in every element over the driver speeds.
 
     Parameters
@@ -332,11 +351,16 @@ def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = 
         Driver speeds [rpm]: an array, or ``(low, high, n)``; default the operating range
         (201 speeds) or the operating speed.
     method
-        ``"auto"`` (dense LU up to :data:`DENSE_LIMIT` DOF, sparse LU above), ``"dense"``,
-        ``"sparse"`` or ``"modal"`` (superposition on the computed modes).
+        ``"auto"`` (the complete state-space expansion up to
+        :data:`STATE_SPACE_SOLVE_LIMIT` DOF, dense LU up to :data:`DENSE_LIMIT`, sparse LU
+        above), ``"state space"``, ``"dense"``, ``"sparse"`` or ``"modal"`` (superposition on
+        the computed modes). All but ``"modal"`` on a truncated basis are exact.
     n_modes
         Undamped modes to compute (modal damping, crossings, modal superposition); default
         all for a small model, 20 for a large one (see :func:`torvib.modal`).
+    refine
+        Refine the maxima between the speeds (default). Off, the maxima are those of the
+        grid (quicker, not exact between the speeds).
 
     Returns
     -------
@@ -351,7 +375,8 @@ def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = 
     model = system.model
     engine = Engine(system, method=method, n_modes=n_modes)
     grid, sweep = _speeds(model, speeds_rpm)
-    crossings = _crossings(engine, grid[0], grid[-1]) if sweep else []
+    sweep_refined = sweep and refine
+    crossings = _crossings(engine, grid[0], grid[-1]) if sweep_refined else []
     union = np.unique(np.concatenate([grid, [c.speed_rpm for c in crossings]]))
     if engine.undamped and crossings:
         union = grid
@@ -367,23 +392,30 @@ def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = 
                                         grouped[:, on_grid])
     for i, n in enumerate(union):
         engine._cache[float(n)] = element_amp[:, i]
-    if sweep and not engine.undamped:
+    if sweep_refined and not engine.undamped:
         best, best_at = _refine(engine, union, element_amp)
     else:
         best, best_at = element_amp.max(axis=1), union[element_amp.argmax(axis=1)]
+    best_speeds = np.unique(best_at)
+    at_best = engine.torques(best_speeds)
+    amp_best, grouped_best = engine.combine(at_best)
+    peaks_best = engine.element_peaks(amp_best, grouped_best)
+    column = np.searchsorted(best_speeds, best_at)
     static = static_torques(system, rows=engine.rows) if (
         model.operation is not None and model.operation.power is not None) else None
     elements = []
     for index, e in enumerate(engine.elements):
-        elements.append(_element(engine, index, e, best[index], best_at[index],
+        c = column[index]
+        elements.append(_element(engine, e, best[index], best_at[index],
                                  element_amp[index, on_grid],
                                  None if element_peak is None else element_peak[index],
-                                 static))
+                                 static, at_best[:, c], amp_best[:, c],
+                                 None if peaks_best is None else float(peaks_best[index, c])))
     return Response(model=model.name, speeds_rpm=grid, elements=tuple(elements),
                     checks=tuple(_checks(elements)), excitations=engine.excitations,
                     crossings=tuple(crossings), static=static, solver=engine.solver_text,
                     damping=engine.damping_text, undamped=engine.undamped,
-                    refined=bool(sweep and not engine.undamped))
+                    refined=bool(sweep_refined and not engine.undamped))
 
 
 def _factors(system: System, e: int) -> tuple[float | None, float | None, float | None]:
@@ -407,19 +439,19 @@ def _factors(system: System, e: int) -> tuple[float | None, float | None, float 
     return None, None, None
 
 
-def _element(engine: Engine, index: int, e: int, best: float, best_at: float,
-             amplitude: np.ndarray, peak: np.ndarray | None, static) -> ElementResponse:
+def _element(engine: Engine, e: int, best: float, best_at: float, amplitude: np.ndarray,
+             peak: np.ndarray | None, static, torques: np.ndarray, row_amp: np.ndarray,
+             max_peak: float | None) -> ElementResponse:
+    """One element's result; ``torques`` ``(n_rows, n_excitations)`` and ``row_amp`` are
+    those at its speed of maximum."""
     system = engine.system
     name, kind = system.element_names[e], system.layout.kinds[e]
     stress, force, limit = _factors(system, e)
     start, stop = engine.rows.spans[e]
-    torques = engine.torques(np.array([best_at]))
-    row_amp, grouped = engine.combine(torques)
-    critical = start + int(np.argmax(row_amp[start:stop, 0]))
-    peaks = engine.element_peaks(row_amp, grouped)
+    critical = start + int(np.argmax(row_amp[start:stop]))
     contributions = []
     for j, x in enumerate(engine.excitations):
-        t = torques[critical, 0, j]
+        t = torques[critical, j]
         if abs(t) > 0:
             contributions.append(Contribution(
                 load=x.load, harmonic=x.harmonic, order=x.order,
@@ -434,7 +466,7 @@ def _element(engine: Engine, index: int, e: int, best: float, best_at: float,
     return ElementResponse(
         name=name, kind=kind, torque_amplitude=amplitude, torque_peak=peak,
         max_torque_amplitude=float(best), speed_at_max_rpm=float(best_at),
-        max_torque_peak=None if peaks is None else float(peaks[index, 0]),
+        max_torque_peak=max_peak,
         static_torque=static_torque,
         stress_amplitude=None if stress is None else amplitude * stress,
         max_stress_amplitude=None if stress is None else float(best * stress),

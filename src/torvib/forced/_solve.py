@@ -2,8 +2,16 @@
 
 - ``dense``: a dense LU per frequency (NumPy's batched ``solve`` on stacks of Z), exact; for
   small models.
-- ``sparse``: a sparse LU per distinct frequency (SuperLU), exact; modal damping, a low-rank
-  term i omega U diag(w) U^T, enters by the Woodbury identity.
+- ``sparse``: a banded LU per distinct frequency (LAPACK gbsv, after a reverse Cuthill-McKee
+  ordering: drivetrains are chains with few branches) or, for a wide band, a sparse LU
+  (SuperLU); exact. Modal damping, a low-rank term i omega U diag(w) U^T, enters by the
+  Woodbury identity.
+- ``state space``: the complete damped state space, z = (x, s x), s = i omega:
+  (s B - A) z = (0, F) with A V = B V diag(mu) solved once (all 2n complex modes), so that
+  z = V diag(1 / (s - mu)) (B V)^-1 (0, F): exact (up to the conditioning of V, which is
+  checked) and O(n^2) per frequency, for small models and many frequencies. Undamped
+  rigid-body modes (K r = C r = 0, a Jordan block at s = 0) are split off exactly first:
+  on them x = r r^T F / (s^2 r^T M r).
 - ``modal``: modal superposition on the computed undamped modes Phi: x = Phi Z_r^-1 Phi^T F
   with the projected (fully coupled, not diagonalised) Z_r = Lambda + i Phi^T H Phi +
   i omega (Phi^T C Phi + diag(2 zeta omega)) - omega^2 I. Exact on the full basis; on a
@@ -20,6 +28,16 @@ from ..fe._assembly import System
 from ..fe._damping import DampingMatrices
 
 _BATCH_BYTES = 32e6
+
+BANDED_LIMIT = 40
+"""Largest bandwidth (after reverse Cuthill-McKee) solved in banded storage (LAPACK gbsv)
+rather than by SuperLU."""
+
+
+def _real_times(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a @ b for a real a and a complex b as two real products (NumPy would copy a to complex
+    first; on a loaded machine the mixed product is many times slower)."""
+    return a @ b.real + 1j * (a @ b.imag)
 
 
 class DynamicStiffness:
@@ -46,6 +64,13 @@ class DynamicStiffness:
             self._k = (system.stiffness + 1j * matrices.hysteretic).tocsc()
             self._c = matrices.viscous.tocsc()
             self._m = system.mass.tocsc()
+            self._banded()
+        elif method == "state space":
+            k, m = system.dense()
+            c, h = matrices.dense()
+            if modal is not None:
+                c = c + modal.matrix()
+            self._state_space(k + 1j * h, c, m, system.rigid_shapes)
         elif method == "modal":
             if modes is None:
                 raise ValueError("modal superposition needs the modes")
@@ -57,16 +82,86 @@ class DynamicStiffness:
                 c = c + phi.T @ modal.apply(phi)
             self._c, self._m = c, np.eye(phi.shape[1])
         else:
-            raise ValueError(f"method must be 'dense', 'sparse' or 'modal', not {method!r}")
+            raise ValueError(f"method must be 'dense', 'sparse', 'state space' or 'modal', not "
+                             f"{method!r}")
+
+    def _state_space(self, k, c, m, rigid) -> None:
+        import scipy.linalg
+
+        n = k.shape[0]
+        free = []
+        scale_c = max(float(np.abs(c).max()), 1e-300)
+        for j in range(rigid.shape[1]):
+            r = rigid[:, j] / np.linalg.norm(rigid[:, j])
+            if np.abs(c @ r).max() <= 1e-12 * scale_c:
+                free.append(r)
+        self._rigid = np.column_stack(free) if free else np.zeros((n, 0))
+        if free:
+            q = scipy.linalg.null_space((m @ self._rigid).T)
+            k, c, m = (q.T @ a @ q for a in (k, c, m))
+        else:
+            q = None
+        self._basis = q
+        size = k.shape[0]
+        k0 = max(float(np.trace(k).real) / size, 1e-300)
+        m0 = max(float(np.trace(m).real) / size, 1e-300)
+        self._omega0 = omega0 = np.sqrt(k0 / m0)
+        eye, zero = np.eye(size), np.zeros((size, size))
+        a = np.block([[zero, k0 * eye], [-k, -omega0 * c]])
+        b = np.block([[k0 * eye, zero], [zero, omega0**2 * m]])
+        mu, v = scipy.linalg.eig(a.astype(complex), b.astype(complex), check_finite=False)
+        bv = b @ v
+        self._condition = float(np.linalg.cond(bv)) if np.all(np.isfinite(mu)) else np.inf
+        self._mu, self._v = mu, v[:size]
+        self._lu = scipy.linalg.lu_factor(bv, check_finite=False) if np.isfinite(
+            self._condition) else None
+        self._k0, self._size = k0, size
+        self._fallback = None
+        if not self._condition < 1e10:   # defective or nearly so: solve directly instead
+            self._fallback = (k, c, m)
+
+    @property
+    def condition(self) -> float:
+        """Condition number of B V of the state-space expansion (``state space`` only)."""
+        return self._condition
 
     def solve(self, omega: np.ndarray, loads: np.ndarray) -> np.ndarray:
         """x for every column of ``loads`` (``n_dof x n``) at its own ``omega`` [rad/s]."""
         omega = np.asarray(omega, dtype=float)
+        if self.method == "state space":
+            return self._expand(omega, loads)
         if self.method == "sparse":
             return self._sparse(omega, loads)
         if self.method == "modal":
             return self._phi @ self._batched(omega, self._phi.T @ loads)
         return self._batched(omega, loads)
+
+    def _expand(self, omega, loads):
+        import scipy.linalg
+
+        q, rigid = self._basis, self._rigid
+        reduced = loads if q is None else q.T @ loads
+        if self._fallback is not None:
+            k, c, m = self._fallback
+            saved = self._k, self._c, self._m
+            self._k, self._c, self._m = k, c, m
+            try:
+                y = self._batched(omega, reduced.astype(complex))
+            finally:
+                self._k, self._c, self._m = saved
+        else:
+            rhs = np.zeros((2 * self._size, loads.shape[1]), dtype=complex)
+            rhs[self._size:] = reduced
+            g = scipy.linalg.lu_solve(self._lu, rhs, check_finite=False)
+            sigma = 1j * omega / self._omega0
+            y = self._v @ (g / (sigma[None, :] - self._mu[:, None]))
+        x = y if q is None else q @ y
+        if rigid.shape[1]:
+            # s^2 r^T M r q = r^T F on each undamped rigid-body mode (r^T M r from M)
+            m_full = self.system.mass
+            mass = np.einsum("ij,ij->j", rigid, m_full @ rigid)
+            x = x + rigid @ ((rigid.T @ loads) / (-(omega[None, :] ** 2) * mass[:, None]))
+        return x
 
     def _batched(self, omega, loads):
         n = self._k.shape[0]
@@ -79,23 +174,73 @@ class DynamicStiffness:
             out[:, start:start + step] = np.linalg.solve(z, rhs)[:, :, 0].T
         return out
 
+    def _banded(self) -> None:
+        """Banded storage of K + i H, C and M after a reverse Cuthill-McKee ordering, where
+        the bandwidth is small (drivetrains are chains with few branches)."""
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+        pattern = (abs(self._k) + abs(self._c) + abs(self._m)).tocsr()
+        order = reverse_cuthill_mckee(pattern, symmetric_mode=True)
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        coo = pattern.tocoo()
+        width = int(np.max(np.abs(rank[coo.row] - rank[coo.col]))) if coo.nnz else 0
+        self.bandwidth = width
+        if width > BANDED_LIMIT:
+            self._bands = None
+            return
+        n = pattern.shape[0]
+        bands = []
+        for a in (self._k, self._c, self._m):
+            a = a.tocoo()
+            ab = np.zeros((2 * width + 1, n), dtype=complex)
+            rows, cols = rank[a.row], rank[a.col]
+            np.add.at(ab, (width + rows - cols, cols), a.data)
+            bands.append(ab)
+        self._bands = bands
+        self._order = order
+
     def _sparse(self, omega, loads):
         from scipy.sparse.linalg import splu
 
         out = np.empty(loads.shape, dtype=complex)
         distinct, which = np.unique(omega, return_inverse=True)
         modal = self.modal
+        banded = self._bands is not None
+        u = None if modal is None or len(modal.weights) == 0 else modal.factor
+        if banded:
+            import scipy.linalg
+
+            order = self._order
+            k, c, m = self._bands
+            width = self.bandwidth
+            u_perm = None if u is None else u[order]
         for i, w in enumerate(distinct):
             cols = np.flatnonzero(which == i)
-            lu = splu((self._k + 1j * w * self._c - w**2 * self._m).tocsc())
             rhs = loads[:, cols]
-            if modal is None or len(modal.weights) == 0 or w == 0:
+            if banded:
+                ab = k + (1j * w) * c - (w * w) * m
+                if u is None or w == 0:
+                    y = scipy.linalg.solve_banded((width, width), ab, rhs[order],
+                                                  check_finite=False)
+                    out[order[:, None], cols[None, :]] = y
+                    continue
+                y = scipy.linalg.solve_banded((width, width), ab, np.column_stack(
+                    [rhs[order], u_perm]).astype(complex), check_finite=False)
+                y_f, y_u = y[:, :len(cols)], y[:, len(cols):]
+                small = np.diag(1.0 / (1j * w * modal.weights)) + _real_times(u_perm.T, y_u)
+                x = y_f - np.einsum("ij,jk->ik", y_u,
+                                    np.linalg.solve(small, _real_times(u_perm.T, y_f)))
+                out[order[:, None], cols[None, :]] = x
+                continue
+            lu = splu((self._k + 1j * w * self._c - w**2 * self._m).tocsc())
+            if u is None or w == 0:
                 out[:, cols] = lu.solve(rhs)
                 continue
             # Woodbury: (Z0 + U D U^T)^-1 = Z0^-1 - Z0^-1 U (D^-1 + U^T Z0^-1 U)^-1 U^T Z0^-1
-            u = modal.factor
             y = lu.solve(np.column_stack([rhs, u]).astype(complex))
             y_f, y_u = y[:, :len(cols)], y[:, len(cols):]
-            small = np.diag(1.0 / (1j * w * modal.weights)) + u.T @ y_u
-            out[:, cols] = y_f - y_u @ np.linalg.solve(small, u.T @ y_f)
+            small = np.diag(1.0 / (1j * w * modal.weights)) + _real_times(u.T, y_u)
+            out[:, cols] = y_f - np.einsum("ij,jk->ik", y_u,
+                                           np.linalg.solve(small, _real_times(u.T, y_f)))
         return out
