@@ -18,7 +18,7 @@ import numpy as np
 _SAME = 1e-9
 _MAX_MULTIPLE = 64
 _SAMPLES_PER_PERIOD = 8
-_CANDIDATES = 16
+_CANDIDATES = 256
 _MAX_SAMPLES = 1 << 16
 
 
@@ -70,8 +70,9 @@ def waveform_peak(amplitudes: np.ndarray, q: np.ndarray) -> np.ndarray:
     """max over theta of |sum_g Re(T_g e^{i q_g theta})|.
 
     ``amplitudes``: complex ``(..., n_groups)``. The waveform is sampled at 8 points per
-    period of its highest harmonic; from its 16 largest samples, Newton's method on the
-    derivative finds the nearby peaks exactly (to round-off), and the largest is returned.
+    period of its highest harmonic; from every local maximum of the samples within the
+    sampling error of the largest, Newton's method on the derivative finds the peaks
+    exactly (to round-off), and the largest is returned.
     """
     q = np.asarray(q, dtype=float)
     n = int(min(_MAX_SAMPLES, _SAMPLES_PER_PERIOD * int(q.max())))
@@ -83,10 +84,17 @@ def waveform_peak(amplitudes: np.ndarray, q: np.ndarray) -> np.ndarray:
         block = flat[start:start + step]
         wave = \
             np.abs((block @ np.exp(1j * np.outer(q, theta))).real)
-        count = min(_CANDIDATES, n)
-        top = np.argpartition(-wave, count - 1, axis=1)[:, :count]
+        # Candidates: the local maxima of the samples within the sampling error of the
+        # largest sample, (d theta)^2 / 8 max|T''| <= (d theta)^2 / 8 sum q^2 |T_g|: the true
+        # peak lies near one of them.
+        bound = (2 * np.pi / n) ** 2 / 8 * (np.abs(block) * q**2).sum(axis=1)
+        local = (wave >= np.roll(wave, 1, axis=1)) & (wave >= np.roll(wave, -1, axis=1))
+        near = local & (wave >= wave.max(axis=1, keepdims=True) - bound[:, None])
+        peaks = np.where(near, wave, -np.inf)
+        count = int(min(max(1, near.sum(axis=1).max()), n, _CANDIDATES))
+        top = np.argpartition(-peaks, count - 1, axis=1)[:, :count]
         t = theta[top]                                            # (rows, count)
-        for _ in range(6):
+        for _ in range(5):
             phase = np.exp(1j * q[None, None, :] * t[:, :, None])  # (rows, count, groups)
             d1 = (1j * q * block[:, None, :] * phase).real.sum(-1)
             d2 = (-(q**2) * block[:, None, :] * phase).real.sum(-1)
