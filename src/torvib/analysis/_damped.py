@@ -9,7 +9,7 @@ z = (x, lambda x):
 which is exact for non-proportional damping. Each root with a positive imaginary part is a
 damped mode: damping ratio zeta = -Re(lambda) / |lambda|, damped natural frequency
 Im(lambda) / (2 pi). The roots are paired with the undamped modes by the mass-weighted MAC of
-their shapes (Hungarian method). Models up to :data:`STATE_SPACE_LIMIT` DOF are solved in
+their shapes (largest first). Models up to :data:`STATE_SPACE_LIMIT` DOF are solved in
 full; larger ones on the computed undamped modes (a Ritz projection: exact only where the
 damping couples no mode outside them).
 """
@@ -59,6 +59,25 @@ class DampedModes:
     shapes: np.ndarray
     pairing: np.ndarray
     method: str
+
+
+def _assign(score: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs (row, column) by falling score, each row and column used once (greedy: the
+    pairs of damped and undamped modes are clear-cut; scipy.optimize stays unimported)."""
+    order = np.argsort(-score, axis=None)
+    used_rows = np.zeros(score.shape[0], dtype=bool)
+    used_cols = np.zeros(score.shape[1], dtype=bool)
+    rows, cols = [], []
+    for flat in order:
+        r, c = divmod(int(flat), score.shape[1])
+        if used_rows[r] or used_cols[c]:
+            continue
+        used_rows[r] = used_cols[c] = True
+        rows.append(r)
+        cols.append(c)
+        if len(rows) == min(score.shape):
+            break
+    return np.array(rows, dtype=np.intp), np.array(cols, dtype=np.intp)
 
 
 def _total_damping(modes: Modes, matrices: DampingMatrices, modal: ModalDamping | None):
@@ -124,14 +143,12 @@ def damped_modes(modes: Modes, *, matrices: DampingMatrices | None = None,
         cross = np.abs(m_phi.T @ shapes) ** 2
         norms = np.real(np.einsum("ij,ij->j", shapes.conj(), system.mass @ shapes))
         mac = cross / np.outer(np.einsum("ij,ij->j", phi, m_phi), norms)
-        from scipy.optimize import linear_sum_assignment  # slow to import: on use
-
         # Prefer the root whose frequency is nearest among shapes that match equally well
         # (repeated modes of symmetric branches share a subspace).
         omega = modes.omega[flexible]
         closeness = np.abs(values.imag[None, :] - omega[:, None]) / np.maximum(omega[:, None],
                                                                                1e-300)
-        rows, cols = linear_sum_assignment(-(mac - 1e-3 * np.minimum(closeness, 1.0)))
+        rows, cols = _assign(mac - 1e-3 * np.minimum(closeness, 1.0))
         out_values[flexible[rows]] = values[cols]
         out_shapes[:, flexible[rows]] = shapes[:, cols]
         quality[flexible[rows]] = mac[rows, cols]
