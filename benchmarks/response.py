@@ -102,7 +102,7 @@ REFERRED = {"inertias": [420.0, 18.0, 26.0, 9.5, 14.0, 61.0],
             "node": 3, "teeth": 27, "harmonics": [1, 2, 3], "amplitudes": [1e3, 400.0, 150.0]}
 
 
-def _torvib_referred(speeds, refine=True):
+def _torvib_referred(speeds, refine=True, synthesis=True):
     import torvib
 
     r = REFERRED
@@ -118,7 +118,7 @@ def _torvib_referred(speeds, refine=True):
         loads={f"h{h}": torvib.TorqueLoad(at=names[r["node"]], order=r["teeth"] * h,
                                           torque=torvib.SpeedTorque(value=a))
                for h, a in zip(r["harmonics"], r["amplitudes"], strict=True)})
-    result = torvib.response(model, speeds_rpm=speeds, refine=refine)
+    result = torvib.response(model, speeds_rpm=speeds, refine=refine, synthesis=synthesis)
     return np.array([result.element(f"k{i}").torque_amplitude for i in range(5)]).T
 
 
@@ -173,12 +173,16 @@ def opentorsion(count: int) -> None:
     theirs = json.loads(run.stdout)
     ours = best_of(lambda: _torvib_referred(speeds), 2)
     grid = best_of(lambda: _torvib_referred(speeds, refine=False), 2)
+    plain = best_of(lambda: _torvib_referred(speeds, refine=False, synthesis=False), 3)
     mine = _torvib_referred(speeds, refine=False)
     ref = np.array(theirs["torques"])
     diff = np.max(np.abs(mine - ref) / np.abs(ref))
     print(f"  openTorsion {theirs['version']} vibratory_torque: {theirs['time']:8.3f} s")
-    print(f"  torvib.response, same speeds (refine=False): {grid:8.3f} s   "
-          f"speed-up {theirs['time'] / grid:.1f}x")
+    print(f"  torvib.response, same speeds, amplitude sums only as openTorsion "
+          f"(refine=False, synthesis=False): {plain:8.3f} s   speed-up "
+          f"{theirs['time'] / plain:.1f}x")
+    print(f"  torvib.response, same speeds, with waveform peaks (refine=False): {grid:8.3f} s"
+          f"   speed-up {theirs['time'] / grid:.1f}x")
     print(f"  torvib.response, maxima refined between the speeds: {ours:8.3f} s   "
           f"speed-up {theirs['time'] / ours:.1f}x")
     print(f"  shaft torques agree to {diff:.2e} (largest relative difference)")

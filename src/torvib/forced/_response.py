@@ -166,16 +166,20 @@ class Engine:
         for start in range(0, len(s_idx), step):
             s, j = s_idx[start:start + step], j_idx[start:start + step]
             omega = 2 * np.pi * freq[s, j]
+            a = amp[s, j]
             loads = np.zeros((n, len(s)), dtype=complex)
-            for col, (jj, a) in enumerate(zip(j, amp[s, j], strict=True)):
-                loads[exc[jj].dofs, col] += a * exc[jj].unit_load
+            columns = [np.flatnonzero(j == jj) for jj in range(len(exc))]
+            for jj, cols in enumerate(columns):
+                if len(cols):
+                    loads[exc[jj].dofs[:, None], cols[None, :]] += (
+                        exc[jj].unit_load[:, None] * a[cols][None, :])
             if self.undamped:
                 self._check_resonance(omega, j)
             x = self.solver.solve(omega, loads)
             t = self.rows.torques(x, omega)
-            for col, (jj, a) in enumerate(zip(j, amp[s, j], strict=True)):
-                if exc[jj].mesh_row is not None:
-                    t[exc[jj].mesh_row, col] += a * exc[jj].row_correction
+            for jj, cols in enumerate(columns):
+                if len(cols) and exc[jj].mesh_row is not None:
+                    t[exc[jj].mesh_row, cols] += a[cols] * exc[jj].row_correction
             out[:, s, j] = t
         return out
 
@@ -340,7 +344,8 @@ def _refine(engine: Engine, union: np.ndarray, values: np.ndarray):
 
 
 def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = "auto",
-             n_modes: int | None = None, refine: bool = True) -> Response:
+             n_modes: int | None = None, refine: bool = True,
+             synthesis: bool = True) -> Response:
     """Steady-state vibratory torque and stress in every element over the driver speeds.
 
     Parameters
@@ -361,6 +366,9 @@ def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = 
     refine
         Refine the maxima between the speeds (default). Off, the maxima are those of the
         grid (quicker, not exact between the speeds).
+    synthesis
+        Synthesise the waveform peaks ``torque_peak`` where the frequencies are multiples of
+        one fundamental (default); off, ``torque_peak`` is None.
 
     Returns
     -------
@@ -374,6 +382,8 @@ def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = 
     system = _system(system_or_model)
     model = system.model
     engine = Engine(system, method=method, n_modes=n_modes)
+    if not synthesis:
+        engine.multiples = None
     grid, sweep = _speeds(model, speeds_rpm)
     sweep_refined = sweep and refine
     crossings = _crossings(engine, grid[0], grid[-1]) if sweep_refined else []
