@@ -89,10 +89,6 @@ operation:
   speed: 990 rpm
   power: 6 MW
 
-resonance:
-  mesh_harmonics: 3
-  separation_margin: 10 %
-
 damping: {modal: 1.5 %}
 
 # harmonic excitations for `torvib response`: transmission errors of the meshes (amplitudes of
@@ -104,3 +100,7 @@ loads:
   girth_a_te: {mesh: girth_a, transmission_error: [15 um, 5 um, 2 um]}
   girth_b_te: {mesh: girth_b, transmission_error: [15 um, 5 um, 2 um]}
   motor_2f: {at: motor, torque: 290 N*m, frequency: 100 Hz}
+
+resonance:
+  mesh_harmonics: 3
+  separation_margin: 10 %

@@ -20,9 +20,9 @@ shafts:
   propeller_shaft:
     material: steel
     sections:
-      - {length: 2 m, outer_diameter: 600 mm, elements: 2, stress_concentration: 1.4}
-      - {length: 22 m, outer_diameter: 560 mm, elements: 11}
-    stations: {wheel: 0, propeller: 13}
+      - {length: 2 m, outer_diameter: 600 mm, elements: 4, stress_concentration: 1.4}
+      - {length: 22 m, outer_diameter: 560 mm, elements: 44}
+    stations: {wheel: 0, propeller: 48}
 
 disks:
   motor: {inertia: 900 kg*m^2}

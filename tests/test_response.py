@@ -315,8 +315,8 @@ def test_undamped_off_resonance_says_so():
 
 
 def test_no_loads_is_an_error():
-    model = torvib.loads("name: x\ndisks: {a: {inertia: 1}}\nsprings: {k: {between: [a, "
-                         "ground], stiffness: 1}}\n")
+    model = torvib.loads("name: x\ndisks: {a: {inertia: 10}}\nsprings: {k: {between: [a, "
+                         "ground], stiffness: 1e6}}\n")
     with pytest.raises(ModelError, match="no loads"):
         torvib.response(model)
 

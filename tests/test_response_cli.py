@@ -24,7 +24,7 @@ def _undamped_mill(tmp_path):
     for piece in ADDED:
         assert text.count(piece) == 1, piece
         text = text.replace(piece, "")
-    text = text[:text.index("\ndamping: {modal: 1.5 %}")] + "\n"
+    text = text[:text.index("\ndamping: {modal: 1.5 %}")] + text[text.index("\nresonance:"):]
     path = tmp_path / "mill.yaml"
     path.write_text(text)
     return path

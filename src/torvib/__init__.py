@@ -16,10 +16,8 @@ The stages live in subpackages, each importing only those below it: :mod:`torvib
 :mod:`torvib.forced`, then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .analysis import (
+    Conditioning,
     Crossing,
     DampedModes,
     ExcitationLine,
@@ -45,14 +43,17 @@ from .analysis import (
     resonance,
     separation_margin,
 )
-from .errors import ModelError, ModelWarning
+from .errors import ArgumentError, ModelError, ModelWarning
 from .fe import (
     DampingMatrices,
     Element,
     Kinematics,
+    Pattern,
     StaticTorques,
+    Structure,
     System,
     TorqueRows,
+    Triplets,
     assemble,
     coefficients,
     damping_coefficients,
@@ -80,8 +81,10 @@ from .model import (
     Excitation,
     Gear,
     GearMesh,
+    Kind,
     Material,
     Model,
+    Nodes,
     Operation,
     Order,
     Parameter,
@@ -123,15 +126,27 @@ from .sensitivities import (
 )
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-try:
-    __version__ = _version("torvib")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+
+def __getattr__(name: str):
+    """``__version__``, looked up on first use (the lookup scans the installed packages)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'torvib' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        value = version("torvib")
+    except PackageNotFoundError:  # running from a source tree that was never installed
+        value = "0+unknown"
+    globals()["__version__"] = value
+    return value
+
 
 __all__ = [
     "GROUND",
+    "ArgumentError",
     "Change",
     "Cluster",
+    "Conditioning",
     "Contribution",
     "Crossing",
     "DampedModes",
@@ -150,6 +165,7 @@ __all__ = [
     "Gear",
     "GearMesh",
     "HarmonicLoad",
+    "Kind",
     "Kinematics",
     "LeftOut",
     "LimitCheck",
@@ -160,10 +176,12 @@ __all__ = [
     "ModelError",
     "ModelWarning",
     "Modes",
+    "Nodes",
     "Operation",
     "Order",
     "Parameter",
     "ParameterDerivatives",
+    "Pattern",
     "Resonance",
     "ResonanceCrossing",
     "ResonanceSpec",
@@ -177,10 +195,12 @@ __all__ = [
     "Spring",
     "StaticTorques",
     "StepStudy",
+    "Structure",
     "System",
     "TorqueLoad",
     "TorqueRows",
     "TransmissionError",
+    "Triplets",
     "Tuning",
     "TuningSpec",
     "Uncleared",

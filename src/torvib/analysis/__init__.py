@@ -1,6 +1,7 @@
 """Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._conditioning import Conditioning
 from ._damped import DampedModes, damped_modes
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
@@ -19,6 +20,7 @@ from ._resonance import (
 )
 
 __all__ = [
+    "Conditioning",
     "Crossing",
     "DampedModes",
     "ExcitationLine",

@@ -23,7 +23,7 @@ import scipy.linalg
 
 from ..fe._damping import DampingMatrices, damping_matrices
 from ._modal import Modes
-from ._modal_damping import ModalDamping, modal_damping
+from ._modal_damping import ModalDamping, _mass_times, modal_damping
 
 STATE_SPACE_LIMIT = 600
 """Largest model [DOF] whose damped modes come from the full state-space problem."""
@@ -139,9 +139,9 @@ def damped_modes(modes: Modes, *, matrices: DampingMatrices | None = None,
     quality = np.zeros(count)
     if len(flexible) and len(values):
         phi = modes.shapes[:, flexible]
-        m_phi = system.mass @ phi
+        m_phi = _mass_times(system, phi)
         cross = np.abs(m_phi.T @ shapes) ** 2
-        norms = np.real(np.einsum("ij,ij->j", shapes.conj(), system.mass @ shapes))
+        norms = np.real(np.einsum("ij,ij->j", shapes.conj(), _mass_times(system, shapes)))
         mac = cross / np.outer(np.einsum("ij,ij->j", phi, m_phi), norms)
         # Prefer the root whose frequency is nearest among shapes that match equally well
         # (repeated modes of symmetric branches share a subspace).

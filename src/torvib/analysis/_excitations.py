@@ -21,10 +21,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
+from ..model._frozen import freeze_fields
+from ..model._origin import located
+from ..model._records import Tabular
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -61,7 +65,7 @@ class ExcitationLine:
     low_hz: float
     high_hz: float
 
-    def frequency_hz(self, driver_rpm):
+    def frequency_hz(self, driver_rpm: ArrayLike) -> np.ndarray:
         """Frequency [Hz] at a driver speed [rpm] (scalar or array)."""
         return self.fixed_hz + self.hz_per_rpm * np.asarray(driver_rpm, dtype=float)
 
@@ -71,7 +75,7 @@ class ExcitationLine:
 
 
 @dataclass(frozen=True)
-class Excitations:
+class Excitations(Tabular):
     """The excitation lines of a model over its operating speed(s).
 
     Attributes
@@ -88,8 +92,24 @@ class Excitations:
     driver: str
     speed_range_rpm: tuple[float, float]
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "lines", "speed_range_rpm")
+
     def __len__(self) -> int:
         return len(self.lines)
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        low, high = self.speed_range_rpm
+        speed = f"{low:g} rpm" if low == high else f"{low:g}..{high:g} rpm"
+        return f"{len(self.lines)} lines, driver {self.driver} at {speed}"
+
+    def records(self) -> list[dict]:
+        """One row an excitation line."""
+        return [{"name": x.name, "kind": x.kind, "low_hz": x.low_hz, "high_hz": x.high_hz,
+                 "hz_per_rpm": x.hz_per_rpm} for x in self.lines]
 
     def __iter__(self):
         return iter(self.lines)
@@ -122,7 +142,8 @@ class Excitations:
         for line in self.lines:
             if line.name == name:
                 return line
-        raise KeyError(name)
+        raise ArgumentError(f"no excitation line is called {name!r} (lines: "
+                            f"{', '.join(self.names)})")
 
 
 def _same(a: float, b: float) -> bool:
@@ -162,7 +183,7 @@ def _body_names(system: System) -> dict[int, str]:
         if "." not in label:
             rigid.setdefault(int(system.body[dof]), []).append(label)
     names = {}
-    for body in range(int(system.body.max()) + 1):
+    for body in range(system.n_bodies):
         parts = list(shafts.get(body, []))
         bodies = rigid.get(body, [])
         if not parts:
@@ -186,8 +207,11 @@ def _speed_line(name, kind, sources, harmonic, hz_per_rpm, speeds) -> Excitation
 
 def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]:
     # Mesh frequency per driver rpm: z_p |n_p / n_driver| / 60.
+    # A mesh the driver does not turn (NaN ratio) has no mesh frequency: no line (the
+    # model's loading warned about the loose part).
     per_rpm = [(name, teeth * abs(kin.gear_ratio[f"{name}.pinion"]) / 60.0)
-               for name, teeth in kin.mesh_teeth.items()]
+               for name, teeth in kin.mesh_teeth.items()
+               if np.isfinite(kin.gear_ratio[f"{name}.pinion"])]
     lines = []
     for names, slope in _groups(per_rpm):
         for h in range(1, harmonics + 1):
@@ -198,7 +222,7 @@ def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]
 
 def _running_lines(system: System, kin: Kinematics, orders, speeds) -> list[ExcitationLine]:
     names = _body_names(system)
-    by_body = {}
+    by_body: dict[int, float] = {}
     for dof, body in enumerate(system.body):
         by_body.setdefault(int(body), abs(float(kin.ratio[dof])))
     # A body the driver does not turn (NaN ratio) has no running speed to excite.
@@ -246,10 +270,10 @@ def _frequency_lines(system: System) -> list[ExcitationLine]:
 
 def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     if speed_rpm is not None and speed_range_rpm is not None:
-        raise ValueError("give speed_rpm or speed_range_rpm, not both")
+        raise ArgumentError("give speed_rpm or speed_range_rpm, not both")
     if speed_rpm is not None:
         if not speed_rpm > 0:
-            raise ModelError(f"the speed must be positive, got {speed_rpm:g} rpm")
+            raise ArgumentError(f"the speed must be positive, got {speed_rpm:g} rpm")
         return float(speed_rpm), float(speed_rpm)
     if speed_range_rpm is None:
         speed_range_rpm = kin.speed_range_rpm
@@ -257,10 +281,11 @@ def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
         return kin.driver_rpm, kin.driver_rpm
     low, high = (float(s) for s in speed_range_rpm)
     if not 0 <= low < high:
-        raise ModelError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
+        raise ArgumentError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
     return low, high
 
 
+@located
 def excitations(system: System, *, speed_rpm: float | None = None,
                 speed_range_rpm: tuple[float, float] | None = None) -> Excitations:
     """The excitation lines of a model at its operating speed or over its speed range.
@@ -287,6 +312,8 @@ def excitations(system: System, *, speed_rpm: float | None = None,
     ModelError
         No ``operation`` section, a locked train, or an order of a node the driver does not
         turn.
+    ArgumentError
+        A speed that is not positive, a range with min >= max, or both a speed and a range.
     """
     kin = kinematics(system)
     speeds = _speeds(kin, speed_rpm, speed_range_rpm)

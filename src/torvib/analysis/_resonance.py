@@ -9,7 +9,7 @@ excitation is the signed fraction
 
 with f_e the point of the excitation band nearest the mode: negative where the mode lies below
 the excitation, 0 where the mode lies inside the band. With parameter ranges the mode itself is
-a band [f_n,lo, f_n,hi] (:mod:`torvib.bands`) and the margin is taken between the nearest
+a band [f_n,lo, f_n,hi] (:func:`torvib.frequency_bands`) and the margin is taken between the nearest
 edges (0 where the bands overlap). A mode passes when |margin| > m: a margin of exactly m puts
 the mode on the edge of the closed band and fails.
 
@@ -27,13 +27,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
+from ..model._origin import located
+from ..model._records import Tabular
 from ..model._types import Model
+from ..model._validate import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
-from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, modal
+from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, max_modes, modal
 
 MARGIN_DEFINITION = (
     "margin = (f_n - f_e) / f_e, signed (negative: the mode lies below the excitation), f_e "
@@ -44,7 +48,8 @@ MARGIN_DEFINITION = (
 )
 
 
-def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.ndarray:
+def separation_margin(mode_low_hz: ArrayLike, mode_high_hz: ArrayLike, exc_low_hz: ArrayLike,
+                      exc_high_hz: ArrayLike) -> np.ndarray:
     """Signed separation margin between mode bands and excitation bands (broadcasting).
 
     Parameters
@@ -72,7 +77,7 @@ def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.
     return out
 
 
-def passes(margin, separation: float):
+def passes(margin: ArrayLike, separation: float) -> np.ndarray:
     """True where |margin| > m (a margin of exactly m fails)."""
     return np.abs(margin) > separation
 
@@ -121,8 +126,10 @@ class ModeCheck:
 
 @dataclass(frozen=True)
 class LeftOut:
-    """A mode not checked; ``reason``: ``"rigid-body mode"``, ``"above the cut-off"`` or
-    ``"no excitations"`` (the model has none to check against)."""
+    """A mode not checked; ``reason``: ``"rigid-body mode"``, ``"above the cut-off"``,
+    ``"no excitations"`` (the model has none to check against) or ``"lost in round-off"``
+    (an ill-conditioned model: the mode's frequency carries no digit, and the check is
+    incomplete)."""
 
     mode: int
     frequency_hz: float
@@ -130,7 +137,7 @@ class LeftOut:
 
 
 @dataclass(frozen=True, eq=False)
-class Resonance:
+class Resonance(Tabular):
     """Result of a resonance check.
 
     Attributes
@@ -171,6 +178,20 @@ class Resonance:
     complete: bool
 
     definition = MARGIN_DEFINITION
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.violations)} of {len(self.checks)} checked modes violate the "
+                f"{100 * self.separation_margin:g} % margin "
+                f"({len(self.excitations)} excitations, cut-off {self.max_frequency_hz:.4g} Hz)")
+
+    def records(self) -> list[dict]:
+        """One row a checked mode, in mode order."""
+        return [{"mode": c.mode, "frequency_hz": c.frequency_hz,
+                 "nearest_excitation": c.nearest_excitation, "excitation_hz": c.excitation_hz,
+                 "margin": c.margin, "ok": c.ok} for c in self.checks]
 
     @property
     def violations(self) -> tuple[ModeCheck, ...]:
@@ -219,14 +240,19 @@ def _settings(model: Model, excitations: Excitations, margin, max_frequency_hz):
     """(m, cut-off [Hz], whether the cut-off is the default): arguments over the model's."""
     spec = model.resonance
     separation = spec.separation_margin if margin is None else margin
-    if not 0 <= separation < 1:
-        raise ModelError(f"the separation margin must lie in [0 %, 100 %), got "
-                         f"{separation:g} (a fraction: 0.1 for 10 %)")
+    problem = margin_problem(separation)
+    if problem is not None:
+        if margin is None:
+            raise ModelError(problem, path="resonance.separation_margin")
+        raise ArgumentError(problem)
     cutoff = spec.max_frequency_hz if max_frequency_hz is None else max_frequency_hz
     if cutoff is None:
         return float(separation), default_max_frequency_hz(excitations, separation), True
     if not cutoff > 0:
-        raise ModelError(f"the cut-off frequency must be positive, got {cutoff:g} Hz")
+        message = f"the cut-off frequency must be positive, got {cutoff:g} Hz"
+        if max_frequency_hz is None:
+            raise ModelError(message, path="resonance.max_frequency")
+        raise ArgumentError(message)
     return float(separation), float(cutoff), False
 
 
@@ -244,6 +270,7 @@ def _above(bands: FrequencyBands, excitations: Excitations, separation: float, c
         > separation
 
 
+@located
 def check(modes: Modes, excitations: Excitations, *, margin: float | None = None,
           max_frequency_hz: float | None = None,
           bands: FrequencyBands | None = None) -> Resonance:
@@ -265,7 +292,7 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
         Cut-off [Hz]; default the model's ``resonance.max_frequency``, else (1 + m) x the
         highest excitation.
     bands
-        Each mode's band over parameter ranges (:func:`torvib.bands.frequency_bands`);
+        Each mode's band over parameter ranges (:func:`torvib.frequency_bands`);
         default the eigenfrequencies themselves.
 
     Returns
@@ -280,6 +307,8 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
     for i, f in enumerate(modes.frequencies_hz):
         if modes.rigid[i]:
             left_out.append(LeftOut(i + 1, float(f), "rigid-body mode"))
+        elif modes.unresolved[i]:  # no digit: neither "ok" nor "FAIL" can be said of it
+            left_out.append(LeftOut(i + 1, float(f), "lost in round-off"))
         elif len(excitations) == 0:
             left_out.append(LeftOut(i + 1, float(f), "no excitations"))
         elif above[i]:
@@ -291,8 +320,9 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
                                 excitations.low_hz[None, :], excitations.high_hz[None, :])
     checks = tuple(_mode_check(n, bands, excitations, margins[k], separation,
                                modes.dominant(n, count=2)) for k, n in enumerate(numbers))
-    computed_all = len(modes.eigenvalues) == modes.system.n_dof
-    complete = computed_all or float(np.max(bands.low_hz)) > cutoff
+    computed_all = len(modes.eigenvalues) == modes.system.n_free
+    complete = (computed_all or float(np.max(bands.low_hz)) > cutoff) and \
+        not modes.unresolved.any()
     return Resonance(excitations=excitations, separation_margin=separation,
                      max_frequency_hz=cutoff, max_frequency_default=default, checks=checks,
                      margins=margins, left_out=tuple(left_out), modes=modes, bands=bands,
@@ -301,16 +331,18 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
 
 def _modes_up_to(system: System, cutoff_hz: float, n_modes: int | None) -> Modes:
     """Modes reaching past the cut-off: all for a dense model, more and more for a sparse one."""
-    if n_modes is not None or system.n_dof <= DENSE_LIMIT:
+    if n_modes is not None or system.n_free <= DENSE_LIMIT:
         return modal(system, n_modes=n_modes)
     count = SPARSE_DEFAULT_MODES
+    most = max_modes(system.n_free)  # beyond: incomplete, and the result says so
     while True:
-        modes = modal(system, n_modes=count)
-        if modes.frequencies_hz[-1] > cutoff_hz or count >= system.n_dof:
+        modes = modal(system, n_modes=min(count, most))
+        if modes.frequencies_hz[-1] > cutoff_hz or count >= min(system.n_free, most):
             return modes
         count *= 2
 
 
+@located
 def resonance(model: Model, *, margin: float | None = None,
               speed_rpm: float | None = None,
               speed_range_rpm: tuple[float, float] | None = None,
@@ -343,7 +375,9 @@ def resonance(model: Model, *, margin: float | None = None,
     Raises
     ------
     ModelError
-        No ``operation`` section, a bad margin, too many ranges, or an invalid corner model.
+        No ``operation`` section, too many ranges, or an invalid corner model.
+    ArgumentError
+        A margin outside [0, 1), a cut-off or a speed that is not positive.
     """
     system = assemble(model)
     exc = excitations(system, speed_rpm=speed_rpm, speed_range_rpm=speed_range_rpm)
@@ -395,4 +429,4 @@ def crossings(result: Resonance, *, max_speed_rpm: float | None = None) -> tuple
             if 0 < speed <= top:
                 out.append(Crossing(c.mode, line.name, float(speed), c.frequency_hz,
                                     bool(low <= speed <= high)))
-    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode)))
+    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode, x.excitation)))

@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+import math
 import sys
-from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelWarning
+from ._files import approved, write_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..model._units import Kind
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -14,36 +22,112 @@ RECORDED_WARNINGS: list = []
 
 def model_warnings() -> list[dict]:
     """The model warnings issued so far by the current command, in JSON form."""
-    return [w.message.as_dict() for w in RECORDED_WARNINGS
-            if isinstance(w.message, ModelWarning)]
+    out, seen = [], set()
+    for w in RECORDED_WARNINGS:
+        if isinstance(w.message, ModelWarning) and str(w.message) not in seen:
+            seen.add(str(w.message))
+            out.append(w.message.as_dict())
+    return out
 
 
 def percent(share: float) -> str:
+    """An energy share as a whole percentage: 0.449 -> '45%'."""
     return f"{100 * share:.0f}%"
 
 
+def finite_json(data: Any) -> Any:
+    """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
+
+    JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
+    is written as null rather than making the whole file fail.
+    """
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    return data
+
+
+def margin_percent(fraction: float) -> str:
+    """A separation margin as written in the model file: 0.1 -> '10 %'."""
+    return f"{100 * fraction:g} %"
+
+
+def signed_percent(fraction: float) -> str:
+    """A signed margin of a mode from an excitation: -0.0153 -> '-1.53%'."""
+    return f"{100 * fraction:+.2f}%"
+
+
+def unit_option(text: str, kind: Kind, flag: str) -> float:
+    """A command-line value with a unit (``--margin 10%``, ``--speed 990rpm``) in SI.
+
+    Raises
+    ------
+    ArgumentError
+        The text is no value of ``kind``; the message names the option.
+    """
+    from ..errors import ModelError
+    from ..model import _limits as limits
+
+    try:  # finite and within the magnitude range of its kind (1e999rpm is refused)
+        return limits.quantity(text, kind, path=flag)
+    except ModelError as exc:
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
+
+
+def mode_list(text: str) -> list[int]:
+    """``--modes``: 1-based mode numbers, '3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
+    import argparse
+
+    numbers: list[int] = []
+    for part in text.split(","):
+        low, dash, high = part.strip().partition("-")
+        try:
+            first, last = int(low), int(high) if dash else int(low)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
+        if first < 1 or last < first:
+            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
+        numbers.extend(range(first, last + 1))
+    return numbers
+
+
 def write_json(data: dict, target: str) -> None:
-    """Write ``data`` as JSON to a file, or to stdout for ``-``, with the model warnings."""
+    """Write ``data`` as JSON to a file, or to stdout for ``-``, with the model warnings.
+
+    The file is written atomically (a temporary file, then a rename) to a target checked
+    before the command's work (:func:`torvib.cli._files.check_outputs`).
+    """
     if "warnings" not in data:
         data = {**data, "warnings": model_warnings()}
-    text = json.dumps(data, indent=2, allow_nan=False)
-    if target == "-":
-        sys.stdout.write(text + "\n")
+    text = json.dumps(finite_json(data), indent=2, allow_nan=False) + "\n"
+    output = approved(target)
+    if output.path is None:
+        sys.stdout.write(text)
         return
+    write_atomic(output.path, text)
+
+
+def save_figure(figure: Figure, target: str) -> None:
+    """Save a figure atomically to a checked target (format from the suffix)."""
+    output = approved(target)
+    fmt = output.path.suffix.lower().lstrip(".")
     try:
-        Path(target).write_text(text + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{target}': {exc.strerror}") from None
+        write_atomic(output.path, lambda stream: figure.savefig(stream, format=fmt, dpi=120,
+                                                                bbox_inches="tight"),
+                     binary=True)
+    except ValueError as exc:
+        raise ArgumentError(f"cannot write the plot '{target}': {exc}") from None
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(figure)
 
 
-def save_figure(figure, target: str) -> None:
-    try:
-        figure.savefig(target, dpi=120, bbox_inches="tight")
-    except (OSError, ValueError) as exc:
-        raise ModelError(f"cannot write the plot '{target}': {exc}") from None
-
-
-def out(text: str, args) -> None:
+def out(text: str, args: argparse.Namespace) -> None:
     """Print the human-readable table, to stderr when stdout carries JSON."""
     stream = sys.stderr if getattr(args, "json", None) == "-" else sys.stdout
     print(text, file=stream)

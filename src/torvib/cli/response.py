@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .common import out, positive_int, save_figure, write_json
 
+if TYPE_CHECKING:
+    from ..forced import FrequencyResponse, Response
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "response", help="damped forced response: vibratory torque and stress per element",
         description="Steady-state forced response to the model's loads (transmission errors, "
@@ -84,7 +89,7 @@ def _check_text(e, checks: dict) -> str:
             + ("no reversal ok" if c.ok else "torque reversal FAIL"))
 
 
-def response_table(result, *, top: int | None = None) -> str:
+def response_table(result: Response, *, top: int | None = None) -> str:
     speeds = result.speeds_rpm
     where = (f"at {speeds[0]:g} rpm" if len(speeds) == 1 else
              f"over {speeds[0]:g}..{speeds[-1]:g} rpm ({len(speeds)} speeds"
@@ -131,7 +136,7 @@ def _opt(value) -> float | None:
     return None if value is None or not np.isfinite(value) else float(value)
 
 
-def response_json(result) -> dict:
+def response_json(result: Response) -> dict[str, Any]:
     return {
         "model": result.model,
         "speeds_rpm": _floats(result.speeds_rpm),
@@ -166,7 +171,7 @@ def response_json(result) -> dict:
     }
 
 
-def frf_json(result) -> dict:
+def frf_json(result: FrequencyResponse) -> dict[str, Any]:
     return {
         "input": result.input,
         "frequencies_hz": _floats(result.frequencies_hz),
@@ -181,7 +186,7 @@ def frf_json(result) -> dict:
     }
 
 
-def frf_table(result, *, top: int | None = None) -> str:
+def frf_table(result: FrequencyResponse, *, top: int | None = None) -> str:
     f = result.frequencies_hz
     lines = [f"frequency response to a unit torque at {result.input}, {f[0]:g}..{f[-1]:g} Hz "
              f"({len(f)} frequencies)", f"  solver: {result.solver}",
@@ -194,7 +199,7 @@ def frf_table(result, *, top: int | None = None) -> str:
     return "\n".join(lines)
 
 
-def run_response(args) -> int:
+def run_response(args: argparse.Namespace) -> int:
     from .. import load
     from ..errors import ModelError
     from ..forced import frf, response
@@ -205,16 +210,16 @@ def run_response(args) -> int:
             raise ModelError("--frf NODE and --frequencies LOW:HIGH:N go together")
         if args.speeds is not None:
             raise ModelError("--speeds does not apply to --frf (give --frequencies)")
-        result = frf(model, args.frf, _range(args.frequencies, "--frequencies",
-                                             what="frequencies in Hz"))
+        h = frf(model, args.frf, _range(args.frequencies, "--frequencies",
+                                        what="frequencies in Hz"))
         if args.json:
-            write_json(frf_json(result), args.json)
+            write_json(frf_json(h), args.json)
         if args.json != "-":
-            out(frf_table(result, top=args.top), args)
+            out(frf_table(h, top=args.top), args)
         if args.plot:
             from ..plot import frf_plot
 
-            save_figure(frf_plot(result, top=args.top or 6), args.plot)
+            save_figure(frf_plot(h, top=args.top or 6), args.plot)
         return 0
     speeds = None if args.speeds is None else _range(args.speeds, "--speeds",
                                                     what="speeds in rpm")

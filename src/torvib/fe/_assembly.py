@@ -11,19 +11,24 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..errors import ModelError
 from ..model._nodes import Nodes, number_nodes
-from ..model._types import GROUND, Model
+from ..model._origin import located
+from ..model._types import GROUND, GearMesh, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Structure, structure
+from ._layout import Pattern, Structure, node_positions, structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +44,8 @@ class Triplets:
 class Element:
     """One named model element and its contributions to K and M.
 
-    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"`` or ``"gear mesh"``; ``name`` is
+    ``kind`` is ``"shaft section"``, ``"disk"``, ``"spring"``, ``"rigid joint"`` (no
+    triplets: a constraint) or ``"gear mesh"``; ``name`` is
     the element's key path without its group (``input.sections.2``, ``motor``,
     ``pencoflex``, ``stage_1``).
     """
@@ -50,7 +56,7 @@ class Element:
     mass: Triplets
 
 
-def coefficients(model: Model, layout: Structure):
+def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
     """Element coefficients of K and M, in the order the layout's triplets refer to them.
 
     Shaft section: k_e, m_e (theory.md 2); disk: J / (nodes it is spread over); spring: k;
@@ -68,11 +74,32 @@ def coefficients(model: Model, layout: Structure):
     for disk in model.disks.values():
         m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
-        k_coef.append(spring.stiffness)
+        if not spring.rigid:  # a rigid joint is a constraint, not a coefficient
+            k_coef.append(spring.stiffness)
     for mesh in model.gear_meshes.values():
         block = el.mesh_block(mesh)
         k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
     return np.array(k_coef), np.array(m_coef)
+
+
+def triplet_values(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
+    """Values of the K and M triplets of ``layout`` for the values of ``model``: each is its
+    element's coefficient (:func:`coefficients`) times the layout's fixed pattern factor."""
+    k_coef, m_coef = coefficients(model, layout)
+    return (k_coef[layout.k.coefficient] * layout.k.pattern,
+            m_coef[layout.m.coefficient] * layout.m.pattern)
+
+
+def mesh_links(model: Model, layout: Structure, ratio: Callable[[GearMesh], float],
+               ) -> tuple[Link, ...]:
+    """phi_w = ratio(mesh) phi_p between the bodies of every mesh between two nodes."""
+    links = []
+    for name, mesh in model.gear_meshes.items():
+        p, w = layout.mesh_dofs[name]
+        if p is not None and w is not None:
+            links.append(Link(int(layout.body[p]), int(layout.body[w]), float(ratio(mesh)),
+                              name))
+    return tuple(links)
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +123,6 @@ class System:
     k_values: np.ndarray
     m_values: np.ndarray
     rigid_shapes: np.ndarray
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def nodes(self) -> Nodes:
@@ -115,53 +141,102 @@ class System:
         return self.rigid_shapes.shape[1]
 
     @property
+    def n_free(self) -> int:
+        """Independent DOFs: ``n_dof`` less those removed by rigid joints (the modes)."""
+        return self.layout.n_free
+
+    @property
+    def constrained(self) -> bool:
+        """True where rigid joints tie DOFs together (or to the ground)."""
+        return self.layout.n_free != self.layout.nodes.n_dof
+
+    @cached_property
+    def constraint(self) -> csr_matrix:
+        """T, ``n_dof x n_free``: theta = T q. Row i has a 1 in the column of the independent
+        DOF that node i turns with (no entry for a node rigidly fixed to the ground)."""
+        from scipy.sparse import csr_matrix
+
+        free = np.flatnonzero(self.layout.reduced >= 0)
+        return csr_matrix((np.ones(len(free)), (free, self.layout.reduced[free])),
+                          shape=(self.n_dof, self.n_free))
+
+    def reduce(self, matrix: Any) -> Any:
+        """T^T A T for a full ``n_dof x n_dof`` matrix (dense or sparse, real or complex)."""
+        t = self.constraint
+        if isinstance(matrix, np.ndarray):
+            return np.asarray(t.T @ (t.T @ matrix.T).T)
+        return (t.T @ matrix @ t).tocsr()
+
+    def expand(self, reduced_shapes: np.ndarray) -> np.ndarray:
+        """theta = T q: shapes over the independent DOFs to every node (``n_dof x k``)."""
+        return np.asarray(self.constraint @ reduced_shapes)
+
+    def restrict(self, shapes: np.ndarray) -> np.ndarray:
+        """q from theta = T q (one representative node per independent DOF)."""
+        return shapes[self.layout.representative]
+
+    @property
     def element_names(self) -> tuple[str, ...]:
         return self.layout.names
 
-    @property
+    @cached_property
     def positions(self) -> dict[str, np.ndarray]:
-        """Axial coordinate [m] of each node of each shaft, for plots."""
-        return self.layout.positions
+        """Axial coordinate [m] of each node of each shaft, for plots (from this model's
+        section lengths; the shared layout holds no values)."""
+        return node_positions(self.model)
 
     @property
     def body(self) -> np.ndarray:
         """For each DOF, the index of the rigidly joined body it belongs to."""
         return self.layout.body
 
+    @property
+    def n_bodies(self) -> int:
+        """Number of rigidly joined bodies (:attr:`body` runs over 0..n_bodies - 1)."""
+        return self.layout.n_bodies
+
     @cached_property
     def mesh_links(self) -> tuple[Link, ...]:
-        """Teeth-ratio links between bodies, one per mesh between two nodes."""
-        links = []
-        for name, mesh in self.model.gear_meshes.items():
-            p, w = self.layout.mesh_dofs[name]
-            if p is not None and w is not None:
-                ratio = -el.mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
-                links.append(Link(int(self.body[p]), int(self.body[w]), ratio, name))
-        return tuple(links)
+        """Teeth-ratio links between bodies, one per mesh between two nodes:
+        n_w = -s (z_p / z_w) n_p (theory.md 4)."""
+        return mesh_links(self.model, self.layout, el.teeth_ratio)
 
     @cached_property
     def stiffness(self) -> csr_matrix:
         """K [N m/rad], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.k
         return csr_matrix((self.k_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     @cached_property
     def mass(self) -> csr_matrix:
         """M [kg m^2], sparse, symmetric."""
+        from scipy.sparse import csr_matrix
+
         t = self.layout.m
         return csr_matrix((self.m_values, (t.rows, t.cols)), shape=(self.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(K, M) as dense arrays (for small models)."""
-        if "dense" not in self._cache:
-            n = self.n_dof
-            self._cache["dense"] = tuple(
-                np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
-                if np.isrealobj(v) else
-                (np.bincount(t.flat, weights=v.real, minlength=n * n)
-                 + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
-                for t, v in ((self.layout.k, self.k_values), (self.layout.m, self.m_values)))
-        return self._cache["dense"]
+        """(K, M) as dense arrays (for small models), computed once."""
+        return self._dense
+
+    @cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_dof
+
+        def accumulate(t: Pattern, v: np.ndarray) -> np.ndarray:
+            if np.isrealobj(v):
+                return np.bincount(t.flat, weights=v, minlength=n * n).reshape(n, n)
+            return (np.bincount(t.flat, weights=v.real, minlength=n * n)
+                    + 1j * np.bincount(t.flat, weights=v.imag, minlength=n * n)).reshape(n, n)
+
+        return accumulate(self.layout.k, self.k_values), accumulate(self.layout.m, self.m_values)
+
+    @cached_property
+    def element_coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k, m): the element coefficients before their patterns (computed once)."""
+        return coefficients(self.model, self.layout)
 
     @cached_property
     def elements(self) -> tuple[Element, ...]:
@@ -198,18 +273,14 @@ def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
     """
     if not layout.free_starts:
         return np.zeros((layout.nodes.n_dof, 0))
-    links = []
-    for name, mesh in model.gear_meshes.items():
-        p, w = layout.mesh_dofs[name]
-        if p is not None and w is not None:
-            links.append(Link(int(layout.body[p]), int(layout.body[w]),
-                              float(el.mesh_ratio(mesh)), name))
+    links = list(mesh_links(model, layout, el.mesh_ratio))
     shapes = [np.nan_to_num(propagate(layout.n_bodies, links, start,
                                       what="pitch-radius ratios")[layout.body], nan=0.0)
               for start in layout.free_starts]
     return np.column_stack(shapes)
 
 
+@located
 def assemble(model: Model, *, check: bool = True) -> System:
     """Assemble the global mass and stiffness matrices of a model.
 
@@ -218,7 +289,7 @@ def assemble(model: Model, *, check: bool = True) -> System:
     model
         The drivetrain.
     check
-        Validate the model first (:func:`torvib.validate.validate`). Turn off only for a
+        Validate the model first (:func:`torvib.validate`). Turn off only for a
         model already validated, e.g. in a parameter sweep, or for complex-step values.
 
     Returns
@@ -229,18 +300,49 @@ def assemble(model: Model, *, check: bool = True) -> System:
     """
     nodes = validate(model) if check else number_nodes(model)
     layout = structure(model, nodes)
-    k_coef, m_coef = coefficients(model, layout)
-    k_values = k_coef[layout.k.coefficient] * layout.k.pattern
-    m_values = m_coef[layout.m.coefficient] * layout.m.pattern
+    k_values, m_values = triplet_values(model, layout)
     if check:
         on_diagonal = layout.m.diagonal
         diagonal = np.bincount(layout.m.rows[on_diagonal], weights=m_values[on_diagonal],
                                minlength=nodes.n_dof)
-        if np.any(diagonal <= 0):
-            label = nodes.labels[int(np.argmin(diagonal))]
-            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular")
-    return System(model=model, layout=layout, k_values=k_values, m_values=m_values,
-                  rigid_shapes=_rigid_shapes(model, layout))
+        if not np.all(diagonal > 0):
+            label = nodes.labels[int(np.argmin(np.nan_to_num(diagonal, nan=-1.0)))]
+            raise ModelError(f"node '{label}' has no inertia: the mass matrix is singular "
+                             f"(its mass {float(diagonal[nodes.index[label]]):.3g} kg*m^2; "
+                             f"the shaft's density, diameters or element lengths are too small)"
+                             if "." in label else
+                             f"node '{label}' has no inertia: the mass matrix is singular",
+                             path=_node_path(model, label))
+    system = System(model=model, layout=layout, k_values=k_values, m_values=m_values,
+                    rigid_shapes=_rigid_shapes(model, layout))
+    if check:
+        _check_loops(system)
+    return system
+
+
+def _node_path(model: Model, label: str) -> str:
+    """The key path of the element that owns a node: a shaft, or a rigid body's disk."""
+    shaft, dot, _ = label.rpartition(".")
+    if dot and shaft in model.shafts:
+        return f"shafts.{shaft}"
+    return f"disks.{label}.inertia"
+
+
+def _check_loops(system: System) -> None:
+    """Refuse a locked train: meshes in a closed loop whose teeth ratios do not close.
+
+    Such a train cannot turn (theory.md 4); its modes would be those of a pre-loaded,
+    over-constrained structure. Checked for every command, with or without an operation.
+    """
+    links = list(system.mesh_links)
+    if len(links) < 2:
+        return
+    n_bodies = int(system.body.max()) + 1
+    seen = np.zeros(n_bodies, dtype=bool)
+    for start in sorted({link.a for link in links}):
+        if not seen[start]:
+            values = propagate(n_bodies, links, start, what="teeth ratios")
+            seen |= ~np.isnan(values)
 
 
 __all__ = ["GROUND", "Element", "System", "Triplets", "assemble", "coefficients"]

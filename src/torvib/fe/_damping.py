@@ -16,13 +16,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.sparse import csr_matrix
 
 from ..model._types import Model
 from ._assembly import System
-from ._layout import Structure
+from ._layout import Pattern, Structure
+
+if TYPE_CHECKING:  # scipy.sparse is imported on use: the dense path never needs it
+    from scipy.sparse import csr_matrix
+
+
+def _pattern(pattern: Pattern | None) -> Pattern:
+    """A damping or torque pattern of the layout (always built by the layout)."""
+    assert pattern is not None
+    return pattern
 
 
 def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
@@ -40,6 +49,8 @@ def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, n
     for disk in model.disks.values():
         c_coef.append(disk.damping / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
+        if spring.rigid:  # a constraint: no K or C coefficient
+            continue
         c_coef.append(spring.damping)
         eta.append(spring.hysteretic_loss_factor)
     for mesh in model.gear_meshes.values():
@@ -89,7 +100,9 @@ class DampingMatrices:
     @cached_property
     def element_viscous(self) -> csr_matrix:
         """The elements' viscous damping matrix [N m s/rad] (without Rayleigh)."""
-        t = self.system.layout.c
+        t = _pattern(self.system.layout.c)
+        from scipy.sparse import csr_matrix
+
         return csr_matrix((self.c_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
 
     @cached_property
@@ -100,17 +113,31 @@ class DampingMatrices:
             c = c + self.rayleigh_mass * self.system.mass
         if self.rayleigh_stiffness:
             c = c + self.rayleigh_stiffness * self.system.stiffness
+        from scipy.sparse import csr_matrix
+
         return csr_matrix(c)
 
     @cached_property
     def hysteretic(self) -> csr_matrix:
         """H = sum eta_e K_e [N m/rad], sparse, symmetric."""
         t = self.system.layout.k
+        from scipy.sparse import csr_matrix
+
         return csr_matrix((self.h_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(C, H) as dense arrays (for small models)."""
-        return self.viscous.toarray(), self.hysteretic.toarray()
+        """(C, H) as dense arrays (for small models; accumulated from the triplets, no
+        sparse matrix)."""
+        system = self.system
+        n = system.n_dof
+        c: np.ndarray = np.bincount(_pattern(system.layout.c).flat, weights=self.c_values,
+                                    minlength=n * n).reshape(n, n)
+        h: np.ndarray = np.bincount(system.layout.k.flat, weights=self.h_values,
+                                    minlength=n * n).reshape(n, n)
+        if self.rayleigh_mass or self.rayleigh_stiffness:
+            k, m = system.dense()
+            c = c + self.rayleigh_mass * m + self.rayleigh_stiffness * k
+        return c, h
 
 
 def damping_matrices(system: System) -> DampingMatrices:
@@ -121,7 +148,8 @@ def damping_matrices(system: System) -> DampingMatrices:
     """
     model, layout = system.model, system.layout
     c_coef, eta = damping_coefficients(model, layout)
-    c_values = c_coef[layout.c.coefficient] * layout.c.pattern
+    c_pattern = _pattern(layout.c)
+    c_values = c_coef[c_pattern.coefficient] * c_pattern.pattern
     h_values = system.k_values * eta[layout.k.coefficient]
     return DampingMatrices(system=system, c_coefficients=c_coef, loss_factors=eta,
                            c_values=c_values, h_values=h_values,
@@ -159,8 +187,8 @@ class TorqueRows:
 
     element: np.ndarray
     spans: tuple[tuple[int, int], ...]
-    elastic: csr_matrix
-    viscous: csr_matrix
+    elastic: Any  # scipy.sparse.csr_matrix (not imported on the dense path)
+    viscous: Any  # scipy.sparse.csr_matrix
     loss_factor: np.ndarray
 
     @property
@@ -180,21 +208,20 @@ def torque_rows(system: System, damping: DampingMatrices | None = None) -> Torqu
     damping = damping_matrices(system) if damping is None else damping
     k_coef = _k_coefficients(system)
     n_rows, n = layout.n_torques, system.n_dof
-    tk, tc = layout.tk, layout.tc
+    tk, tc = _pattern(layout.tk), _pattern(layout.tc)
+    from scipy.sparse import csr_matrix
+
     elastic = csr_matrix((k_coef[tk.coefficient] * tk.pattern, (tk.rows, tk.cols)),
                          shape=(n_rows, n))
     viscous = csr_matrix((damping.c_coefficients[tc.coefficient] * tc.pattern,
                           (tc.rows, tc.cols)), shape=(n_rows, n))
     eta = np.zeros(n_rows)
     eta[tk.rows] = damping.loss_factors[tk.coefficient]
+    assert layout.torque_element is not None  # built with the layout
     return TorqueRows(element=layout.torque_element, spans=layout.torque_rows,
                       elastic=elastic, viscous=viscous, loss_factor=eta)
 
 
 def _k_coefficients(system: System) -> np.ndarray:
-    """The K coefficients of the system (cached on it)."""
-    if "k_coefficients" not in system._cache:
-        from ._assembly import coefficients
-
-        system._cache["k_coefficients"] = coefficients(system.model, system.layout)[0]
-    return system._cache["k_coefficients"]
+    """The K coefficients of the system (computed once per system)."""
+    return system.element_coefficients[0]

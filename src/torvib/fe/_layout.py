@@ -2,7 +2,9 @@
 
 Two models that differ only in parameter values (diameters, stiffnesses, inertias...) share
 one :class:`Structure`; it is cached, so re-analysis in sweeps and tuning pays only for the
-values.
+values. The cache key is :func:`torvib.model._nodes.layout_key`, and a :class:`Structure`
+holds nothing that depends on anything else: node positions along the shafts depend on the
+section lengths and are computed per model (:func:`node_positions`).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model._frozen import freeze_fields
 from ..model._nodes import Nodes, layout_key
 from ..model._types import GROUND, Model
 from ._graph import bodies
@@ -60,7 +63,6 @@ class Structure:
     kinds: tuple[str, ...]
     k: Pattern
     m: Pattern
-    positions: dict[str, np.ndarray]
     body: np.ndarray
     n_bodies: int
     mesh_dofs: dict[str, tuple[int | None, int | None]]
@@ -70,10 +72,16 @@ class Structure:
     tc: Pattern | None = None
     torque_element: np.ndarray | None = None
     torque_rows: tuple[tuple[int, int], ...] = ()
+    reduced: np.ndarray = None  # type: ignore[assignment]
+    n_free: int = 0
+    representative: np.ndarray = None  # type: ignore[assignment]
 
     @property
     def n_torques(self) -> int:
         return 0 if self.torque_element is None else len(self.torque_element)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "mesh_dofs")
 
 
 class _Builder:
@@ -157,11 +165,10 @@ def _two_node(builder: _Builder, ends) -> None:
 def _build(model: Model, nodes: Nodes) -> Structure:
     k, m, c = _Builder(), _Builder(), _Builder()
     torques = _Torques()
-    names, kinds = [], []
-    positions = {}
+    names: list[str] = []
+    kinds: list[str] = []
     for name, shaft in model.shafts.items():
         first = nodes.shaft_offsets[name]
-        steps = []
         for index, section in enumerate(shaft.sections):
             n = section.elements
             i = np.arange(first, first + n, dtype=np.intp)
@@ -175,9 +182,7 @@ def _build(model: Model, nodes: Nodes) -> Structure:
                                                 np.repeat([-1.0, 1.0], n), 1))
             names.append(f"{name}.sections.{index}")
             kinds.append("shaft section")
-            steps.append(np.full(n, section.length / n))
             first += n
-        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
     for name, disk in model.disks.items():
         dofs = ([nodes.index[name]] if disk.at is None else
                 [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
@@ -191,9 +196,27 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     joined_rows = [part[0] for part in k.parts]
     joined_cols = [part[1] for part in k.parts]
     grounded_dofs = []
+    rigid_pairs, rigid_ground = [], []
     for name, spring in model.springs.items():
         ends = [None if ref == GROUND else nodes.resolve(ref, path=f"springs.{name}.between")
                 for ref in spring.between]
+        if spring.rigid:  # a constraint: joins (or grounds) the nodes, adds no stiffness
+            k.empty()
+            if None in ends:
+                dof = ends[0] if ends[1] is None else ends[1]
+                grounded_dofs.append(dof)
+                rigid_ground.append(dof)
+            else:
+                rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
+                joined_rows.append(rows)
+                joined_cols.append(cols)
+                rigid_pairs.append(ends)
+            m.empty()
+            c.empty()
+            torques.add(len(names), 0)  # no deflection: the joint's torque is not computed
+            names.append(name)
+            kinds.append("rigid joint")
+            continue
         if None in ends:
             dof = ends[0] if ends[1] is None else ends[1]
             k.add([dof], [dof], [0], [1.0], 1)
@@ -247,16 +270,48 @@ def _build(model: Model, nodes: Nodes) -> Structure:
     n_parts, part = bodies(n_bodies, np.array(mesh_rows, dtype=np.intp),
                            np.array(mesh_cols, dtype=np.intp))
     grounded = np.zeros(n_parts, dtype=bool)
-    grounded[part[body[grounded_dofs]]] = True
+    grounded[part[body[np.array(grounded_dofs, dtype=np.intp)]]] = True
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
+    reduced, n_free, representative = _constraint(nodes.n_dof, rigid_pairs, rigid_ground)
     return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
-                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof), positions=positions,
+                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof),
                      body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
                      free_starts=free_starts, c=c.build(nodes.n_dof),
                      tk=torques.tk.build(nodes.n_dof), tc=torques.tc.build(nodes.n_dof),
                      torque_element=np.array(torques.element, dtype=np.intp),
-                     torque_rows=tuple(torques.spans))
+                     torque_rows=tuple(torques.spans), reduced=reduced, n_free=n_free,
+                     representative=representative)
+
+
+def node_positions(model: Model) -> dict[str, np.ndarray]:
+    """Axial coordinate [m] of every node of every shaft, from the section lengths."""
+    positions = {}
+    for name, shaft in model.shafts.items():
+        steps = [np.full(s.elements, s.length / s.elements) for s in shaft.sections]
+        positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
+    return positions
+
+
+def _constraint(n_dof: int, pairs: list, grounded: list):
+    """Independent DOFs under rigid joints: (index of each node's DOF or -1, count, one
+    representative node per independent DOF). Nodes joined rigidly share one DOF; a group
+    rigidly joined to the ground has none."""
+    if not pairs and not grounded:
+        index = np.arange(n_dof)
+        return index, n_dof, index
+    rows = np.array([a for a, _ in pairs], dtype=np.intp)
+    cols = np.array([b for _, b in pairs], dtype=np.intp)
+    _, group = bodies(n_dof, rows, cols)
+    fixed = np.zeros(int(group.max()) + 1, dtype=bool)
+    fixed[group[np.array(grounded, dtype=np.intp)]] = True
+    free_groups = np.flatnonzero(~fixed)
+    renumber = np.full(len(fixed), -1)
+    renumber[free_groups] = np.arange(len(free_groups))
+    index = renumber[group]
+    values, first = np.unique(index, return_index=True)
+    representative = first[values >= 0].astype(np.intp)
+    return index, len(free_groups), representative
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:

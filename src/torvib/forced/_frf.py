@@ -3,6 +3,8 @@ unit harmonic torque at one node (dynamics.md 2)."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..errors import ModelError
@@ -12,7 +14,7 @@ from ._response import Engine, _system
 from ._results import FrequencyResponse
 
 
-def frf(system_or_model: System | Model, node: str, frequencies_hz, *,
+def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
         method: str = "auto", n_modes: int | None = None) -> FrequencyResponse:
     """Receptance x / T [rad/(N m)] of every DOF and element torque per unit torque, for a
     unit harmonic torque at ``node``, at ``frequencies_hz`` (an array, or ``(low, high, n)``).

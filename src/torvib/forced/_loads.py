@@ -16,6 +16,7 @@ correction of its mesh's torque:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -67,10 +68,10 @@ class HarmonicLoad:
     mesh_row: int | None = None
     row_correction: complex = 0.0
 
-    def frequency_hz(self, driver_rpm):
+    def frequency_hz(self, driver_rpm: Any) -> Any:
         return self.fixed_hz + self.hz_per_rpm * np.abs(np.asarray(driver_rpm, dtype=float))
 
-    def amplitude_at(self, driver_rpm):
+    def amplitude_at(self, driver_rpm: Any) -> Any:
         """Load amplitude at driver speed(s) [N m, or m for a TE]."""
         if isinstance(self.amplitude, SpeedTorque):
             return self.amplitude.at(self.speed_ratio * np.asarray(driver_rpm, dtype=float))
@@ -122,10 +123,11 @@ def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[st
         g = float(np.cos(mesh.pressure_angle) * np.cos(mesh.helix_angle))
         k = float(el.mesh_stiffness(mesh))
         s = el.mesh_sign(mesh)
-        dofs, factors = [], []
-        for dof, factor in ((p, r_p), (w, s * r_w)):
-            if dof is not None:
-                dofs.append(dof)
+        dofs: list[int] = []
+        factors: list[float] = []
+        for gear_dof, factor in ((p, r_p), (w, s * r_w)):
+            if gear_dof is not None:
+                dofs.append(int(gear_dof))
                 factors.append(k * g * factor)
         phase = np.exp(1j * load.phase)
         f_z = mesh.pinion.teeth * abs(speeds.gear_ratio[f"{load.mesh}.pinion"]) / 60.0

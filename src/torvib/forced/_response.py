@@ -16,6 +16,7 @@ peak.
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 
@@ -117,7 +118,7 @@ class Engine:
         kinds = system.layout.kinds
         self.elements = [e for e, k in enumerate(kinds) if k in _KINDS]
         self.starts = np.array([self.rows.spans[e][0] for e in self.elements], dtype=np.intp)
-        self._cache: dict[float, tuple] = {}
+        self._cache: dict[float, np.ndarray] = {}
 
     def _describe_damping(self) -> str:
         model = self.system.model
@@ -204,7 +205,7 @@ class Engine:
                              f"undamped response is infinite (add damping, e.g. "
                              f"'damping: {{modal: 1 %}}')", path=f"loads.{x.load}")
 
-    def combine(self, torques: np.ndarray):
+    def combine(self, torques: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(row amplitude sums ``(n_rows, n_speeds)``, complex torques per frequency group)."""
         grouped = torques @ self.onehot
         return np.abs(grouped).sum(axis=-1), grouped
@@ -237,9 +238,9 @@ class Engine:
                 speeds.append(need)
             if not rows or not sum(len(r) for r in rows):
                 break
-            which, rows, speeds = (np.concatenate(x) for x in (which, rows, speeds))
-            peaks = waveform_peak(grouped[rows, speeds], q)
-            np.maximum.at(best, (which, speeds), peaks)
+            at_element, at_row, at_speed = (np.concatenate(x) for x in (which, rows, speeds))
+            peaks = waveform_peak(grouped[at_row, at_speed], q)
+            np.maximum.at(best, (at_element, at_speed), peaks)
         return best
 
     def per_element(self, rows: np.ndarray) -> np.ndarray:
@@ -343,7 +344,7 @@ def _refine(engine: Engine, union: np.ndarray, values: np.ndarray):
     return best, at
 
 
-def response(system_or_model: System | Model, *, speeds_rpm=None, method: str = "auto",
+def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method: str = "auto",
              n_modes: int | None = None, refine: bool = True,
              synthesis: bool = True) -> Response:
     """Steady-state vibratory torque and stress in every element over the driver speeds.
@@ -488,7 +489,8 @@ def _element(engine: Engine, e: int, best: float, best_at: float, amplitude: np.
 def _checks(elements: list[ElementResponse]) -> list[LimitCheck]:
     out = []
     for r in elements:
-        if r.kind == "shaft section" and r.limit is not None:
+        if r.kind == "shaft section" and r.limit is not None and \
+                r.max_stress_amplitude is not None:
             out.append(LimitCheck(r.name, "shear stress amplitude <= allowable_shear_stress",
                              r.max_stress_amplitude, r.limit, r.max_stress_amplitude <= r.limit,
                              r.speed_at_max_rpm))

@@ -80,7 +80,7 @@ class ElementResponse:
             return None
         value = self.max_stress_amplitude if self.kind == "shaft section" else \
             self.max_torque_amplitude
-        return float(value / self.limit)
+        return None if value is None else float(value / self.limit)
 
     def relative(self) -> np.ndarray | None:
         """Stress (or torque) over the limit at every speed; None without a limit."""
@@ -88,7 +88,7 @@ class ElementResponse:
             return None
         series = self.stress_amplitude if self.kind == "shaft section" else \
             self.torque_amplitude
-        return series / self.limit
+        return None if series is None else np.asarray(series) / self.limit
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..analysis._modal import Modes
@@ -54,6 +56,10 @@ class DynamicStiffness:
     def __init__(self, system: System, matrices: DampingMatrices, modal: ModalDamping | None,
                  method: str, modes: Modes | None = None) -> None:
         self.system, self.method, self.modal = system, method, modal
+        self._k: Any = None
+        self._c: Any = None
+        self._m: Any = None
+        self._bands: list[np.ndarray] | None = None
         if method == "dense":
             k, m = system.dense()
             c, h = matrices.dense()
@@ -191,11 +197,11 @@ class DynamicStiffness:
             return
         n = pattern.shape[0]
         bands = []
-        for a in (self._k, self._c, self._m):
-            a = a.tocoo()
+        for matrix in (self._k, self._c, self._m):
+            coo = matrix.tocoo()
             ab = np.zeros((2 * width + 1, n), dtype=complex)
-            rows, cols = rank[a.row], rank[a.col]
-            np.add.at(ab, (width + rows - cols, cols), a.data)
+            rows, cols = rank[coo.row], rank[coo.col]
+            np.add.at(ab, (width + rows - cols, cols), coo.data)
             bands.append(ab)
         self._bands = bands
         self._order = order
@@ -206,21 +212,22 @@ class DynamicStiffness:
         out = np.empty(loads.shape, dtype=complex)
         distinct, which = np.unique(omega, return_inverse=True)
         modal = self.modal
-        banded = self._bands is not None
+        bands = self._bands
         u = None if modal is None or len(modal.weights) == 0 else modal.factor
-        if banded:
+        weights = np.ones(0) if modal is None else modal.weights
+        if bands is not None:
             import scipy.linalg
 
             order = self._order
-            k, c, m = self._bands
+            k, c, m = bands
             width = self.bandwidth
             u_perm = None if u is None else u[order]
         for i, w in enumerate(distinct):
             cols = np.flatnonzero(which == i)
             rhs = loads[:, cols]
-            if banded:
+            if bands is not None:
                 ab = k + (1j * w) * c - (w * w) * m
-                if u is None or w == 0:
+                if u is None or u_perm is None or w == 0:
                     y = scipy.linalg.solve_banded((width, width), ab, rhs[order],
                                                   check_finite=False)
                     out[order[:, None], cols[None, :]] = y
@@ -228,7 +235,7 @@ class DynamicStiffness:
                 y = scipy.linalg.solve_banded((width, width), ab, np.column_stack(
                     [rhs[order], u_perm]).astype(complex), check_finite=False)
                 y_f, y_u = y[:, :len(cols)], y[:, len(cols):]
-                small = np.diag(1.0 / (1j * w * modal.weights)) + _real_times(u_perm.T, y_u)
+                small = np.diag(1.0 / (1j * w * weights)) + _real_times(u_perm.T, y_u)
                 x = y_f - np.einsum("ij,jk->ik", y_u,
                                     np.linalg.solve(small, _real_times(u_perm.T, y_f)))
                 out[order[:, None], cols[None, :]] = x
@@ -240,7 +247,7 @@ class DynamicStiffness:
             # Woodbury: (Z0 + U D U^T)^-1 = Z0^-1 - Z0^-1 U (D^-1 + U^T Z0^-1 U)^-1 U^T Z0^-1
             y = lu.solve(np.column_stack([rhs, u]).astype(complex))
             y_f, y_u = y[:, :len(cols)], y[:, len(cols):]
-            small = np.diag(1.0 / (1j * w * modal.weights)) + _real_times(u.T, y_u)
+            small = np.diag(1.0 / (1j * w * weights)) + _real_times(u.T, y_u)
             out[:, cols] = y_f - np.einsum("ij,jk->ik", y_u,
                                            np.linalg.solve(small, _real_times(u.T, y_f)))
         return out

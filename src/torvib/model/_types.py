@@ -7,6 +7,11 @@ addressed by reference strings:
 - ``"shaft.station"``: a named station of a shaft;
 - ``"name"``: a rigid body, i.e. a disk given without ``at``;
 - ``"ground"`` (springs only): the rigid frame.
+
+Frozen means frozen: the mappings inside are :class:`~torvib.model._frozen.FrozenDict` and the
+sequences tuples (plain dicts and lists given to a constructor are converted), so models
+compare by value, are hashable and cannot be changed in place; a changed model is a new one
+(:func:`torvib.with_values`, :func:`dataclasses.replace`).
 """
 
 from __future__ import annotations
@@ -15,6 +20,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from ._frozen import FrozenDict, freeze_fields
 
 GROUND = "ground"
 
@@ -46,6 +54,9 @@ class Section:
     inner_diameter: float = 0.0
     elements: int = 1
     stress_concentration: float = 1.0
+    #: ``elements: auto``: the count is chosen on loading from the element's known error
+    #: (node references count the section as ``elements`` elements, 1 by default).
+    auto: bool = False
 
 
 @dataclass(frozen=True)
@@ -54,7 +65,10 @@ class Shaft:
 
     material: str
     sections: tuple[Section, ...]
-    stations: dict[str, int] = field(default_factory=dict)
+    stations: dict[str, int] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "sections", "stations")
 
     @property
     def n_elements(self) -> int:
@@ -74,6 +88,9 @@ class Disk:
     at: tuple[str, ...] | None = None
     damping: float = 0.0
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "at")
+
 
 @dataclass(frozen=True)
 class Spring:
@@ -83,14 +100,19 @@ class Spring:
     catalogues, eta = psi / (2 pi)), not both: hysteretic, k (1 + i eta); ``damping``
     [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
     continuous vibratory torque rating T_KW (None: no check).
+
+    ``rigid=True`` makes it a rigid joint (``stiffness`` None): the two nodes turn as one, by
+    a constraint on the degrees of freedom rather than by a huge stiffness (the remedy for
+    an ill-conditioned model with a near-rigid coupling or a near-massless node).
     """
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | None
     loss_factor: float | None = None
     relative_damping: float | None = None
     damping: float = 0.0
     rated_vibratory_torque: float | None = None
+    rigid: bool = False
 
     @property
     def hysteretic_loss_factor(self) -> float:
@@ -101,6 +123,9 @@ class Spring:
             return self.relative_damping / (2.0 * math.pi)
         return 0.0
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "between")
+
 
 @dataclass(frozen=True)
 class Damper:
@@ -108,6 +133,9 @@ class Damper:
 
     between: tuple[str, str]
     coefficient: float
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "between")
 
 
 @dataclass(frozen=True)
@@ -118,6 +146,11 @@ class Gear:
     at: str | None = None
     radius: float | None = None
     ground: bool = False
+    #: ``inertia: auto``: the rim factor of a blank whose inertia follows from the geometry,
+    #: J = rim pi rho b r^4 / 2 (None: the gear's inertia is a disk of the model, if any).
+    rim: float | None = None
+    #: The material whose density the blank has (default: the model's only material).
+    material: str | None = None
 
 
 @dataclass(frozen=True)
@@ -161,7 +194,10 @@ class Operation:
     driver: str
     speed_rpm: float | SpeedRange
     power: float | None = None
-    absorbed: dict[str, float] = field(default_factory=dict)
+    absorbed: dict[str, float] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "absorbed")
 
     @property
     def nominal_rpm(self) -> float:
@@ -197,10 +233,16 @@ class ResonanceSpec:
     mesh_harmonics: int = 3
     separation_margin: float = 0.10
     running_orders: tuple[float, ...] = (1.0, 2.0)
-    frequencies: dict[str, Excitation] = field(default_factory=dict)
-    orders: dict[str, Order] = field(default_factory=dict)
+    frequencies: dict[str, Excitation] = field(default_factory=FrozenDict)
+    orders: dict[str, Order] = field(default_factory=FrozenDict)
     max_frequency_hz: float | None = None
-    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    ranges: dict[str, tuple[float, float]] = field(default_factory=FrozenDict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.ranges, FrozenDict):
+            object.__setattr__(self, "ranges", FrozenDict(
+                (k, tuple(v)) for k, v in self.ranges.items()))
+        freeze_fields(self, "running_orders", "frequencies", "orders")
 
 
 @dataclass(frozen=True)
@@ -226,9 +268,12 @@ class TuningSpec:
     fraction (None: the resonance section's).
     """
 
-    vary: dict[str, Variable] = field(default_factory=dict)
+    vary: dict[str, Variable] = field(default_factory=FrozenDict)
     modes: tuple[int, ...] | None = None
     margin: float | None = None
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "vary", "modes")
 
 
 @dataclass(frozen=True)
@@ -242,9 +287,12 @@ class Damping:
     """
 
     modal: float | None = None
-    modal_modes: dict[int, float] = field(default_factory=dict)
+    modal_modes: dict[int, float] = field(default_factory=FrozenDict)
     rayleigh_mass: float = 0.0
     rayleigh_stiffness: float = 0.0
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "modal_modes")
 
     @property
     def has_modal(self) -> bool:
@@ -274,11 +322,11 @@ class SpeedTorque:
     def constant(self) -> bool:
         return self.speeds_rpm is None and (self.at_speed_rpm is None or self.exponent == 0)
 
-    def at(self, speed_rpm):
+    def at(self, speed_rpm: ArrayLike) -> np.ndarray:
         """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
         n = np.abs(np.asarray(speed_rpm, dtype=float))
-        if self.speeds_rpm is not None:
-            return np.interp(n, self.speeds_rpm, self.values)
+        if self.speeds_rpm is not None and self.values is not None:
+            return np.asarray(np.interp(n, self.speeds_rpm, self.values))
         if self.at_speed_rpm is None or self.exponent == 0:
             return np.full_like(n, self.value)
         return self.value * (n / self.at_speed_rpm) ** self.exponent
@@ -309,17 +357,39 @@ class TransmissionError:
 
 @dataclass(frozen=True)
 class Model:
-    """A whole drivetrain. Element names are unique across all element kinds."""
+    """A whole drivetrain. Element names are unique across all element kinds.
+
+    Compares by value and is hashable; the mappings are read-only (module docstring).
+    """
 
     name: str
-    materials: dict[str, Material] = field(default_factory=dict)
-    shafts: dict[str, Shaft] = field(default_factory=dict)
-    disks: dict[str, Disk] = field(default_factory=dict)
-    springs: dict[str, Spring] = field(default_factory=dict)
-    gear_meshes: dict[str, GearMesh] = field(default_factory=dict)
+    materials: dict[str, Material] = field(default_factory=FrozenDict)
+    shafts: dict[str, Shaft] = field(default_factory=FrozenDict)
+    disks: dict[str, Disk] = field(default_factory=FrozenDict)
+    springs: dict[str, Spring] = field(default_factory=FrozenDict)
+    gear_meshes: dict[str, GearMesh] = field(default_factory=FrozenDict)
     operation: Operation | None = None
     resonance: ResonanceSpec = field(default_factory=ResonanceSpec)
     tuning: TuningSpec = field(default_factory=TuningSpec)
-    dampers: dict[str, Damper] = field(default_factory=dict)
+    dampers: dict[str, Damper] = field(default_factory=FrozenDict)
     damping: Damping = field(default_factory=Damping)
-    loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=dict)
+    loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
+    #: Where the model was read from (file and lines), for messages; None when built in
+    #: Python. Not part of the model's value: equality, hash and copies ignore it.
+    origin: object = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",
+                      "dampers", "loads", "written_units", "parameter_groups", "gear_blanks")
+    #: The unit each value was written in (key path -> unit such as ``"mm"``), for display
+    #: only; the values themselves are SI.
+    written_units: dict[str, str] = field(default_factory=FrozenDict, compare=False, repr=False)
+    #: ``discretisation.max_frequency_error``: the relative frequency error allowed from the
+    #: shaft elements (None: not given).
+    max_frequency_error: float | None = None
+    #: ``parameter_groups``: a group's name -> its members' full parameter paths; a group is
+    #: one design variable (``parameter_groups.NAME``) that scales every member alike.
+    parameter_groups: dict[str, tuple[str, ...]] = field(default_factory=FrozenDict)
+    #: Disks that are gear blanks (``inertia: auto``): disk name -> (mesh, "pinion"/"wheel");
+    #: their inertia follows the mesh's geometry whenever it changes.
+    gear_blanks: dict[str, tuple[str, str]] = field(default_factory=FrozenDict)

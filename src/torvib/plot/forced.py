@@ -3,6 +3,8 @@ crossings marked, the contributions at the worst speed, and the FRF (Bode magnit
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ._common import pyplot
@@ -48,7 +50,7 @@ def _bars(ax, chosen, relative: bool, speed: float) -> None:
                    "vibratory torque amplitude [kN*m]") + f" at {speed:g} rpm")
 
 
-def response_plot(result, *, top: int = 6):
+def response_plot(result: Any, *, top: int = 6) -> Any:
     """Two panels: the ``top`` elements closest to their limits (stress or torque over the
     limit where every one has a limit, else torque in kN*m) against the driver speed, with
     the crossings of excitations with damped natural frequencies marked (bars at a single
@@ -89,7 +91,7 @@ def response_plot(result, *, top: int = 6):
     return fig
 
 
-def frf_plot(result, *, top: int = 6):
+def frf_plot(result: Any, *, top: int = 6) -> Any:
     """Bode magnitude: every node's receptance and the torque per unit torque of the ``top``
     elements with the largest peaks, against frequency (log scales)."""
     plt = pyplot()

@@ -18,9 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import splu
 
 from ..analysis._modal import DENSE_LIMIT, Modes
+from ..errors import ArgumentError, ModelError
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
 from ._clusters import CLUSTER_TOL, find_clusters
@@ -77,9 +78,12 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
         a = (k - lam * m)[np.ix_(keep, keep)]
         return scipy.linalg.solve(a, rhs, assume_a="sym", check_finite=False)
     a = (system.stiffness - lam * system.mass).tocsr()[keep][:, keep].tocsc()
+    from scipy.sparse.linalg import splu
+
     return splu(a).solve(rhs)
 
 
+@located
 def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
                       cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
     """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.
@@ -93,24 +97,25 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
     parameters
         Full or short parameter paths; default all. Memory is n_dof x P.
     cluster_tol
-        A mode in a cluster (:func:`torvib.sensitivity.find_clusters`) is refused: its
+        A mode in a cluster (:func:`torvib.find_clusters`) is refused: its
         shape is not defined on its own. ``cluster_tol=0`` forces the simple formula for a
         close but distinct pair (dv grows like 1 / gap).
 
     Raises
     ------
-    ModelError
-        Unknown parameter or mode number.
-    ValueError
-        A rigid-body mode or a mode in a cluster.
+    ArgumentError
+        Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
     """
+    if modes.system.constrained:
+        raise ModelError("mode-shape sensitivities (Nelson) are not available for a model "
+                         "with rigid joints", path="springs")
     index = int(choose_modes(modes, [number])[0])
     if modes.rigid[index]:
-        raise ValueError(f"mode {number} is a rigid-body mode: its shape follows the gear "
+        raise ArgumentError(f"mode {number} is a rigid-body mode: its shape follows the gear "
                          f"ratios, not Nelson's method")
     for group in find_clusters(modes, tol=cluster_tol):
         if index in group:
-            raise ValueError(
+            raise ArgumentError(
                 f"mode {number} is in a cluster with modes "
                 f"{', '.join(str(i + 1) for i in group if i != index)} (relative gap within "
                 f"{cluster_tol:g}): its shape is not defined on its own")
