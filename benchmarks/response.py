@@ -35,6 +35,17 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "mill-side-drive.yaml"
 
 
+def _sections(n: int):
+    """A stepped 40 m shaft of n elements, in sections of at most 10,000 elements."""
+    import torvib
+
+    count = max(2, -(-n // 10_000))
+    sizes = [n // count + (1 if i < n % count else 0) for i in range(count)]
+    return tuple(torvib.Section(length=40.0 / count, outer_diameter=0.3 if i % 2 == 0 else 0.25,
+                                inner_diameter=0.0 if i % 2 == 0 else 0.1, elements=size)
+                 for i, size in enumerate(sizes))
+
+
 def chain(n_dof: int, *, modal: bool = True):
     import torvib
 
@@ -43,10 +54,7 @@ def chain(n_dof: int, *, modal: bool = True):
     return torvib.Model(
         name=f"chain {n_dof}",
         materials={"steel": steel},
-        shafts={"s": torvib.Shaft(material="steel", sections=(
-            torvib.Section(length=20.0, outer_diameter=0.3, elements=n // 2),
-            torvib.Section(length=20.0, outer_diameter=0.25, inner_diameter=0.1,
-                           elements=n - n // 2)))},
+        shafts={"s": torvib.Shaft(material="steel", sections=_sections(n))},
         disks={"motor": torvib.Disk(inertia=400.0)},
         springs={"coupling": torvib.Spring(between=("motor", "s.0"), stiffness=2.5e6,
                                            relative_damping=0.6)},

@@ -138,7 +138,7 @@ class Engine:
         if self.matrices.has_hysteretic:
             parts.append("hysteretic (loss factors)")
         if np.any(self.matrices.c_values):
-            parts.append("viscous dampers")
+            parts.append("viscous (dampers, disks to the frame, springs)")
         return "; ".join(parts) if parts else "none: the response is undamped"
 
     # -- evaluation --------------------------------------------------------------------
@@ -468,7 +468,8 @@ def _element(engine: Engine, e: int, best: float, best_at: float, amplitude: np.
                 load=x.load, harmonic=x.harmonic, order=x.order,
                 frequency_hz=float(x.frequency_hz(best_at)), torque_amplitude=float(abs(t)),
                 phase_deg=float(np.degrees(np.angle(t)))))
-    contributions.sort(key=lambda c: -c.torque_amplitude)
+    # largest first; equal ones (symmetric branches) in a stable order, by load
+    contributions.sort(key=lambda c: (-float(f"{c.torque_amplitude:.9g}"), c.load, c.harmonic))
     static_torque = None
     if static is not None and name in static.element_torques:
         static_torque = abs(static.element_torques[name])
