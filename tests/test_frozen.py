@@ -124,3 +124,38 @@ def test_construction_from_plain_dicts_and_lists_keeps_working():
 
     assert json.loads(json.dumps(dict(shaft.stations))) == {"end": 1}
     assert torvib.modal(torvib.assemble(model)).frequencies_hz[0] > 0
+
+
+def test_every_public_dataclass_is_frozen_and_compares_safely():
+    # Generic over torvib.__all__ (stages added later are covered): frozen, and a class that
+    # holds arrays compares by identity (eq=False), since == of arrays raises.
+    import typing
+
+    from .test_api import _Lenient
+
+    names = _Lenient(vars(torvib))
+    offenders = []
+    for name in torvib.__all__:
+        cls = getattr(torvib, name)
+        if not (isinstance(cls, type) and dataclasses.is_dataclass(cls)):
+            continue
+        params = cls.__dataclass_params__
+        hints = typing.get_type_hints(cls, localns=names)
+        arrays = [f for f, t in hints.items() if "ndarray" in repr(t) or "matrix" in repr(t)]
+        if not params.frozen or (arrays and params.eq):
+            offenders.append(f"{name} (frozen={params.frozen}, eq={params.eq}, arrays={arrays})")
+    assert offenders == []
+
+
+def test_result_arrays_are_read_only(results):
+    # A result's arrays cannot be changed behind the values derived from them (energies,
+    # sensitivities, cached dense matrices): they are handed over read-only.
+    modes, system, kin = results["modes"], results["system"], results["kinematics"]
+    for array in (modes.shapes, modes.eigenvalues, modes.rigid, system.k_values,
+                  system.m_values, system.rigid_shapes, kin.ratio):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = array[0]
+    # derived arrays (computed per access) are the caller's own to change
+    f = modes.frequencies_hz
+    f[0] = -1.0
+    assert modes.frequencies_hz[0] >= 0.0

@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 import math
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +32,9 @@ from ..model._discretise import doubled
 from ..model._records import Tabular
 from ._modal import Modes, modal
 from ._pairing import mac
+
+if TYPE_CHECKING:
+    from ._resonance import Resonance
 
 DEFAULT_TOLERANCE = 0.01
 """Relative frequency error (1 %) a checked mode may carry before a warning, where the model
@@ -135,7 +139,8 @@ def _to_refine(modes: Modes, i: int) -> tuple[str, ...]:
     total = sum(e for _, e in errors)
     if total <= 0:
         return ()
-    picked, covered = [], 0.0
+    picked: list[str] = []
+    covered = 0.0
     for name, e in errors:
         if covered >= 0.8 * total or len(picked) == 3:
             break
@@ -246,8 +251,8 @@ def convergence_warnings(result: Convergence, *, resonance: Resonance | None = N
                   if sections else "the shafts")
         why = ("; its verdict changes at the converged frequency" if flips else "")
         warnings.warn(ModelWarning(
-            f"mode {n} ({result.frequencies_hz[k]:.2f} Hz) is not converged: with every "
-            f"shaft element halved it moves to {result.refined_hz[k]:.2f} Hz, an estimated "
+            f"mode {n} ({result.frequencies_hz[k]:.6g} Hz) is not converged: with every "
+            f"shaft element halved it moves to {result.refined_hz[k]:.6g} Hz, an estimated "
             f"discretisation error of {100 * error:+.2f} % (tolerance "
             f"{100 * result.tolerance:g} %){why}; refine {refine} (more 'elements', or "
             f"'elements: auto')",

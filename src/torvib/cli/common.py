@@ -114,6 +114,8 @@ def write_json(data: dict, target: str) -> None:
 def save_figure(figure: Figure, target: str) -> None:
     """Save a figure atomically to a checked target (format from the suffix)."""
     output = approved(target)
+    if output.path is None:
+        raise ArgumentError(f"a plot goes to a file, not to '{target}'")
     fmt = output.path.suffix.lower().lstrip(".")
     try:
         write_atomic(output.path, lambda stream: figure.savefig(stream, format=fmt, dpi=120,

@@ -141,7 +141,7 @@ def convergence_table(conv: Convergence) -> str:
     return "\n".join(lines)
 
 
-def convergence_json(conv: Convergence) -> list[dict]:
+def convergence_json(conv: Convergence) -> list[dict[str, Any]]:
     return [{"mode": n, "frequency_hz": float(conv.frequencies_hz[k]),
              "halved_hz": float(conv.refined_hz[k]),
              "extrapolated_hz": float(conv.extrapolated_hz[k]),
@@ -162,10 +162,9 @@ def run_modal(args: argparse.Namespace) -> int:
     damped = _damped(modes)
     conv = None
     if args.convergence:
-        from ..analysis._convergence import convergence, convergence_warnings
+        from ..analysis._convergence import convergence
 
-        conv = convergence(modes)
-        convergence_warnings(conv, source=args.model)
+        conv = convergence(modes)  # no verdict depends on them here: the table flags them
     if args.json:
         data = add_damped(modal_json(modes), damped)
         if conv is not None:
@@ -241,7 +240,8 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-def check_json(system: System, speeds: Kinematics | None, conv: Convergence) -> dict:
+def check_json(system: System, speeds: Kinematics | None,
+               conv: Convergence) -> dict[str, Any]:
     """``torvib check --json``: nodes, speeds, mesh frequencies (None: not driven)."""
     rpm = speeds.speed_rpm() if speeds is not None else None
     data = {
@@ -275,7 +275,7 @@ def run_check(args: argparse.Namespace) -> int:
     speeds = None
     if model.operation is None:
         warnings.warn(ModelWarning("the model has no 'operation' section (driver and speed): "
-                                   "modal works, but resonance, sensitivity of a check and "
+                                   "modal and sensitivity work, but resonance and "
                                    "tune need one", path="operation", source=args.model),
                       stacklevel=1)
         from .. import modal
@@ -291,7 +291,8 @@ def run_check(args: argparse.Namespace) -> int:
         modes = result.modes
         numbers = [c.mode for c in result.checks]
     conv = convergence(modes, numbers=numbers)
-    convergence_warnings(conv, resonance=result, source=args.model)
+    if result is not None:  # warnings for the modes a verdict depends on: the checked ones
+        convergence_warnings(conv, resonance=result, source=args.model)
     if args.json:
         write_json(check_json(system, speeds, conv), args.json)
     if args.json != "-":

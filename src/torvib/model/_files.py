@@ -10,6 +10,7 @@ import json
 import re
 import tomllib
 from pathlib import Path
+from typing import Any
 
 from ..errors import ModelError
 from ._limits import MAX_DEPTH, check_data, short_text
@@ -85,7 +86,12 @@ def _read_json(text: str):
     """JSON with the line of every key and item (Python's own scanner, its object and
     array parsers wrapped to record where each value starts), duplicate keys refused."""
     import bisect
-    from json import decoder, scanner
+    from json import decoder as _decoder
+    from json import scanner as _scanner
+
+    # json's own scanner parts, which typeshed does not declare
+    decoder: Any = _decoder
+    scanner: Any = _scanner
 
     newlines = [i for i, c in enumerate(text) if c == "\n"]
 
@@ -120,7 +126,7 @@ def _read_json(text: str):
         data.lines = [line(at) for at in positions[:len(values)]]
         return data, end
 
-    parser = json.JSONDecoder()
+    parser: Any = json.JSONDecoder()
     parser.parse_object = parse_object
     parser.parse_array = parse_array
     parser.scan_once = scanner.py_make_scanner(parser)
