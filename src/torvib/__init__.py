@@ -9,16 +9,18 @@ The pipeline, one function a stage::
     check = torvib.resonance(model)                           # -> separation margins
     sens = torvib.sensitivity(modes)                          # -> df/dp, relative
     tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
+    forced = torvib.response(model)                           # -> vibratory torques, checks
     run = torvib.transient(model)                             # -> start-up peaks, fatigue
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-then :mod:`torvib.plot` and :mod:`torvib.cli`.
+:mod:`torvib.forced`, then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
 from .analysis import (
     Conditioning,
     Crossing,
+    DampedModes,
     ExcitationLine,
     Excitations,
     FrequencyBands,
@@ -29,6 +31,7 @@ from .analysis import (
     Resonance,
     check,
     crossings,
+    damped_modes,
     excitations,
     fixed_bands,
     frequency_bands,
@@ -59,6 +62,17 @@ from .fe import (
     kinematics,
     static_torques,
     torque_rows,
+)
+from .forced import (
+    Contribution,
+    ElementResponse,
+    FrequencyResponse,
+    HarmonicLoad,
+    LimitCheck,
+    ResonanceCrossing,
+    Response,
+    frf,
+    response,
 )
 from .model import (
     GROUND,
@@ -142,25 +156,31 @@ __all__ = [
     "Change",
     "Cluster",
     "Conditioning",
+    "Contribution",
     "Crossing",
+    "DampedModes",
     "Damper",
     "Damping",
     "DampingMatrices",
     "Disk",
     "Element",
     "ElementPeak",
+    "ElementResponse",
     "Excitation",
     "ExcitationLine",
     "Excitations",
     "Fatigue",
     "FrequencyBands",
+    "FrequencyResponse",
     "Gaps",
     "Gear",
     "GearMesh",
     "GroundGears",
+    "HarmonicLoad",
     "Kind",
     "Kinematics",
     "LeftOut",
+    "LimitCheck",
     "Material",
     "ModalDamping",
     "ModeCheck",
@@ -177,7 +197,9 @@ __all__ = [
     "Pattern",
     "ResistingTorque",
     "Resonance",
+    "ResonanceCrossing",
     "ResonanceSpec",
+    "Response",
     "Section",
     "Sensitivity",
     "Shaft",
@@ -209,6 +231,7 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
+    "damped_modes",
     "damping_coefficients",
     "damping_matrices",
     "excitations",
@@ -217,6 +240,7 @@ __all__ = [
     "finite_differences",
     "fixed_bands",
     "frequency_bands",
+    "frf",
     "kinematics",
     "load",
     "loads",
@@ -233,6 +257,7 @@ __all__ = [
     "relative_difference",
     "resolve",
     "resonance",
+    "response",
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",

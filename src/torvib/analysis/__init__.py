@@ -2,6 +2,7 @@
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._conditioning import Conditioning
+from ._damped import DampedModes, damped_modes
 from ._excitations import ExcitationLine, Excitations, excitations
 from ._modal import Modes, modal
 from ._modal_damping import ModalDamping, modal_damping
@@ -21,6 +22,7 @@ from ._resonance import (
 __all__ = [
     "Conditioning",
     "Crossing",
+    "DampedModes",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
@@ -31,6 +33,7 @@ __all__ = [
     "Resonance",
     "check",
     "crossings",
+    "damped_modes",
     "excitations",
     "fixed_bands",
     "frequency_bands",

@@ -21,12 +21,13 @@ from ..errors import ArgumentError, ModelError, ModelWarning
 from . import _files, common
 from . import modal as modal_command
 from . import resonance as resonance_command
+from . import response as response_command
 from . import sensitivity as sensitivity_command
 from . import transient as transient_command
 from . import tune as tune_command
 
 COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
-            transient_command]
+            response_command, transient_command]
 
 MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""
@@ -58,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
-        "sensitivity and tuning.",
+        "sensitivity, tuning and forced response.",
     )
     parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)

@@ -440,7 +440,7 @@ def speed_torque(data: object, path: Path) -> SpeedTorque:
                          path=dotted((*path, "at_speed")))
     return SpeedTorque(value=_value(data, "value", units.TORQUE, path),
                        at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
-                       exponent=_number_at(data, "exponent", path, 0.0))
+                       exponent=float(_number_at(data, "exponent", path, 0.0) or 0.0))
 
 
 def _load(data, path: Path) -> TorqueLoad | TransmissionError:

@@ -335,7 +335,7 @@ class SpeedTorque:
         n = np.abs(np.asarray(speed_rpm, dtype=float))
         if self.speeds_rpm is not None:
             assert self.values is not None  # a table has values (model/_parse.py, _validate.py)
-            return np.interp(n, self.speeds_rpm, self.values)
+            return np.asarray(np.interp(n, self.speeds_rpm, self.values))
         if self.at_speed_rpm is None or self.exponent == 0:
             return np.full_like(n, self.value)
         return self.value * (n / self.at_speed_rpm) ** self.exponent
