@@ -35,15 +35,21 @@ SPARSE_MEMORY = 1e9
 """Memory [bytes] the Lanczos vectors of a sparse solution may take (n_dof x (2k + 1))."""
 
 
+SPARSE_MAX_MODES = 500
+"""Most modes of a sparse solution (ARPACK's work grows as n (2k)^2: 500 modes of 4,000 DOF
+take seconds, of 100,000 DOF a minute)."""
+
+
 def max_modes(n_dof: int) -> int:
     """Most modes :func:`modal` computes for a model of ``n_dof`` DOF, within its limits.
 
-    All modes up to :data:`DENSE_MAX` DOF; above, as many as the Lanczos vectors of the
-    sparse solver hold in :data:`SPARSE_MEMORY` (with fewer than n - 1 modes).
+    All modes up to :data:`DENSE_MAX` DOF; above, at most :data:`SPARSE_MAX_MODES` and as
+    many as the Lanczos vectors of the sparse solver hold in :data:`SPARSE_MEMORY`.
     """
     if n_dof <= DENSE_MAX:
         return n_dof
-    return max(1, min(n_dof - 2, int((SPARSE_MEMORY / (8.0 * n_dof) - 1) // 2)))
+    return max(1, min(n_dof - 2, SPARSE_MAX_MODES,
+                      int((SPARSE_MEMORY / (8.0 * n_dof) - 1) // 2)))
 
 
 @dataclass(frozen=True, eq=False)
