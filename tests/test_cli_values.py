@@ -35,8 +35,8 @@ VARY = "springs.pencoflex.stiffness=1MN*m/rad:5MN*m/rad"
     (["tune", "{m}", "--vary", "springs.pencoflex.stiffness=5MN*m/rad:1MN*m/rad"], "LOW < HIGH"),
     (["tune", "{m}", "--vary", VARY, "--weight", "pencoflex.stiffness=inf"], "finite"),
     (["tune", "{m}", "--vary", VARY, "--weight", "pencoflex.stiffness=0"], "positive"),
-    (["tune", "{m}", "--vary", VARY, "--modes", ","], "mode numbers from 1"),
-    (["tune", "{m}", "--vary", VARY, "--modes", "0"], "mode numbers from 1"),
+    (["tune", "{m}", "--vary", VARY, "--modes", ","], "expected mode numbers"),
+    (["tune", "{m}", "--vary", VARY, "--modes", "0"], "mode numbers start at 1"),
 ])
 def test_odd_values_are_refused(argv, fragment, capsys, monkeypatch):
     def no_work(*args, **kwargs):

@@ -21,12 +21,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
 from ..model._frozen import freeze_fields
 from ..model._origin import located
+from ..model._records import Tabular
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -63,7 +65,7 @@ class ExcitationLine:
     low_hz: float
     high_hz: float
 
-    def frequency_hz(self, driver_rpm):
+    def frequency_hz(self, driver_rpm: ArrayLike) -> np.ndarray:
         """Frequency [Hz] at a driver speed [rpm] (scalar or array)."""
         return self.fixed_hz + self.hz_per_rpm * np.asarray(driver_rpm, dtype=float)
 
@@ -73,7 +75,7 @@ class ExcitationLine:
 
 
 @dataclass(frozen=True)
-class Excitations:
+class Excitations(Tabular):
     """The excitation lines of a model over its operating speed(s).
 
     Attributes
@@ -95,6 +97,19 @@ class Excitations:
 
     def __len__(self) -> int:
         return len(self.lines)
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        low, high = self.speed_range_rpm
+        speed = f"{low:g} rpm" if low == high else f"{low:g}..{high:g} rpm"
+        return f"{len(self.lines)} lines, driver {self.driver} at {speed}"
+
+    def records(self) -> list[dict]:
+        """One row an excitation line."""
+        return [{"name": x.name, "kind": x.kind, "low_hz": x.low_hz, "high_hz": x.high_hz,
+                 "hz_per_rpm": x.hz_per_rpm} for x in self.lines]
 
     def __iter__(self):
         return iter(self.lines)
@@ -168,7 +183,7 @@ def _body_names(system: System) -> dict[int, str]:
         if "." not in label:
             rigid.setdefault(int(system.body[dof]), []).append(label)
     names = {}
-    for body in range(int(system.body.max()) + 1):
+    for body in range(system.n_bodies):
         parts = list(shafts.get(body, []))
         bodies = rigid.get(body, [])
         if not parts:
@@ -207,7 +222,7 @@ def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]
 
 def _running_lines(system: System, kin: Kinematics, orders, speeds) -> list[ExcitationLine]:
     names = _body_names(system)
-    by_body = {}
+    by_body: dict[int, float] = {}
     for dof, body in enumerate(system.body):
         by_body.setdefault(int(body), abs(float(kin.ratio[dof])))
     # A body the driver does not turn (NaN ratio) has no running speed to excite.

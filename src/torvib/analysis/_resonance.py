@@ -9,7 +9,7 @@ excitation is the signed fraction
 
 with f_e the point of the excitation band nearest the mode: negative where the mode lies below
 the excitation, 0 where the mode lies inside the band. With parameter ranges the mode itself is
-a band [f_n,lo, f_n,hi] (:mod:`torvib.bands`) and the margin is taken between the nearest
+a band [f_n,lo, f_n,hi] (:func:`torvib.frequency_bands`) and the margin is taken between the nearest
 edges (0 where the bands overlap). A mode passes when |margin| > m: a margin of exactly m puts
 the mode on the edge of the closed band and fails.
 
@@ -27,11 +27,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
 from ..model._origin import located
+from ..model._records import Tabular
 from ..model._types import Model
+from ..model._validate import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
 from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, max_modes, modal
@@ -45,7 +48,8 @@ MARGIN_DEFINITION = (
 )
 
 
-def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.ndarray:
+def separation_margin(mode_low_hz: ArrayLike, mode_high_hz: ArrayLike, exc_low_hz: ArrayLike,
+                      exc_high_hz: ArrayLike) -> np.ndarray:
     """Signed separation margin between mode bands and excitation bands (broadcasting).
 
     Parameters
@@ -73,7 +77,7 @@ def separation_margin(mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz) -> np.
     return out
 
 
-def passes(margin, separation: float):
+def passes(margin: ArrayLike, separation: float) -> np.ndarray:
     """True where |margin| > m (a margin of exactly m fails)."""
     return np.abs(margin) > separation
 
@@ -133,7 +137,7 @@ class LeftOut:
 
 
 @dataclass(frozen=True, eq=False)
-class Resonance:
+class Resonance(Tabular):
     """Result of a resonance check.
 
     Attributes
@@ -174,6 +178,20 @@ class Resonance:
     complete: bool
 
     definition = MARGIN_DEFINITION
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.violations)} of {len(self.checks)} checked modes violate the "
+                f"{100 * self.separation_margin:g} % margin "
+                f"({len(self.excitations)} excitations, cut-off {self.max_frequency_hz:.4g} Hz)")
+
+    def records(self) -> list[dict]:
+        """One row a checked mode, in mode order."""
+        return [{"mode": c.mode, "frequency_hz": c.frequency_hz,
+                 "nearest_excitation": c.nearest_excitation, "excitation_hz": c.excitation_hz,
+                 "margin": c.margin, "ok": c.ok} for c in self.checks]
 
     @property
     def violations(self) -> tuple[ModeCheck, ...]:
@@ -222,12 +240,11 @@ def _settings(model: Model, excitations: Excitations, margin, max_frequency_hz):
     """(m, cut-off [Hz], whether the cut-off is the default): arguments over the model's."""
     spec = model.resonance
     separation = spec.separation_margin if margin is None else margin
-    if not 0 <= separation < 1:
-        message = (f"the separation margin must lie in [0 %, 100 %), got {separation:g} (a "
-                   f"fraction: 0.1 for 10 %)")
+    problem = margin_problem(separation)
+    if problem is not None:
         if margin is None:
-            raise ModelError(message, path="resonance.separation_margin")
-        raise ArgumentError(message)
+            raise ModelError(problem, path="resonance.separation_margin")
+        raise ArgumentError(problem)
     cutoff = spec.max_frequency_hz if max_frequency_hz is None else max_frequency_hz
     if cutoff is None:
         return float(separation), default_max_frequency_hz(excitations, separation), True
@@ -275,7 +292,7 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
         Cut-off [Hz]; default the model's ``resonance.max_frequency``, else (1 + m) x the
         highest excitation.
     bands
-        Each mode's band over parameter ranges (:func:`torvib.bands.frequency_bands`);
+        Each mode's band over parameter ranges (:func:`torvib.frequency_bands`);
         default the eigenfrequencies themselves.
 
     Returns
@@ -412,4 +429,4 @@ def crossings(result: Resonance, *, max_speed_rpm: float | None = None) -> tuple
             if 0 < speed <= top:
                 out.append(Crossing(c.mode, line.name, float(speed), c.frequency_hz,
                                     bool(low <= speed <= high)))
-    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode)))
+    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode, x.excitation)))

@@ -2,14 +2,21 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .common import out, percent, positive_int, save_figure, write_json
 
+if TYPE_CHECKING:
+    from ..analysis import Modes
+    from ..analysis._convergence import Convergence
+    from ..fe import Kinematics, System
 
-def add_parsers(subparsers) -> None:
+
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser("modal", help="eigenfrequencies, mode shapes, modal energies",
                               description="Modal analysis of a drivetrain model.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
@@ -33,11 +40,13 @@ def add_parsers(subparsers) -> None:
 
 
 def _shares(row, names, count=3) -> str:
-    order = np.argsort(row)[::-1][:count]
+    from ..analysis._modal import ranked_by_share
+
+    order = ranked_by_share(row, names)[:count]
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes) -> str:
+def modal_table(modes: Modes) -> str:
     system = modes.system
     names = system.element_names
     rows = []
@@ -56,7 +65,7 @@ def modal_table(modes) -> str:
     return "\n".join(lines)
 
 
-def modal_json(modes) -> dict:
+def modal_json(modes: Modes) -> dict[str, Any]:
     system = modes.system
     names = system.element_names
     return {
@@ -86,7 +95,7 @@ def modal_json(modes) -> dict:
     }
 
 
-def convergence_table(conv) -> str:
+def convergence_table(conv: Convergence) -> str:
     """The discretisation estimate, one line per mode."""
     lines = [f"discretisation error (every shaft element halved, Richardson extrapolation; "
              f"tolerance {100 * conv.tolerance:g} %):",
@@ -101,7 +110,7 @@ def convergence_table(conv) -> str:
     return "\n".join(lines)
 
 
-def convergence_json(conv) -> list[dict]:
+def convergence_json(conv: Convergence) -> list[dict[str, Any]]:
     return [{"mode": n, "frequency_hz": float(conv.frequencies_hz[k]),
              "halved_hz": float(conv.refined_hz[k]),
              "extrapolated_hz": float(conv.extrapolated_hz[k]),
@@ -109,7 +118,7 @@ def convergence_json(conv) -> list[dict]:
              "sections": list(conv.sections[k])} for k, n in enumerate(conv.modes)]
 
 
-def run_modal(args) -> int:
+def run_modal(args: argparse.Namespace) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
@@ -121,10 +130,9 @@ def run_modal(args) -> int:
     modes = modal(system, n_modes=args.modes)
     conv = None
     if args.convergence:
-        from ..analysis._convergence import convergence, convergence_warnings
+        from ..analysis._convergence import convergence
 
-        conv = convergence(modes)
-        convergence_warnings(conv, source=args.model)
+        conv = convergence(modes)  # no verdict depends on them here: the table flags them
     if args.json:
         data = modal_json(modes)
         if conv is not None:
@@ -141,7 +149,7 @@ def run_modal(args) -> int:
     return 0
 
 
-def body_speeds(system, speeds) -> dict[str, float | None]:
+def body_speeds(system: System, speeds: Kinematics) -> dict[str, float | None]:
     """Speed [rpm] of each shaft and rigid body (None: the driver does not turn it)."""
     rpm = speeds.speed_rpm()
     out: dict[str, float | None] = {}
@@ -152,7 +160,7 @@ def body_speeds(system, speeds) -> dict[str, float | None]:
     return out
 
 
-def check_summary(system, speeds) -> str:
+def check_summary(system: System, speeds: Kinematics | None) -> str:
     model = system.model
     kinds: dict[str, int] = {}
     for e in system.elements:
@@ -188,7 +196,8 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-def check_json(system, speeds, conv) -> dict:
+def check_json(system: System, speeds: Kinematics | None,
+               conv: Convergence) -> dict[str, Any]:
     """``torvib check --json``: nodes, speeds, mesh frequencies (None: not driven)."""
     rpm = speeds.speed_rpm() if speeds is not None else None
     data = {
@@ -210,7 +219,7 @@ def check_json(system, speeds, conv) -> dict:
     return data
 
 
-def run_check(args) -> int:
+def run_check(args: argparse.Namespace) -> int:
     import warnings
 
     from .. import assemble, kinematics, load
@@ -222,7 +231,7 @@ def run_check(args) -> int:
     speeds = None
     if model.operation is None:
         warnings.warn(ModelWarning("the model has no 'operation' section (driver and speed): "
-                                   "modal works, but resonance, sensitivity of a check and "
+                                   "modal and sensitivity work, but resonance and "
                                    "tune need one", path="operation", source=args.model),
                       stacklevel=1)
         from .. import modal
@@ -238,7 +247,8 @@ def run_check(args) -> int:
         modes = result.modes
         numbers = [c.mode for c in result.checks]
     conv = convergence(modes, numbers=numbers)
-    convergence_warnings(conv, resonance=result, source=args.model)
+    if result is not None:  # warnings for the modes a verdict depends on: the checked ones
+        convergence_warnings(conv, resonance=result, source=args.model)
     if args.json:
         write_json(check_json(system, speeds, conv), args.json)
     if args.json != "-":

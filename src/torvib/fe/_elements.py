@@ -7,18 +7,20 @@ derivatives of element matrices are exact to round-off).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..model._geometry import gear_radii
 from ..model._types import GearMesh, Material, Section
 
 
-def polar_moment(outer_diameter, inner_diameter):
+def polar_moment(outer_diameter: Any, inner_diameter: Any) -> Any:
     """Jp = pi (D^4 - d^4) / 32 [m^4] (theory.md section 2)."""
     return np.pi * (outer_diameter**4 - inner_diameter**4) / 32.0
 
 
-def shaft_element(material: Material, section: Section):
+def shaft_element(material: Material, section: Section) -> tuple[Any, Any]:
     """Coefficients (k_e, m_e) of one finite element of a section.
 
     K_e = k_e [[1, -1], [-1, 1]] with k_e = G Jp / l_e [N m/rad];
@@ -31,10 +33,11 @@ def shaft_element(material: Material, section: Section):
             material.density * jp * element_length / 6.0)
 
 
-def mesh_stiffness(mesh: GearMesh):
+def mesh_stiffness(mesh: GearMesh) -> float:
     """Mesh stiffness k_G [N/m] along the line of action: given, or c_gamma * b."""
     if mesh.mesh_stiffness is not None:
         return mesh.mesh_stiffness
+    assert mesh.stiffness_per_width is not None and mesh.face_width is not None  # validated
     return mesh.stiffness_per_width * mesh.face_width
 
 
@@ -43,7 +46,12 @@ def mesh_sign(mesh: GearMesh) -> int:
     return 1 if mesh.kind == "external" else -1
 
 
-def mesh_block(mesh: GearMesh):
+def teeth_ratio(mesh: GearMesh) -> float:
+    """n_w / n_p = -s z_p / z_w: the wheel's speed per pinion speed (theory.md 4)."""
+    return -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
+
+
+def mesh_block(mesh: GearMesh) -> np.ndarray:
     """The 2x2 mesh stiffness block K_G over (pinion, wheel) [N m/rad].
 
     K_G = k_G cos^2(alpha) cos^2(beta) [[r_p^2, s r_p r_w], [s r_p r_w, r_w^2]].
@@ -55,7 +63,7 @@ def mesh_block(mesh: GearMesh):
     return np.array([[c * r_p * r_p, s * c * r_p * r_w], [s * c * r_p * r_w, c * r_w * r_w]])
 
 
-def mesh_ratio(mesh: GearMesh):
+def mesh_ratio(mesh: GearMesh) -> Any:
     """phi_w / phi_p in a rigid-body motion: -s r_p / r_w (zero tooth deflection)."""
     r_p, r_w = gear_radii(mesh)
     return -mesh_sign(mesh) * r_p / r_w

@@ -32,12 +32,12 @@ class FrozenDict(dict[K, V]):
 
     __setitem__ = _immutable
     __delitem__ = _immutable
-    __ior__ = _immutable  # type: ignore[assignment]
+    __ior__ = _immutable
     clear = _immutable
-    pop = _immutable  # type: ignore[assignment]
+    pop = _immutable
     popitem = _immutable
-    setdefault = _immutable  # type: ignore[assignment]
-    update = _immutable  # type: ignore[assignment]
+    setdefault = _immutable
+    update = _immutable
 
     def __hash__(self) -> int:  # type: ignore[override]
         try:
@@ -68,6 +68,16 @@ def frozen(mapping: Mapping[K, V] | Iterable[tuple[K, V]] | None) -> FrozenDict[
     if isinstance(mapping, FrozenDict):
         return mapping
     return FrozenDict(mapping or {})
+
+
+def freeze_arrays(obj: object, *names: str) -> None:
+    """In a frozen dataclass's ``__post_init__``: make the named NumPy array fields read-only
+    (``arr.flags.writeable = False``), so that a result cannot be changed behind the values
+    derived from it. Arrays are not copied: the caller hands them over."""
+    for name in names:
+        value = getattr(obj, name)
+        if hasattr(value, "flags"):
+            value.flags.writeable = False
 
 
 def freeze_fields(obj: object, *names: str) -> None:

@@ -9,9 +9,11 @@ from pathlib import Path
 from ..errors import ModelError, ModelWarning
 from . import _files as files
 from . import _units as units
+from ._blanks import with_blanks
 from ._connectivity import layout_warnings
+from ._discretise import auto_elements
 from ._origin import Origin
-from ._parameters import convert_ranges, convert_tuning
+from ._parameters import convert_groups, convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
 from ._types import Model
 from ._validate import validate
@@ -41,10 +43,14 @@ def from_data(data: dict, *, source: str | None = None) -> Model:
         warnings.simplefilter("always", ModelWarning)
         try:
             with units.explicit(explicit_units(data)):
-                model = convert_tuning(convert_ranges(model_from_dict(data)))
+                model = convert_tuning(convert_ranges(convert_groups(model_from_dict(data))))
             model = dataclasses.replace(model, origin=origin)
             nodes = validate(model)
             layout_warnings(model, nodes)
+            refined = with_blanks(auto_elements(model, nodes))
+            if refined is not model:
+                model = refined
+                validate(model)
         except ModelError as exc:
             line = _line(data, exc.path) or origin.line(exc.path)
             raise exc.located(source=source, line=line) from None

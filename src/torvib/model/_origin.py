@@ -11,9 +11,14 @@ from __future__ import annotations
 
 import functools
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, TypeVar, cast
 
 from ..errors import ModelError, ModelWarning
+
+F = TypeVar("F", bound=Callable[..., Any])
+E = TypeVar("E", ModelError, ModelWarning)
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,7 +66,7 @@ class Origin:
                 return line
         return line
 
-    def locate(self, error):
+    def locate(self, error: E) -> E:
         """``error`` (a ModelError or ModelWarning) with this file and its line filled in."""
         if error.source:
             return error
@@ -80,7 +85,7 @@ def _key(node: dict, key: str):
     return _MISSING
 
 
-def origin_of(obj) -> Origin | None:
+def origin_of(obj: object) -> Origin | None:
     """The origin of a model, or of the model behind a System, Modes or result object."""
     for _ in range(4):
         origin = getattr(obj, "origin", None)
@@ -96,7 +101,7 @@ def origin_of(obj) -> Origin | None:
     return None
 
 
-def located(func):
+def located(func: F) -> F:
     """Decorator: a ModelError raised by ``func`` names the file and line of the model (the
     first argument: a Model, or an object that holds one)."""
     @functools.wraps(func)
@@ -109,10 +114,11 @@ def located(func):
                 raise
             raise origin.locate(exc) from None
 
-    return wrapper
+    return cast(F, wrapper)
 
 
-def warn(message: str, *, model=None, path: str | None = None, stacklevel: int = 2) -> None:
+def warn(message: str, *, model: object = None, path: str | None = None,
+         stacklevel: int = 2) -> None:
     """Issue a ModelWarning, located in the model's file where the model has an origin."""
     warning = ModelWarning(message, path=path)
     origin = origin_of(model) if model is not None else None

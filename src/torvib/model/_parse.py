@@ -2,14 +2,17 @@
 
 This is the input boundary: key names, types and unit strings are checked and converted
 here, and every problem is reported with its key path. Values are checked (sizes, references)
-afterwards by :func:`torvib.validate.validate`, the same for file and Python-built models.
+afterwards by :func:`torvib.validate`, the same for file and Python-built models.
 """
 
 from __future__ import annotations
 
+import contextvars
+import dataclasses
 import re
 import warnings
 from collections.abc import Callable
+from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _limits as limits
@@ -38,6 +41,7 @@ from ._types import (
 )
 
 Path = tuple
+T = TypeVar("T")
 
 
 def dotted(path: Path) -> str:
@@ -87,9 +91,16 @@ def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     return value
 
 
-def _integer(data: dict, key: str, path: Path, default=None, *, field: str | None = None
-             ) -> int | None:
-    """A whole number, finite and within its range (:data:`limits.WHOLE_RANGES`)."""
+@overload
+def _integer(data: dict, key: str, path: Path, default: int, *,
+             field: str | None = None) -> int: ...
+@overload
+def _integer(data: dict, key: str, path: Path, default: None = None, *,
+             field: str | None = None) -> int | None: ...
+def _integer(data: dict, key: str, path: Path, default: int | None = None, *,
+             field: str | None = None) -> int | None:
+    """A whole number at ``key`` (``default`` where the key is absent), finite and within its
+    range (:data:`limits.WHOLE_RANGES`)."""
     if key not in data:
         return default
     return limits.whole(data[key], field or key, path=dotted((*path, key)))
@@ -106,13 +117,25 @@ def _name(key: object, path: Path) -> str:
     return str(key)
 
 
-def _string(data: dict, key: str, path: Path, default=None) -> str | None:
+@overload
+def _string(data: dict, key: str, path: Path, default: str) -> str: ...
+@overload
+def _string(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
+def _string(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
+    """A name at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
     return _name(value, (*path, key))
+
+
+def _required(value: T | None, key: str, path: Path) -> T:
+    """A required key's value (``_keys`` checked that it is there)."""
+    if value is None:
+        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+    return value
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -142,11 +165,13 @@ def _section(data, path: Path) -> Section:
     data = _mapping(data, path)
     _keys(data, path, required=("length", "outer_diameter"),
           optional=("inner_diameter", "elements", "stress_concentration"))
+    auto = data.get("elements") == "auto"
     return Section(
         length=_value(data, "length", units.LENGTH, path),
         outer_diameter=_value(data, "outer_diameter", units.LENGTH, path),
         inner_diameter=_value(data, "inner_diameter", units.LENGTH, path, 0.0),
-        elements=_integer(data, "elements", path, 1),
+        elements=1 if auto else _integer(data, "elements", path, 1),
+        auto=auto or ("elements" not in data and _AUTO_DEFAULT.get()),
         stress_concentration=_value(data, "stress_concentration", units.FRACTION, path, 1.0),
     )
 
@@ -163,10 +188,11 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[_name(name, (*path, "stations"))] = _integer(
-                raw, name, (*path, "stations"), field="stations")
+            stations[_name(name, (*path, "stations"))] = _required(
+                _integer(raw, name, (*path, "stations"), field="stations"), name,
+                (*path, "stations"))
     return Shaft(
-        material=_string(data, "material", path),
+        material=_required(_string(data, "material", path), "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
         stations=stations,
     )
@@ -242,7 +268,23 @@ def _damper(data, path: Path) -> Damper:
 
 def _gear(data, path: Path) -> Gear:
     data = _mapping(data, path)
-    _keys(data, path, required=("teeth",), optional=("at", "radius", "ground"))
+    _keys(data, path, required=("teeth",),
+          optional=("at", "radius", "ground", "inertia", "rim", "material"))
+    rim = None
+    if "inertia" in data:
+        if data["inertia"] != "auto":
+            raise ModelError(f"a gear's inertia is 'auto' (from its geometry), got "
+                             f"{_describe(data['inertia'])}; give a fixed inertia as a disk at "
+                             f"the gear's node", path=dotted((*path, "inertia")))
+        rim = 1.0
+        if "rim" in data:
+            rim = _number_at(data, "rim", path, 1.0)
+            if not 0 < rim <= 1:
+                raise ModelError(f"the rim factor (the blank's inertia over a solid disk's) "
+                                 f"lies in (0, 1], got {rim:g}", path=dotted((*path, "rim")))
+    elif "rim" in data or "material" in data:
+        raise ModelError("'rim' and 'material' belong to a gear with 'inertia: auto'",
+                         path=dotted((*path, "inertia")))
     ground = data.get("ground", False)
     if not isinstance(ground, bool):
         raise ModelError(f"expected true or false, got {_describe(ground)}",
@@ -256,11 +298,16 @@ def _gear(data, path: Path) -> Gear:
     at = _nodes(data["at"], (*path, "at")) if "at" in data else None
     if at is not None and len(at) != 1:
         raise ModelError("a gear sits at one node", path=dotted((*path, "at")))
+    if rim is not None and ground:
+        raise ModelError("a gear on the ground has no node to carry an inertia",
+                         path=dotted((*path, "inertia")))
     return Gear(
-        teeth=_integer(data, "teeth", path),
+        teeth=_required(_integer(data, "teeth", path), "teeth", path),
         at=at[0] if at else None,
         radius=_value(data, "radius", units.LENGTH, path),
         ground=ground,
+        rim=rim,
+        material=_string(data, "material", path),
     )
 
 
@@ -345,7 +392,12 @@ def _damping(data, path: Path) -> Damping:
     return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
 
 
-def _number(data: dict, key: str, path: Path, default=None) -> float | None:
+@overload
+def _number_at(data: dict, key: str, path: Path, default: float) -> float: ...
+@overload
+def _number_at(data: dict, key: str, path: Path, default: None = None) -> float | None: ...
+def _number_at(data: dict, key: str, path: Path, default: float | None = None) -> float | None:
+    """A plain number at ``key`` (``default`` where the key is absent)."""
     if key not in data:
         return default
     value = data[key]
@@ -354,7 +406,7 @@ def _number(data: dict, key: str, path: Path, default=None) -> float | None:
     return float(value)
 
 
-def speed_torque(data, path: Path) -> SpeedTorque:
+def speed_torque(data: object, path: Path) -> SpeedTorque:
     """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
     table ``{speeds: [...], values: [...]}``."""
     if not isinstance(data, dict):
@@ -380,7 +432,7 @@ def speed_torque(data, path: Path) -> SpeedTorque:
                          path=dotted((*path, "at_speed")))
     return SpeedTorque(value=_value(data, "value", units.TORQUE, path),
                        at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
-                       exponent=_number(data, "exponent", path, 0.0))
+                       exponent=_number_at(data, "exponent", path, 0.0))
 
 
 def _load(data, path: Path) -> TorqueLoad | TransmissionError:
@@ -408,7 +460,28 @@ def _load(data, path: Path) -> TorqueLoad | TransmissionError:
     return TorqueLoad(at=_nodes(data["at"], (*path, "at"))[0],
                       torque=speed_torque(data["torque"], (*path, "torque")),
                       frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
-                      order=_number(data, "order", path), phase=phase)
+                      order=_number_at(data, "order", path), phase=phase)
+
+
+def _frequencies(data, path: Path) -> dict[str, Excitation]:
+    """One fixed excitation, or several where ``frequency`` is a list (a VFD's fixed
+    switching lines): ``{frequency: [300 Hz, 600 Hz]}`` -> ``NAME 300 Hz``, ``NAME 600 Hz``."""
+    name = str(path[-1])
+    if isinstance(data, dict) and isinstance(data.get("frequency"), list):
+        _keys(data, path, required=("frequency",), optional=("harmonics",))
+        items = data["frequency"]
+        if not items:
+            raise ModelError("expected at least one frequency", path=dotted((*path, "frequency")))
+        harmonics = _integer(data, "harmonics", path, 1)
+        out = {}
+        for i, item in enumerate(items):
+            f = _value({"frequency": item}, "frequency", units.FREQUENCY, path)
+            if f"{name} {f:g} Hz" in out:
+                raise ModelError(f"{f:g} Hz is listed twice",
+                                 path=dotted((*path, "frequency", i)))
+            out[f"{name} {f:g} Hz"] = Excitation(frequency_hz=f, harmonics=harmonics)
+        return out
+    return {name: _excitation(data, path)}
 
 
 def _excitation(data, path: Path) -> Excitation:
@@ -424,11 +497,76 @@ def _excitation(data, path: Path) -> Excitation:
     return Excitation(frequency_hz=value)
 
 
-def _order(data, path: Path) -> Order:
+def _order_number(value, path: Path) -> float:
+    """An order or a harmonic: a plain number within the limits of an order."""
+    return limits.plain(value, "order", path=dotted(path))
+
+
+def _orders(data, path: Path) -> dict[str, Order]:
+    """An order entry, expanded into one :class:`Order` per line.
+
+    - ``{of, order: 12}``: one line, named after the entry;
+    - ``{of, order: [0.5, 1, 1.5]}``: a line per order, ``NAME 0.5x``...;
+    - ``{of, order: 0.5, harmonics: 24}``: orders 0.5, 1, ... 12 (k x order, k = 1..24);
+    - ``{of, poles: 4, harmonics: [6, 12]}`` (a VFD): multiples h of the supply frequency
+      n p / 120, i.e. orders h p / 2 of the node's speed, ``NAME x6``...; ``harmonics: N``
+      for h = 1..N.
+    """
+    name = str(path[-1])
     data = _mapping(data, path, what="a mapping {of: NODE, order: NUMBER}")
-    _keys(data, path, required=("of", "order"))
-    order = limits.plain(data["order"], "order", path=dotted((*path, "order")))
-    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=order)
+    _keys(data, path, required=("of",), optional=("order", "harmonics", "poles"))
+    of = _nodes(data["of"], (*path, "of"))[0]
+    if ("order" in data) == ("poles" in data):
+        raise ModelError("give 'order' (orders of the speed) or 'poles' (a VFD's supply "
+                         "harmonics), one of them", path=dotted((*path, "order")))
+    harmonics = data.get("harmonics")
+    if "poles" in data:
+        poles = _integer(data, "poles", path)
+        if poles is None or poles < 2 or poles % 2:
+            raise ModelError(f"poles must be an even whole number of 2 or more, got "
+                             f"{data['poles']!r}", path=dotted((*path, "poles")))
+        if isinstance(harmonics, list):
+            steps = [_order_number(h, (*path, "harmonics", i)) for i, h in enumerate(harmonics)]
+        else:
+            steps = [float(k) for k in range(1, (_integer(data, "harmonics", path, 1) or 1) + 1)]
+        return {f"{name} x{h:g}": Order(of=of, order=h * poles / 2.0) for h in steps}
+    order = data["order"]
+    if isinstance(order, list):
+        if harmonics is not None:
+            raise ModelError("give a list of orders or 'harmonics', not both",
+                             path=dotted((*path, "harmonics")))
+        if not order:
+            raise ModelError("expected at least one order", path=dotted((*path, "order")))
+        values = [_order_number(o, (*path, "order", i)) for i, o in enumerate(order)]
+    else:
+        base = _order_number(order, (*path, "order"))
+        if harmonics is None:
+            return {name: Order(of=of, order=base)}
+        count = _integer(data, "harmonics", path)
+        if count is None or count < 1:
+            raise ModelError("harmonics must be 1 or more", path=dotted((*path, "harmonics")))
+        values = [k * base for k in range(1, count + 1)]
+    out = {}
+    for value in values:
+        key = f"{name} {value:g}x"
+        if key in out:
+            raise ModelError(f"order {value:g} is listed twice", path=dotted((*path, "order")))
+        out[key] = Order(of=of, order=value)
+    return out
+
+
+def _expanded(data: dict, key: str, path: Path, build: Callable) -> dict:
+    """As :func:`_named`, where ``build`` returns several named items per entry."""
+    if key not in data or data[key] is None:
+        return {}
+    section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
+    out: dict = {}
+    for name, item in section.items():
+        for sub, value in build(item, (*path, key, name)).items():
+            if sub in out:
+                raise ModelError(f"'{sub}' is named twice", path=dotted((*path, key, name)))
+            out[sub] = value
+    return out
 
 
 def _resonance(data, path: Path) -> ResonanceSpec:
@@ -460,9 +598,9 @@ def _resonance(data, path: Path) -> ResonanceSpec:
         mesh_harmonics=_integer(data, "mesh_harmonics", path, ResonanceSpec.mesh_harmonics),
         separation_margin=_value(data, "separation_margin", units.FRACTION, path,
                                  ResonanceSpec.separation_margin),
-        running_orders=tuple(orders),
-        frequencies=_named(data, "frequencies", path, _excitation),
-        orders=_named(data, "orders", path, _order),
+        running_orders=tuple(float(o) for o in orders),
+        frequencies=_expanded(data, "frequencies", path, _frequencies),
+        orders=_expanded(data, "orders", path, _orders),
         max_frequency_hz=_value(data, "max_frequency", units.FREQUENCY, path),
         ranges=ranges,
     )
@@ -498,7 +636,26 @@ def _tuning(data, path: Path) -> TuningSpec:
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning", "dampers", "damping", "loads", "units")
+             "resonance", "tuning", "dampers", "damping", "loads", "units", "discretisation",
+             "parameter_groups")
+
+#: True while a model with a ``discretisation`` section is parsed: sections that give no
+#: ``elements`` are then ``auto``.
+_AUTO_DEFAULT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_auto",
+                                                                     default=False)
+
+DEFAULT_MAX_FREQUENCY_ERROR = 0.001
+"""The tolerance of ``elements: auto`` where no ``discretisation.max_frequency_error`` is
+given: 0.1 % relative frequency error at the analysis cut-off."""
+
+
+def _discretisation(data: dict) -> float | None:
+    if data.get("discretisation") is None:
+        return None
+    section = _mapping(data["discretisation"], ("discretisation",))
+    _keys(section, ("discretisation",), optional=("max_frequency_error",))
+    return _value(section, "max_frequency_error", units.FRACTION, ("discretisation",),
+                  DEFAULT_MAX_FREQUENCY_ERROR)
 
 
 def explicit_units(data: object) -> bool:
@@ -518,12 +675,36 @@ def model_from_dict(data: dict) -> Model:
     """Build a model from plain data laid out as a model file (see ``docs/model-file.md``).
 
     Values may be SI numbers or unit strings. The result is not yet validated: use
-    :func:`torvib.load` or :func:`torvib.validate.validate`.
+    :func:`torvib.load` or :func:`torvib.validate`.
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)
-    with units.explicit(explicit_units(data)):
-        return _model(data)
+    with units.explicit(explicit_units(data)), units.recording() as written:
+        tolerance = _discretisation(data)
+        token = _AUTO_DEFAULT.set(tolerance is not None)
+        try:
+            model = _model(data)
+        finally:
+            _AUTO_DEFAULT.reset(token)
+    return dataclasses.replace(model, written_units=written, max_frequency_error=tolerance)
+
+
+def _groups(data: dict) -> dict[str, tuple[str, ...]]:
+    """``parameter_groups``: NAME -> a glob (``"springs.crank_*.stiffness"``) or a list of
+    paths and globs; matched against the parameters once the model is built."""
+    if data.get("parameter_groups") is None:
+        return {}
+    raw = _mapping(data["parameter_groups"], ("parameter_groups",),
+                   what="a mapping of group names to a glob or a list of parameter paths")
+    out = {}
+    for name, value in raw.items():
+        path = ("parameter_groups", name)
+        items = value if isinstance(value, list) else [value]
+        if not items or any(not isinstance(i, str) or not i.strip() for i in items):
+            raise ModelError(f"expected a parameter path or glob, or a list of them, got "
+                             f"{_describe(value)}", path=dotted(path))
+        out[str(name)] = tuple(i.strip() for i in items)
+    return out
 
 
 def _model(data: dict) -> Model:
@@ -547,5 +728,6 @@ def _model(data: dict) -> Model:
         damping=_damping(data["damping"], ("damping",))
         if data.get("damping") is not None else Damping(),
         loads=_named(data, "loads", (), _load),
+        parameter_groups=_groups(data),
     )
     return model

@@ -13,7 +13,9 @@ import contextlib
 import os
 import stat
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import IO, Any
 
 from ..errors import ModelError
 
@@ -109,7 +111,8 @@ def _mode_for_new_file() -> int:
     return 0o666 & ~umask
 
 
-def write_atomic(path: str | Path, write, *, binary: bool = False) -> None:
+def write_atomic(path: str | Path, write: str | Callable[[IO[Any]], object], *,
+                 binary: bool = False) -> None:
     """Write a file by ``write(stream)`` (or a ``str``) to a temporary file, then rename.
 
     The temporary file sits in the target's folder (a rename within one file system is
@@ -134,8 +137,7 @@ def write_atomic(path: str | Path, write, *, binary: bool = False) -> None:
     except OSError as exc:
         raise ModelError(f"cannot write '{path}': {exc.strerror}") from None
     try:
-        with os.fdopen(fd, "wb" if binary else "w",
-                       **({} if binary else {"encoding": "utf-8"})) as stream:
+        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")) as stream:
             write(stream)
             stream.flush()
             os.fsync(stream.fileno())

@@ -5,11 +5,11 @@ Analytic (paper eq. 23-25), for a simple eigenvalue and a mass-normalised mode v
     d lambda / d p = v^T (dK/dp - lambda dM/dp) v,   d f / d p = (d lambda / d p) / (8 pi^2 f)
     relative sensitivity  S = (d f / d p) p / f
 
-with dK/dp and dM/dp exact at element level (:mod:`torvib.derivatives`). A rigid-body mode
+with dK/dp and dM/dp exact at element level (:mod:`._derivatives`). A rigid-body mode
 has derivative 0: its frequency stays 0 whatever the parameters (v^T dK v = 0 because K v = 0
 for every parameter value, and lambda = 0).
 
-Repeated and close eigenvalues (:mod:`torvib.clusters`). Modes whose frequencies lie within
+Repeated and close eigenvalues (:mod:`._clusters`). Modes whose frequencies lie within
 a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1}, chained) form a *cluster*. For a
 cluster the eigenvectors are not defined one by one, and the derivative of a repeated
 eigenvalue is an eigenvalue mu_k of the small matrix D = V^T (dK/dp - lambda dM/dp) V over
@@ -22,7 +22,7 @@ mode shapes that the modes continue into. For a pair split by a gap much smaller
 design change, this is what the frequencies do; the simple formula holds only for changes
 small against the gap. Clustered modes are flagged in the result.
 
-Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`torvib.numerical`.
+Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`.
 """
 
 from __future__ import annotations
@@ -36,6 +36,8 @@ from ..analysis._modal import Modes
 from ..errors import ArgumentError
 from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
+from ..model._records import Tabular
+from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
     CLUSTER_TOL,
@@ -44,7 +46,7 @@ from ._clusters import (
     eigenspace_derivatives,
     find_clusters,
 )
-from ._derivatives import parameter_derivatives
+from ._derivatives import frequency_derivatives, parameter_derivatives
 
 METHODS = ("analytic", "forward", "central", "complex-step")
 
@@ -59,7 +61,7 @@ step subtracts nothing and takes any tiny step.
 
 
 @dataclass(frozen=True, eq=False)
-class Sensitivity(ParameterColumns):
+class Sensitivity(ParameterColumns, Tabular):
     """Sensitivities of chosen modes to chosen parameters.
 
     Attributes
@@ -90,6 +92,25 @@ class Sensitivity(ParameterColumns):
     method: str
     step: float | None
     cluster_tol: float
+
+    def __repr__(self) -> str:
+        return self.short_repr()
+
+    def summary(self) -> str:
+        return (f"{len(self.numbers)} modes x {len(self.parameters)} parameters, "
+                f"{self.method}")
+
+    def records(self) -> list[dict]:
+        """One row a (mode, parameter), each mode's largest |relative| first."""
+        out = []
+        for row, number in enumerate(self.numbers):
+            for j in self.ranked(int(number)):
+                p = self.parameters[j]
+                out.append({"mode": int(number), "frequency_hz": float(self.frequencies_hz[row]),
+                            "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(), "derivative": float(self.derivatives[row, j]),
+                            "relative": float(self.relative[row, j])})
+        return out
 
     @property
     def units(self) -> tuple[str, ...]:
@@ -140,8 +161,12 @@ class Sensitivity(ParameterColumns):
         return int(hits[0])
 
     def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
-        """Parameter indices of mode ``number``, largest |relative sensitivity| first."""
-        order = np.argsort(-np.abs(self.relative[self.row(number)]), kind="stable")
+        """Parameter indices of mode ``number``, largest |relative sensitivity| first (equal
+        ones, to 1e-9, by name)."""
+        from ..analysis._modal import ranked_by_share
+
+        order = np.array(ranked_by_share(np.abs(self.relative[self.row(number)]), self.names),
+                         dtype=np.intp)
         return order[:top]
 
     def rotated_shapes(self, number: int, parameter: int) -> np.ndarray:
@@ -157,7 +182,7 @@ class Sensitivity(ParameterColumns):
         return shapes @ cluster.rotations[parameter]
 
 
-def choose_parameters(model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
+def choose_parameters(model: Model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
     """Parameters by full or short path (default all), duplicates dropped.
 
     Raises
@@ -208,16 +233,23 @@ class _Plan:
 
 
 def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
-    wanted = set(index.tolist())
-    groups = tuple(g for g in find_clusters(modes, tol=tol) if wanted.intersection(g.tolist()))
+    wanted = np.zeros(len(modes.eigenvalues), dtype=bool)
+    wanted[index] = True
+    found = find_clusters(modes, tol=tol)
+    if found and not wanted.all():
+        hit = np.logical_or.reduceat(wanted[np.concatenate(found)],
+                                     np.cumsum([0] + [len(g) for g in found[:-1]]))
+        found = tuple(g for g, h in zip(found, hit.tolist(), strict=True) if h)
+    groups = found
     top = len(modes.eigenvalues) - 1
     for g in groups:
-        if top in g and top < modes.system.n_free - 1:
+        if top < modes.system.n_free - 1 and top in g:  # (a full solution has no such top)
             raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
                              f"reaches the highest mode computed and may go on: compute "
                              f"more modes")
-    needed = np.unique(np.concatenate([index, *groups])).astype(np.intp)
-    return _Plan(needed, groups)
+    if groups:
+        wanted[np.concatenate(groups)] = True
+    return _Plan(np.flatnonzero(wanted), groups)
 
 
 def _analytic(modes: Modes, chosen, plan: _Plan):
@@ -237,10 +269,7 @@ def _analytic(modes: Modes, chosen, plan: _Plan):
             plan.groups, dk[:, n:], dm[:, n:], lam), strict=True):
         dlam[members] = mu.T
         rotations.append(q)
-    f = modes.frequencies_hz
-    with np.errstate(divide="ignore", invalid="ignore"):
-        df = np.where(modes.rigid[:, None], 0.0, dlam / (8.0 * np.pi**2 * f[:, None]))
-    return df, rotations
+    return frequency_derivatives(modes, dlam), rotations
 
 
 @located
@@ -261,7 +290,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         but the highest, see :func:`choose_modes`).
     method
         ``"analytic"`` (eq. 23-25), ``"forward"`` (eq. 18), ``"central"`` differences, or
-        ``"complex-step"`` (see :mod:`torvib.numerical`).
+        ``"complex-step"`` (see :mod:`torvib.sensitivities._numerical`).
     step
         Relative step of a numerical method; default :data:`DEFAULT_STEP`.
     cluster_tol
@@ -377,18 +406,19 @@ def step_study(modes: Modes, *, number: int, parameter: str,
     cluster_tol
         As in :func:`sensitivity`.
     """
-    steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
+    relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
 
-    def relative(method, step=None):
+    def relative(method: str, step: float | None = None) -> tuple[float, Sensitivity]:
         result = sensitivity(modes, parameters=[parameter], numbers=[number], method=method,
                              step=step, cluster_tol=cluster_tol)
         return float(result.relative[0, 0]), result
 
     analytic, reference = relative("analytic")
-    runs = {method: np.array([relative(method, s)[0] for s in steps])
+    runs = {method: np.array([relative(method, float(s))[0] for s in relative_steps])
             for method in ("forward", "central", "complex-step")}
     return StepStudy(number=int(reference.numbers[0]), parameter=reference.parameters[0],
                      frequency_hz=float(reference.frequencies_hz[0]),
-                     clustered=bool(reference.clustered[0]), analytic=analytic, steps=steps,
+                     clustered=bool(reference.clustered[0]), analytic=analytic,
+                     steps=relative_steps,
                      forward=runs["forward"], central=runs["central"],
                      complex_step=runs["complex-step"])
