@@ -9,15 +9,17 @@ The pipeline, one function a stage::
     check = torvib.resonance(model)                           # -> separation margins
     sens = torvib.sensitivity(modes)                          # -> df/dp, relative
     tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
+    forced = torvib.response(model)                           # -> vibratory torques, checks
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-then :mod:`torvib.plot` and :mod:`torvib.cli`.
+:mod:`torvib.forced`, then :mod:`torvib.plot` and :mod:`torvib.cli`.
 """
 
 from .analysis import (
     Conditioning,
     Crossing,
+    DampedModes,
     ExcitationLine,
     Excitations,
     FrequencyBands,
@@ -28,6 +30,7 @@ from .analysis import (
     Resonance,
     check,
     crossings,
+    damped_modes,
     excitations,
     fixed_bands,
     frequency_bands,
@@ -58,6 +61,17 @@ from .fe import (
     kinematics,
     static_torques,
     torque_rows,
+)
+from .forced import (
+    Contribution,
+    ElementResponse,
+    FrequencyResponse,
+    HarmonicLoad,
+    LimitCheck,
+    ResonanceCrossing,
+    Response,
+    frf,
+    response,
 )
 from .model import (
     GROUND,
@@ -133,22 +147,28 @@ __all__ = [
     "Change",
     "Cluster",
     "Conditioning",
+    "Contribution",
     "Crossing",
+    "DampedModes",
     "Damper",
     "Damping",
     "DampingMatrices",
     "Disk",
     "Element",
+    "ElementResponse",
     "Excitation",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
+    "FrequencyResponse",
     "Gaps",
     "Gear",
     "GearMesh",
+    "HarmonicLoad",
     "Kind",
     "Kinematics",
     "LeftOut",
+    "LimitCheck",
     "Material",
     "ModalDamping",
     "ModeCheck",
@@ -163,7 +183,9 @@ __all__ = [
     "ParameterDerivatives",
     "Pattern",
     "Resonance",
+    "ResonanceCrossing",
     "ResonanceSpec",
+    "Response",
     "Section",
     "Sensitivity",
     "Shaft",
@@ -190,6 +212,7 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
+    "damped_modes",
     "damping_coefficients",
     "damping_matrices",
     "excitations",
@@ -198,6 +221,7 @@ __all__ = [
     "finite_differences",
     "fixed_bands",
     "frequency_bands",
+    "frf",
     "kinematics",
     "load",
     "loads",
@@ -214,6 +238,7 @@ __all__ = [
     "relative_difference",
     "resolve",
     "resonance",
+    "response",
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",

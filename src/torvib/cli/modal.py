@@ -46,7 +46,18 @@ def _shares(row, names, count=3) -> str:
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes: Modes) -> str:
+def _damped_columns(damped: Any, i: int) -> str:
+    if damped is None:
+        return ""
+    zeta, f_d = damped.damping_ratio[i], damped.damped_frequency_hz[i]
+    if not np.isfinite(zeta):
+        return f"  {'-':>8}  {'-':>10}"
+    return f"  {100 * zeta:>8.3f}  {f_d:>10.3f}"
+
+
+def modal_table(modes: Modes, damped: Any = None) -> str:
+    """The modal table; with ``damped`` (:class:`torvib.DampedModes`) also each mode's
+    damping ratio and damped natural frequency."""
     system = modes.system
     names = system.element_names
     rows = []
@@ -57,15 +68,35 @@ def modal_table(modes: Modes) -> str:
         rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
     title = "strain energy (largest shares)"
     width = max([len(title)] + [len(r[2]) for r in rows])
+    extra = "" if damped is None else f"  {'zeta [%]':>8}  {'f_d [Hz]':>10}"
     lines = [f"{system.model.name}: {system.n_dof} DOF, {len(system.elements)} elements, "
-             f"{modes.solver} solver",
-             f"{'mode':>4}  {'f [Hz]':>10}  {title:<{width}}  kinetic energy (largest shares)"]
-    lines += [f"{n:>4}  {f:>10.3f}  {strain:<{width}}  {kinetic}"
-              for n, f, strain, kinetic in rows]
+             f"{modes.solver} solver"
+             + ("" if damped is None else f"; damped modes: {damped.method}"),
+             f"{'mode':>4}  {'f [Hz]':>10}{extra}  {title:<{width}}  kinetic energy (largest "
+             f"shares)"]
+    lines += [f"{n:>4}  {f:>10.3f}{_damped_columns(damped, n - 1)}  {strain:<{width}}  "
+              f"{kinetic}" for n, f, strain, kinetic in rows]
     return "\n".join(lines)
 
 
-def modal_json(modes: Modes) -> dict[str, Any]:
+def modal_json(modes: Modes, damped: Any = None) -> dict[str, Any]:
+    """The modal JSON; with ``damped`` also ``modes[].damping_ratio`` and
+    ``modes[].damped_frequency_hz`` (null for rigid-body and overdamped modes)."""
+    return add_damped(_modal_json(modes), damped)
+
+
+def add_damped(data: dict[str, Any], damped: Any) -> dict[str, Any]:
+    """``damped_modes`` and each mode's ``damping_ratio``, ``damped_frequency_hz`` added to
+    the modal JSON (nothing where ``damped`` is None)."""
+    if damped is not None:
+        data["damped_modes"] = damped.method
+        for i, mode in enumerate(data["modes"]):
+            mode["damping_ratio"] = _finite(damped.damping_ratio[i])
+            mode["damped_frequency_hz"] = _finite(damped.damped_frequency_hz[i])
+    return data
+
+
+def _modal_json(modes: Modes) -> dict[str, Any]:
     system = modes.system
     names = system.element_names
     return {
@@ -128,18 +159,19 @@ def run_modal(args: argparse.Namespace) -> int:
               f"({system.n_free} independent degrees of freedom); all {system.n_free} are "
               f"given", file=sys.stderr)
     modes = modal(system, n_modes=args.modes)
+    damped = _damped(modes)
     conv = None
     if args.convergence:
         from ..analysis._convergence import convergence
 
         conv = convergence(modes)  # no verdict depends on them here: the table flags them
     if args.json:
-        data = modal_json(modes)
+        data = add_damped(modal_json(modes), damped)
         if conv is not None:
             data["convergence"] = convergence_json(conv)
         write_json(data, args.json)
     if args.json != "-":
-        out(modal_table(modes), args)
+        out(modal_table(modes, damped), args)
         if conv is not None:
             out("\n" + convergence_table(conv), args)
     if args.plot:
@@ -147,6 +179,18 @@ def run_modal(args: argparse.Namespace) -> int:
 
         save_figure(mode_shapes(modes), args.plot)
     return 0
+
+
+def _damped(modes: Modes) -> Any:
+    """The damped modes where the model has damping, else None (output unchanged)."""
+    from ..analysis import damped_modes
+    from ..fe import damping_matrices
+
+    matrices = damping_matrices(modes.system)
+    if not (matrices.has_viscous or matrices.has_hysteretic
+            or modes.system.model.damping.has_modal):
+        return None
+    return damped_modes(modes, matrices=matrices)
 
 
 def body_speeds(system: System, speeds: Kinematics) -> dict[str, float | None]:

@@ -112,6 +112,13 @@ COMMON_UNITS: dict[str, dict[str, float]] = {
     "fraction": {"%": 0.01},
     "frequency": {"Hz": 1.0},
     "speed": {"rpm": 1.0, "rev/s": 60.0, "rad/s": 9.549296585513721},
+    "torque": {"N*m": 1.0, "kN*m": 1000.0, "MN*m": 1000000.0},
+    "stress": {"Pa": 1.0, "kPa": 1000.0, "MPa": 1000000.0, "GPa": 1000000000.0,
+               "N/mm^2": 1000000.0},
+    "power": {"W": 1.0, "kW": 1000.0, "MW": 1000000.0},
+    "torsional damping coefficient": {"N*m*s/rad": 1.0, "kN*m*s/rad": 1000.0,
+                                      "MN*m*s/rad": 1000000.0},
+    "time": {"s": 1.0, "ms": 0.001},
 }
 """The commonest unit spellings of each kind (by name) and pint's own factor to the unit
 :func:`parse` returns (SI; rpm for a speed), so that a model written in them is read without
