@@ -69,7 +69,10 @@ def spring_chain(n_dof: int, seed: int = 1) -> torvib.Model:
                                       stiffness=float(rng.uniform(1e5, 2e5)))
                for i in range(n_dof - 1)}
     springs["base"] = torvib.Spring(between=("d0", "ground"), stiffness=1e5)
-    return torvib.Model(name=f"spring chain {n_dof}", disks=disks, springs=springs)
+    # no running orders: 10,000 rigid bodies would exceed the resonance check's line limit
+    # (issue 13), and this benchmark checks no resonance
+    return torvib.Model(name=f"spring chain {n_dof}", disks=disks, springs=springs,
+                        resonance=torvib.ResonanceSpec(running_orders=()))
 
 
 def case(model: torvib.Model, *, n_modes: int | None, sample: int | None, repeat: int) -> dict:

@@ -125,3 +125,22 @@ def test_sensitivity_after_a_value_change_matches_the_cold_path(mill_model):
     np.testing.assert_array_equal(warm.derivatives, cold.derivatives)
     assert warm.parameters == cold.parameters
     assert [c.numbers for c in warm.clusters] == [c.numbers for c in cold.clusters]
+
+
+def test_catalogue_follows_written_units_and_groups(mill_model):
+    """The units a file wrote and the parameter groups ride on the cached catalogue: a model
+    with other ones gets its own, not the remembered ones."""
+    import dataclasses
+
+    path = "shafts.input.sections.1.outer_diameter"
+    shown = {p.path: p.display for p in parameters(mill_model)}
+    assert shown[path] == "mm"  # as examples/mill-side-drive.yaml writes it
+    other = dataclasses.replace(mill_model, written_units={path: "cm"})
+    assert {p.path: p.display for p in parameters(other)}[path] == "cm"
+    assert {p.path: p.display for p in parameters(mill_model)}[path] == "mm"
+    grouped = dataclasses.replace(mill_model, parameter_groups={"outputs": (
+        "shafts.output_a.sections.1.outer_diameter",
+        "shafts.output_b.sections.1.outer_diameter")})
+    assert parameters(grouped)[-1].path == "parameter_groups.outputs"
+    assert "parameter_groups.outputs" not in {p.path for p in parameters(mill_model)}
+    assert parameters(grouped) == _cold(parameters, grouped)

@@ -142,6 +142,7 @@ class _Catalogue:
 
     parameters: tuple[Parameter, ...]
     bits: np.ndarray
+    shown: tuple | None = None  # (parameters, written units, groups, :func:`_shown` of them)
 
 
 def parameters(model: Model) -> tuple[Parameter, ...]:
@@ -191,10 +192,10 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
             for (prefix, name), k in zip(paths, flags, strict=True):
                 if k:
                     out.append(Parameter(f"{prefix}.{name}", next(value), FIELD_KINDS[name]))
-        _CATALOGUES[tuple(key)] = _Catalogue(tuple(out), bits)
+        entry = _CATALOGUES[tuple(key)] = _Catalogue(tuple(out), bits)
         if len(_CATALOGUES) > _CATALOGUES_SIZE:
             _CATALOGUES.popitem(last=False)
-        return _shown(model, tuple(out))
+        return _shown(model, entry.parameters, entry)
     _CATALOGUES.move_to_end(tuple(key))
     changed = np.flatnonzero(bits != hit.bits)
     if len(changed):
@@ -202,12 +203,27 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
         for i in changed.tolist():
             out[i] = dataclasses.replace(out[i], value=values[i])
         hit.parameters, hit.bits = tuple(out), bits
-    return _shown(model, hit.parameters)
+    return _shown(model, hit.parameters, hit)
 
 
-def _shown(model: Model, catalogue: tuple[Parameter, ...]) -> tuple[Parameter, ...]:
-    """The catalogue with the units the file wrote and the parameter groups (not cached:
-    they depend on more than the catalogue layout)."""
+def _shown(model: Model, catalogue: tuple[Parameter, ...],
+           entry: _Catalogue | None = None) -> tuple[Parameter, ...]:
+    """The catalogue with the units the file wrote and the parameter groups: remembered with
+    the catalogue entry for the same parameters, written units and groups (its whole key)."""
+    written, groups = model.written_units, model.parameter_groups
+    if not written and not groups:
+        return catalogue
+    if entry is not None and entry.shown is not None:
+        base, known_written, known_groups, result = entry.shown
+        if base is catalogue and known_written == written and known_groups == groups:
+            return result
+    result = _show(model, catalogue)
+    if entry is not None:
+        entry.shown = (catalogue, dict(written), dict(groups), result)
+    return result
+
+
+def _show(model: Model, catalogue: tuple[Parameter, ...]) -> tuple[Parameter, ...]:
     out = list(catalogue)
     written = model.written_units
     if written:
