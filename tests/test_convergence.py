@@ -153,3 +153,28 @@ resonance: {max_frequency: 3 kHz}
     with pytest.raises(torvib.ModelError, match="give 'resonance.max_frequency' or an "
                                                 "'operation'"):
         torvib.loads(text.replace("resonance: {max_frequency: 3 kHz}", ""))
+
+
+def test_refinement_renumbers_every_node_reference():
+    # dampers, loads, the driver and the absorbed power follow the refined numbering:
+    # node k of the given shaft is node 2k of the doubled one (the same physical node)
+    from torvib.model._discretise import doubled
+
+    from .test_damping_model import BASE
+
+    model = torvib.loads(BASE, source="m.yaml")
+    fine = doubled(model)
+    assert fine.dampers["d1"].between == ("s.2", "ground")
+    assert fine.loads["table"].at == "s.2" and fine.loads["fixed"].at == "b"
+    assert fine.operation.driver == "s.0" and fine.springs["cp"].between == ("s.4", "b")
+    assert fine.disks["a"].at == ("s.0",)
+    torvib.validate(fine)
+
+
+def test_resonance_json_carries_the_estimate(tmp_path):
+    target = tmp_path / "r.json"
+    assert main(["resonance", str(MILL), "--json", str(target)]) == 0
+    data = json.loads(target.read_text())
+    assert [c["mode"] for c in data["convergence"]] == [c["mode"] for c in data["checks"]]
+    assert max(abs(c["relative_error"]) for c in data["convergence"]) < 0.01  # no warning
+    assert data["warnings"] == []

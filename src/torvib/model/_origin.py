@@ -13,11 +13,12 @@ import functools
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 from ..errors import ModelError, ModelWarning
 
 F = TypeVar("F", bound=Callable[..., Any])
+E = TypeVar("E", ModelError, ModelWarning)
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,7 +66,7 @@ class Origin:
                 return line
         return line
 
-    def locate(self, error: ModelError) -> ModelError:
+    def locate(self, error: E) -> E:
         """``error`` (a ModelError or ModelWarning) with this file and its line filled in."""
         if error.source:
             return error
@@ -113,7 +114,7 @@ def located(func: F) -> F:
                 raise
             raise origin.locate(exc) from None
 
-    return wrapper
+    return cast(F, wrapper)
 
 
 def warn(message: str, *, model: object = None, path: str | None = None,

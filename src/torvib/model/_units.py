@@ -19,7 +19,7 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 from ..errors import ModelError, ModelWarning
 
@@ -388,7 +388,8 @@ def plausibility(value: object, si: float, kind: Kind, *, key: str,
     else:
         number = f"{value:g}"
         shown = f"{number} is {number} {kind.si_unit}"
-        options = [f"{number} {u}" for u in limits.alternatives if fits(float(value), u)]
+        options = [f"{number} {u}" for u in limits.alternatives
+                   if fits(float(cast(float, value)), u)]
     hint = (f"; did you mean {options[0]}?" if options
             else "; check the value and its unit")
     return ModelWarning(f"{field}: {shown} (drivetrains use {limits.text}){hint}", path=path)

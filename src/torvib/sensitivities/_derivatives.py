@@ -222,8 +222,15 @@ def _plan(system: System, chosen: tuple[Parameter, ...]) -> _Plan:
         return hit
     model, layout = system.model, system.layout
     index = {name: e for e, name in enumerate(layout.names)}
-    pair_param, element, code, sections = [], [], [], []
-    meshes, mesh_entry, mesh_triplet, wheel_row, wheel_col = [], [], [], [], []
+    pair_param: list[Any] = []
+    element: list[Any] = []
+    code: list[Any] = []
+    sections: list[Any] = []
+    meshes: list[Any] = []
+    mesh_entry: list[Any] = []
+    mesh_triplet: list[Any] = []
+    wheel_row: list[Any] = []
+    wheel_col: list[Any] = []
     mesh_layout: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, parameter in enumerate(chosen):
         group, _, rest = parameter.path.partition(".")
@@ -449,7 +456,7 @@ def _general(system: System, chosen: tuple[Parameter, ...]) -> ParameterDerivati
     model, layout = system.model, system.layout
     index = {name: e for e, name in enumerate(layout.names)}
     param, element, g_k, g_m = [], [], [], []
-    mesh = ([], [], [])
+    mesh: tuple[list[int], list[int], list[float]] = ([], [], [])
     meshes: dict = {}  # name -> _mesh_triplets, shared by the mesh's parameters
     for j, chosen_parameter in enumerate(chosen):
         # a parameter group scales its members alike: d/dv = sum_i (p_i / v) d/dp_i
