@@ -130,3 +130,11 @@ def test_rigid_joint_input_errors(spec, message):
 def test_the_examples_are_well_conditioned(mill_modes):
     assert mill_modes.conditioning.error < 1e-8
     assert not mill_modes.unresolved.any()
+
+
+def test_the_forced_response_refuses_rigid_joints_rather_than_ignoring_them():
+    # the response solves the full matrices, where a rigid joint adds nothing: refuse
+    model = torvib.loads(CHAIN.format(jb=1, s2="rigid: true"))
+    with pytest.raises(ModelError, match="does not take rigid joints") as info:
+        torvib.response(model)
+    assert info.value.path == "springs.s2"

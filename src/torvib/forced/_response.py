@@ -56,7 +56,12 @@ _KINDS = ("shaft section", "spring", "gear mesh", "damper")
 
 
 def _system(system_or_model) -> System:
-    return assemble(system_or_model) if isinstance(system_or_model, Model) else system_or_model
+    system = assemble(system_or_model) if isinstance(system_or_model, Model) else system_or_model
+    if system.constrained:  # the response solves the full matrices: refuse, never ignore
+        rigid = next(n for n, s in system.model.springs.items() if s.rigid)
+        raise ModelError("the forced response does not take rigid joints yet: give the joint "
+                         "a stiffness instead of 'rigid: true'", path=f"springs.{rigid}")
+    return system
 
 
 class Engine:
