@@ -49,6 +49,12 @@ def out(text: str, args) -> None:
     print(text, file=stream)
 
 
+def note(text: str) -> None:
+    """A line about files written (plot pages and the like), on stderr: stdout keeps the
+    table or the JSON."""
+    print(f"torvib: {text}", file=sys.stderr)
+
+
 def positive_int(text: str) -> int:
     import argparse
 
@@ -59,3 +65,25 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected 1 or more, got {value}")
     return value
+
+
+def page_names(target: str, count: int) -> list[str]:
+    """FILE.png, FILE-2.png, ... for ``count`` pages of one plot."""
+    from pathlib import Path
+
+    path = Path(target)
+    return [target] + [str(path.with_name(f"{path.stem}-{k}{path.suffix}"))
+                       for k in range(2, count + 1)]
+
+
+def save_pages(figures, target: str) -> list[str]:
+    """Save the pages of a plot (FILE.png, FILE-2.png, ...); return the file names."""
+    from ..plot._common import close
+
+    names = page_names(target, len(figures))
+    for figure, name in zip(figures, names, strict=True):
+        try:
+            save_figure(figure, name)
+        finally:
+            close(figure)
+    return names

@@ -12,12 +12,15 @@ import warnings
 
 from ..errors import ModelError, ModelWarning
 from . import common
+from . import draw as draw_command
 from . import modal as modal_command
+from . import report as report_command
 from . import resonance as resonance_command
 from . import sensitivity as sensitivity_command
 from . import tune as tune_command
 
-COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command]
+COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command, draw_command,
+            report_command]
 
 
 def build_parser() -> argparse.ArgumentParser:

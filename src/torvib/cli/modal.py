@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import out, percent, positive_int, save_figure, write_json
+from .common import note, out, percent, positive_int, save_pages, write_json
 
 
 def add_parsers(subparsers) -> None:
@@ -15,7 +15,15 @@ def add_parsers(subparsers) -> None:
                    help="number of lowest modes (default: all for a small model, 20 for a "
                    "large one)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
-    p.add_argument("--plot", metavar="FILE.png", help="draw the mode shapes along each shaft")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="draw the mode shapes along the power path (several pages: FILE.png, "
+                   "FILE-2.png, ...)")
+    p.add_argument("--plot-modes", metavar="LIST",
+                   help="modes to draw, e.g. 2-7,13 (default: every flexible mode computed)")
+    p.add_argument("--per-page", type=positive_int, default=6, metavar="N",
+                   help="mode panels per page of the plot (default 6)")
+    p.add_argument("--raw-angles", action="store_true",
+                   help="draw raw angles, not referred to the driver's speed")
     p.set_defaults(run=run_modal)
 
     c = subparsers.add_parser("check", help="validate a model file and summarise it",
@@ -82,10 +90,38 @@ def run_modal(args) -> int:
     if args.json != "-":
         out(modal_table(modes), args)
     if args.plot:
-        from ..plot import mode_shapes
-
-        save_figure(mode_shapes(modes), args.plot)
+        plot_modes(modes, args)
     return 0
+
+
+def plot_modes(modes, args) -> None:
+    """Every requested mode shape, over as many pages as needed; say how many."""
+    from .. import kinematics
+    from ..errors import ModelError
+    from ..plot import mode_shape_pages
+    from .sensitivity import _mode_list
+
+    numbers = None
+    if args.plot_modes:
+        import argparse
+
+        try:
+            numbers = _mode_list(args.plot_modes)
+        except argparse.ArgumentTypeError as exc:
+            raise ModelError(f"--plot-modes: {exc}") from None
+        computed = len(modes.eigenvalues)
+        if max(numbers) > computed:
+            raise ModelError(f"--plot-modes {args.plot_modes}: only modes 1..{computed} were "
+                             "computed")
+    speeds = None
+    if not args.raw_angles and modes.system.model.operation is not None:
+        speeds = kinematics(modes.system)
+    pages = mode_shape_pages(modes, numbers=numbers, speeds=speeds, per_page=args.per_page)
+    names = save_pages(pages, args.plot)
+    drawn = numbers or [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
+    angles = "referred to the driver's speed" if speeds is not None else "raw angles"
+    note(f"mode shapes: {len(drawn) or len(modes.eigenvalues)} modes on {len(names)} "
+        f"page(s), {angles}: {', '.join(names)}")
 
 
 def check_summary(system, speeds) -> str:

@@ -26,6 +26,10 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="frequency chart (fixed speed) or interference diagram (speed range)")
+    p.add_argument("--frequency-axis", choices=("auto", "log", "linear", "split"),
+                   default="auto",
+                   help="frequency axis of the plot: log, linear, or split (Campbell diagram: "
+                   "a panel for the low frequencies); auto (default) picks one")
     p.add_argument("--strict", action="store_true",
                    help="exit status 1 when any mode violates the separation margin")
     p.set_defaults(run=run_resonance)
@@ -246,6 +250,10 @@ def run_resonance(args) -> int:
     if args.plot:
         from ..plot import campbell_diagram, frequency_chart
 
-        chart = frequency_chart if result.excitations.fixed_speed else campbell_diagram
-        save_figure(chart(result), args.plot)
+        axis = args.frequency_axis
+        if result.excitations.fixed_speed:
+            figure = frequency_chart(result, yscale="log" if axis == "split" else axis)
+        else:
+            figure = campbell_diagram(result, yaxis=axis)
+        save_figure(figure, args.plot)
     return 1 if args.strict and not result.ok else 0

@@ -6,7 +6,7 @@ import argparse
 
 import numpy as np
 
-from .common import out, positive_int, save_figure, write_json
+from .common import note, out, positive_int, save_pages, write_json
 
 TABLE_TOP = 10
 """Parameters per mode in the table and the plot unless ``--top`` says otherwise."""
@@ -80,8 +80,11 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--shapes", action="store_true",
                    help="mode-shape sensitivities (Nelson's method) of the chosen modes")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    p.add_argument("--shared-scale", action="store_true",
+                   help="one sensitivity axis for every mode of the plot")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="bar chart of the relative sensitivities, one panel a mode")
+                   help="bar chart of the relative sensitivities, one panel a mode, every "
+                   "chosen mode (several pages: FILE.png, FILE-2.png, ...)")
     p.set_defaults(run=run_sensitivity)
 
 
@@ -295,9 +298,11 @@ def run_sensitivity(args) -> int:
     if args.json != "-":
         out("\n".join(text), args)
     if args.plot:
-        from ..plot import sensitivity_bars
+        from ..plot import sensitivity_pages
 
-        save_figure(sensitivity_bars(result, top=top), args.plot)
+        names = save_pages(sensitivity_pages(result, top=top, shared_scale=args.shared_scale),
+                           args.plot)
+        note(f"sensitivity chart: {len(names)} page(s): {', '.join(names)}")
     return 0
 
 

@@ -28,7 +28,8 @@ def add_parsers(subparsers) -> None:
     p.add_argument("-o", "--output", metavar="TUNED.yaml", help="write the tuned model")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="frequency chart: original (stars) and tuned (circles) eigenfrequencies")
+                   help="frequency chart: original (stars) and tuned (circles, paired by "
+                   "shape) eigenfrequencies side by side")
     p.add_argument("--strict", action="store_true",
                    help="exit status 1 when the tuning is not feasible")
     p.add_argument("--quiet", action="store_true", help="no progress display")
@@ -190,7 +191,7 @@ def run_tune(args) -> int:
     if args.json != "-":
         out(tune_text(result, model.name), args)
     if args.plot:
-        from ..plot import frequency_chart
+        from ..plot import tuning_chart
 
-        save_figure(frequency_chart(result.before, tuned=result.after), args.plot)
+        save_figure(tuning_chart(result), args.plot)
     return 1 if args.strict and not result.feasible else 0

@@ -1,11 +1,12 @@
-"""Figures from results, one module per analysis.
+"""Figures from results, one module per figure family.
 
 matplotlib is imported inside each function (importing torvib never imports it); nothing is
-computed here beyond layout, and no function calls ``show()``: each returns its figure.
+computed here beyond layout, and no function calls ``show()``: each returns its figure(s).
 """
 
-from .modes import mode_shapes
-from .resonance import campbell_diagram, frequency_chart
-from .sensitivity import sensitivity_bars
+from .modes import mode_shape_pages, mode_shapes
+from .resonance import campbell_diagram, frequency_chart, tuning_chart
+from .sensitivity import sensitivity_bars, sensitivity_pages
 
-__all__ = ["campbell_diagram", "frequency_chart", "mode_shapes", "sensitivity_bars"]
+__all__ = ["campbell_diagram", "frequency_chart", "mode_shape_pages", "mode_shapes",
+           "sensitivity_bars", "sensitivity_pages", "tuning_chart"]

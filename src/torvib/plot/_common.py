@@ -1,6 +1,16 @@
-"""Shared plotting helpers."""
+"""Shared plotting helpers: lazy pyplot, label placement without overlap, tick formats."""
 
 from __future__ import annotations
+
+import numpy as np
+
+#: Colours of the excitation kinds and of the verdicts, shared by every figure.
+KIND_COLORS = {"mesh": "#1f77b4", "running": "#2ca02c", "order": "#9467bd",
+               "frequency": "#ff7f0e"}
+KIND_LABELS = {"mesh": "gear-mesh frequency and harmonics", "running": "running-speed order",
+               "order": "order of a part's speed", "frequency": "fixed frequency (line)"}
+FAIL = "#d62728"
+PASS = "#1f3b73"
 
 
 def pyplot():
@@ -8,3 +18,122 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def figure(width_in: float, height_in: float):
+    """A new figure with constrained layout (titles, labels and legends kept inside)."""
+    plt = pyplot()
+    return plt.figure(figsize=(width_in, height_in), layout="constrained")
+
+
+def spread(values: np.ndarray, gap: float) -> np.ndarray:
+    """Label positions at least ``gap`` apart, each cluster centred on its values."""
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return values
+    order = np.argsort(values)
+    clusters: list[list[float]] = []  # [sum of values, count, first position]
+    for x in values[order]:
+        clusters.append([x, 1, x])
+        while len(clusters) > 1 and clusters[-2][2] + clusters[-2][1] * gap > clusters[-1][2]:
+            total, count, _ = clusters.pop()
+            clusters[-1][0] += total
+            clusters[-1][1] += count
+            clusters[-1][2] = clusters[-1][0] / clusters[-1][1] - (clusters[-1][1] - 1) * gap / 2
+    placed = np.concatenate([start + gap * np.arange(count) for _, count, start in clusters])
+    out = np.empty_like(placed)
+    out[order] = placed
+    return out
+
+
+def _overlap(a, b, pad: float) -> bool:
+    return (a.x0 < b.x1 + pad and b.x0 < a.x1 + pad and a.y0 < b.y1 + pad
+            and b.y0 < a.y1 + pad)
+
+
+def declutter(fig, texts, *, obstacles=(), direction: str = "up", pad: float = 1.5,
+              max_steps: int = 60) -> None:
+    """Move texts (in display space, along ``direction``) until no two overlap.
+
+    Texts are taken in their order; each keeps its place when it is free, else it steps by a
+    fraction of its own height in ``direction`` ("up", "down", "left", "right", or "updown":
+    alternately above and below) until it clears every text placed before it and every
+    bounding box in ``obstacles``. Positions are moved through an offset so that a text
+    given in data coordinates stays attached to its axes.
+    """
+    import matplotlib.transforms as mtransforms
+
+    renderer = fig.canvas.get_renderer()
+    placed = list(obstacles)
+    for text in texts:
+        if not text.get_visible() or not text.get_text():
+            continue
+        box = text.get_window_extent(renderer)
+        step = 0.35 * (box.height if direction in ("up", "down", "updown") else box.width)
+        moves = [(0.0, 0.0)]
+        for k in range(1, max_steps + 1):
+            d = k * step
+            if direction == "up":
+                moves.append((0.0, d))
+            elif direction == "down":
+                moves.append((0.0, -d))
+            elif direction == "right":
+                moves.append((d, 0.0))
+            elif direction == "left":
+                moves.append((-d, 0.0))
+            else:
+                moves += [(0.0, d), (0.0, -d)]
+        for dx, dy in moves:
+            trial = box.translated(dx, dy)
+            if not any(_overlap(trial, other, pad) for other in placed):
+                break
+        if dx or dy:
+            shift = mtransforms.ScaledTranslation(dx / fig.dpi, dy / fig.dpi,
+                                                  fig.dpi_scale_trans)
+            text.set_transform(text.get_transform() + shift)
+        placed.append(box.translated(dx, dy))
+
+
+def log_ticks(axis) -> None:
+    """Plain-number tick labels at 1, 2, 5 x 10^k on a log axis (no 10^k notation)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def svg_text(fig, *, salt: str) -> str:
+    """The figure as an SVG element for inline HTML (no XML prologue, ids unique by salt)."""
+    import io
+
+    import matplotlib
+
+    buffer = io.StringIO()
+    with matplotlib.rc_context({"svg.hashsalt": salt, "svg.fonttype": "path"}):
+        fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
+    text = buffer.getvalue()
+    return text[text.index("<svg"):]
+
+
+def close(fig) -> None:
+    """Release a figure drawn for a file (pyplot keeps a reference otherwise)."""
+    pyplot().close(fig)
+
+
+def settle(fig, groups) -> None:
+    """Lay the figure out, move overlapping texts apart, and freeze the layout.
+
+    ``groups`` is a list of ``(texts, direction, obstacle_texts)``: each group's texts are
+    moved (see :func:`declutter`) clear of each other and of the obstacle texts. Layout and
+    decluttering run twice (the layout makes room for moved texts), then the layout engine
+    is switched off so that saving does not move anything again.
+    """
+    for _ in range(2):
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        for texts, direction, obstacles in groups:
+            boxes = [t.get_window_extent(renderer) for t in obstacles if t.get_visible()]
+            declutter(fig, texts, direction=direction, obstacles=boxes)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")

@@ -1,0 +1,53 @@
+"""``torvib report``: one self-contained HTML report of a model (and a PDF of it)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .common import out, positive_int
+
+
+def add_parsers(subparsers) -> None:
+    p = subparsers.add_parser(
+        "report", help="a self-contained HTML report: drawing, data, modes, margins...",
+        description="Build one self-contained HTML file (inline SVG figures and CSS, nothing "
+        "loaded from the network): the train's drawing, the mass-elastic data, speeds and mesh "
+        "frequencies, natural frequencies with energy shares, mode shapes, the interference "
+        "and Campbell diagrams, the margin table, the sensitivities of each violating mode and "
+        "the tuning result where the model has a tuning section.")
+    p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
+    p.add_argument("-o", "--output", metavar="REPORT.html", required=True,
+                   help="the HTML file to write")
+    p.add_argument("--pdf", nargs="?", const="", metavar="REPORT.pdf",
+                   help="also print it to PDF with headless Chromium (default name: the HTML "
+                   "file's with .pdf)")
+    p.add_argument("--max-mode-shapes", type=positive_int, metavar="N",
+                   help="draw at most N mode shapes (default: every checked mode)")
+    p.add_argument("--raw-angles", action="store_true",
+                   help="mode shapes in raw angles, not referred to the driver's speed")
+    p.add_argument("--top", type=positive_int, default=5, metavar="N",
+                   help="sensitivities listed per violating mode (default 5)")
+    p.set_defaults(run=run_report)
+
+
+def run_report(args) -> int:
+    from ..errors import ModelError
+    from ..report import print_pdf, report
+
+    result = report(args.model, max_mode_shapes=args.max_mode_shapes,
+                    referred=not args.raw_angles, top=args.top)
+    try:
+        Path(args.output).write_text(result.html, encoding="utf-8")
+    except OSError as exc:
+        raise ModelError(f"cannot write '{args.output}': {exc.strerror}") from None
+    size = len(result.html.encode("utf-8"))
+    out(f"report written to {args.output}: {len(result.sections)} sections, "
+        f"{len(result.figures)} figures, {size / 1e6:.2f} MB, built in "
+        f"{result.build_seconds:.1f} s", args)
+    for note in result.notes:
+        out(f"  note: {note}", args)
+    if args.pdf is not None:
+        target = args.pdf or str(Path(args.output).with_suffix(".pdf"))
+        print_pdf(args.output, target)
+        out(f"PDF written to {target}", args)
+    return 0

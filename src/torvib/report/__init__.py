@@ -1,0 +1,12 @@
+"""Reports: the drawing of the train and the self-contained HTML report.
+
+Nothing heavy at import time: matplotlib and Jinja2 are imported inside the functions that
+use them.
+"""
+
+from ._drawing import train_drawing
+from ._pdf import find_chromium, print_pdf
+from ._report import SECTIONS, Context, Report, Section, report
+
+__all__ = ["SECTIONS", "Context", "Report", "Section", "find_chromium", "print_pdf", "report",
+           "train_drawing"]
