@@ -21,3 +21,20 @@ def mill_modes(mill_model):
     import torvib
 
     return torvib.modal(torvib.assemble(mill_model))
+
+
+@pytest.fixture(scope="session")
+def example_report():
+    """The HTML report of an example, built once per session: ``example_report(path)``."""
+    from torvib.report import html_report
+
+    built: dict = {}
+
+    def get(path):
+        if path not in built:
+            # six mode shapes (one page) keep the build short; the report is otherwise whole
+            built[path] = html_report(path, date="2026-01-01T00:00:00+00:00",
+                                      max_mode_shapes=6)
+        return built[path]
+
+    return get

@@ -47,9 +47,10 @@ def drawn_texts(fig) -> list:
     return list(unique.values())
 
 
-def overlaps(fig, *, tolerance_px: float = 0.5) -> list[tuple[str, str]]:
+def overlaps(fig, *, tolerance_px: float = 0.5, draw: bool = True) -> list[tuple[str, str]]:
     """Pairs of drawn texts whose bounding boxes overlap (by more than the tolerance)."""
-    fig.canvas.draw()
+    if draw:
+        fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in drawn_texts(fig)]
     bad = []
@@ -61,9 +62,10 @@ def overlaps(fig, *, tolerance_px: float = 0.5) -> list[tuple[str, str]]:
     return bad
 
 
-def outside(fig, *, tolerance_px: float = 1.0) -> list[str]:
+def outside(fig, *, tolerance_px: float = 1.0, draw: bool = True) -> list[str]:
     """Texts, axes and legends that reach beyond the figure's edges."""
-    fig.canvas.draw()
+    if draw:
+        fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     frame = fig.bbox
     items = [(t.get_text(), t.get_window_extent(renderer)) for t in drawn_texts(fig)]
@@ -84,5 +86,5 @@ def assert_clean(fig) -> None:
     """No two texts overlap, and everything lies inside the figure."""
     bad = overlaps(fig)
     assert not bad, f"overlapping texts: {bad}"
-    beyond = outside(fig)
+    beyond = outside(fig, draw=False)
     assert not beyond, f"beyond the figure: {beyond}"

@@ -12,7 +12,8 @@ The pipeline, one function a stage::
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-then :mod:`torvib.plot` and :mod:`torvib.cli`.
+then :mod:`torvib.plot`, :mod:`torvib.report` (``torvib.train_drawing``, ``torvib.html_report``)
+and :mod:`torvib.cli`.
 """
 
 from importlib.metadata import PackageNotFoundError
@@ -70,6 +71,7 @@ from .model import (
     with_values,
     write_model,
 )
+from .report import Report, html_report, train_drawing
 from .sensitivities import (
     Cluster,
     ParameterDerivatives,
@@ -119,6 +121,7 @@ __all__ = [
     "Order",
     "Parameter",
     "ParameterDerivatives",
+    "Report",
     "Resonance",
     "ResonanceSpec",
     "Section",
@@ -146,6 +149,7 @@ __all__ = [
     "finite_differences",
     "fixed_bands",
     "frequency_bands",
+    "html_report",
     "kinematics",
     "load",
     "loads",
@@ -165,6 +169,7 @@ __all__ = [
     "separation_margin",
     "shape_sensitivity",
     "step_study",
+    "train_drawing",
     "tune",
     "validate",
     "with_values",

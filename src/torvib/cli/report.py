@@ -32,9 +32,9 @@ def add_parsers(subparsers) -> None:
 
 def run_report(args) -> int:
     from ..errors import ModelError
-    from ..report import print_pdf, report
+    from ..report import html_report, print_pdf
 
-    result = report(args.model, max_mode_shapes=args.max_mode_shapes,
+    result = html_report(args.model, max_mode_shapes=args.max_mode_shapes,
                     referred=not args.raw_angles, top=args.top)
     try:
         Path(args.output).write_text(result.html, encoding="utf-8")

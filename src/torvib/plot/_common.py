@@ -52,19 +52,20 @@ def _overlap(a, b, pad: float) -> bool:
 
 
 def declutter(fig, texts, *, obstacles=(), direction: str = "up", pad: float = 1.5,
-              max_steps: int = 60) -> None:
+              max_steps: int = 60) -> bool:
     """Move texts (in display space, along ``direction``) until no two overlap.
 
     Texts are taken in their order; each keeps its place when it is free, else it steps by a
     fraction of its own height in ``direction`` ("up", "down", "left", "right", or "updown":
     alternately above and below) until it clears every text placed before it and every
     bounding box in ``obstacles``. Positions are moved through an offset so that a text
-    given in data coordinates stays attached to its axes.
+    given in data coordinates stays attached to its axes. Returns whether any text moved.
     """
     import matplotlib.transforms as mtransforms
 
     renderer = fig.canvas.get_renderer()
     placed = list(obstacles)
+    moved = False
     for text in texts:
         if not text.get_visible() or not text.get_text():
             continue
@@ -88,10 +89,12 @@ def declutter(fig, texts, *, obstacles=(), direction: str = "up", pad: float = 1
             if not any(_overlap(trial, other, pad) for other in placed):
                 break
         if dx or dy:
+            moved = True
             shift = mtransforms.ScaledTranslation(dx / fig.dpi, dy / fig.dpi,
                                                   fig.dpi_scale_trans)
             text.set_transform(text.get_transform() + shift)
         placed.append(box.translated(dx, dy))
+    return moved
 
 
 def log_ticks(axis) -> None:
@@ -111,7 +114,8 @@ def svg_text(fig, *, salt: str) -> str:
 
     buffer = io.StringIO()
     with matplotlib.rc_context({"svg.hashsalt": salt, "svg.fonttype": "path"}):
-        fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
+        # The layout is settled (everything inside the figure): no tight box, one draw less.
+        fig.savefig(buffer, format="svg", metadata={"Date": None})
     text = buffer.getvalue()
     return text[text.index("<svg"):]
 
@@ -125,15 +129,20 @@ def settle(fig, groups) -> None:
     """Lay the figure out, move overlapping texts apart, and freeze the layout.
 
     ``groups`` is a list of ``(texts, direction, obstacle_texts)``: each group's texts are
-    moved (see :func:`declutter`) clear of each other and of the obstacle texts. Layout and
-    decluttering run twice (the layout makes room for moved texts), then the layout engine
-    is switched off so that saving does not move anything again.
+    moved (see :func:`declutter`) clear of each other and of the obstacle texts. Where a
+    text moved, the layout runs again (it makes room for moved texts) and the texts are
+    checked once more; then the layout engine is switched off so that saving does not move
+    anything again.
     """
     for _ in range(2):
         fig.canvas.draw()
         renderer = fig.canvas.get_renderer()
+        moved = False
         for texts, direction, obstacles in groups:
             boxes = [t.get_window_extent(renderer) for t in obstacles if t.get_visible()]
-            declutter(fig, texts, direction=direction, obstacles=boxes)
-    fig.canvas.draw()
+            moved |= declutter(fig, texts, direction=direction, obstacles=boxes)
+        if not moved:
+            break
+    else:
+        fig.canvas.draw()
     fig.set_layout_engine("none")

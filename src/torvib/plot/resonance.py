@@ -47,11 +47,19 @@ def _legend_handles(result, *, speed_lines: bool, extra=()):
                               ls="--" if (speed_lines and fixed) else "-",
                               label=KIND_LABELS[kind]))
     m = result.separation_margin
-    handles.append(Patch(facecolor="0.5", alpha=_MARGIN_ALPHA + 0.08,
-                         label=f"margin band (+/- {100 * m:g} %, coloured by kind)"))
+    # A Campbell diagram at one speed draws margin bands only around fixed frequencies.
+    fixed_lines = any(not line.moves_with_speed for line in result.excitations)
+    if not speed_lines or not result.excitations.fixed_speed or fixed_lines:
+        handles.append(Patch(facecolor="0.5", alpha=_MARGIN_ALPHA + 0.08,
+                             label=f"margin band (+/- {100 * m:g} %, coloured by kind)"))
     if not result.excitations.fixed_speed and not speed_lines:
         handles.append(Patch(facecolor="0.5", alpha=_BAND_ALPHA,
                              label="excitation over the speed range"))
+    if any(c.low_hz != c.high_hz for c in result.checks):
+        label = "mode's band over the parameter ranges"
+        handles.append(Patch(facecolor="0.3", alpha=0.22, label=label) if speed_lines else
+                       Line2D([], [], color="0.3", lw=2.2, marker="_", ms=12,
+                              markeredgewidth=2.0, alpha=0.6, label=label))
     handles.extend(extra)
     return handles
 
@@ -98,8 +106,9 @@ def _stars(ax, result, *, x_of, marker: str, filled: bool) -> list:
     for c in result.checks:
         x = x_of(c)
         color = PASS if c.ok else FAIL
-        if c.low_hz != c.high_hz:
-            ax.plot([x, x], [c.low_hz, c.high_hz], color=color, lw=2.2, alpha=0.55, zorder=4)
+        if c.low_hz != c.high_hz:  # the mode's band over parameter ranges, capped
+            ax.plot([x, x], [c.low_hz, c.high_hz], color=color, lw=2.2, alpha=0.6, zorder=4,
+                    marker="_", ms=12, markeredgewidth=2.0)
         ax.plot(x, c.frequency_hz, marker, ms=11 if marker == "*" else 7.5,
                 markerfacecolor=color if filled else "white", markeredgecolor=color,
                 markeredgewidth=1.3, zorder=6 if filled else 7)

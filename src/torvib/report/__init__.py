@@ -6,7 +6,7 @@ use them.
 
 from ._drawing import train_drawing
 from ._pdf import find_chromium, print_pdf
-from ._report import SECTIONS, Context, Report, Section, report
+from ._report import SECTIONS, Context, Report, Section, html_report
 
-__all__ = ["SECTIONS", "Context", "Report", "Section", "find_chromium", "print_pdf", "report",
-           "train_drawing"]
+__all__ = ["SECTIONS", "Context", "Report", "Section", "find_chromium", "html_report",
+           "print_pdf", "train_drawing"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fe._assembly import System
+from ..model._types import GROUND
 from ..plot._common import figure, settle
 from ..plot._train import power_path
 
@@ -45,12 +46,12 @@ def _place(system: System, train):
                 (link.b, link.a)
             parent_lane = lane_of[part.parent]
             entry = local[list(part.dofs).index(there)]
-            if link.kind == "spring":
-                x0 = max(x[train.parts[part.parent].dofs]) + train.gap
+            if link.kind == "spring":  # room for the coupling symbol between the blocks
+                x0 = max(x[train.parts[part.parent].dofs]) + 2.5 * train.gap
                 if free(parent_lane, x0, x0 + local.max()):
                     lane = parent_lane
                 else:
-                    x0 = x[here] + train.gap - entry
+                    x0 = x[here] + 2.5 * train.gap - entry
                     lane = next(parent_lane + d for d in _offsets()
                                 if free(parent_lane + d, x0, x0 + local.max()))
             else:
@@ -159,7 +160,7 @@ def train_drawing(model_or_system, *, title: str | None = None):
                              va="bottom", fontsize=6.5, color="#1f3b73", zorder=9))
     # springs
     for name, spring in model.springs.items():
-        ends = [None if r == "ground" else nodes.resolve(r, path=f"springs.{name}")
+        ends = [None if r == GROUND else nodes.resolve(r, path=f"springs.{name}")
                 for r in spring.between]
         if None in ends:
             dof = ends[0] if ends[0] is not None else ends[1]
@@ -233,7 +234,13 @@ def train_drawing(model_or_system, *, title: str | None = None):
                Line2D([], [], color="#2a7f62", lw=1.1, label="spring or coupling"),
                Patch(facecolor="#f4c7c3", edgecolor="#a33",
                      label="gears of a mesh (pinion:wheel teeth)"),
-               Patch(facecolor="white", edgecolor="0.2", hatch="////", label="frame")]
+               ]
+    grounded = any(GROUND in s.between for s in model.springs.values()) or any(
+        m.pinion.ground or m.wheel.ground for m in model.gear_meshes.values())
+    if grounded:
+        handles.append(Patch(facecolor="white", edgecolor="0.2", hatch="////", label="frame"))
+    if not model.gear_meshes:
+        handles = [h for h in handles if not h.get_label().startswith("gears")]
     fig.legend(handles=handles, loc="outside lower center", ncol=3, fontsize=7,
                frameon=False)
     fig.suptitle(title or f"{model.name}: the train", fontsize=9.5)

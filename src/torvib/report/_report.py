@@ -1,6 +1,6 @@
 """The HTML report: one self-contained file built from Jinja2 templates.
 
-:func:`report` takes a model (or its file), runs the stages (modal analysis, speeds,
+:func:`html_report` takes a model (or its file), runs the stages (modal analysis, speeds,
 resonance check, sensitivities of the violating modes, tuning where the model has a
 ``tuning`` section), draws the figures as inline SVG and renders the templates beside this
 module. Each section is a function of a shared :class:`Context` that returns the section's
@@ -149,14 +149,16 @@ def speeds_section(ctx: Context) -> Section | None:
                     "range": exc.speed_range_rpm, "fixed": exc.fixed_speed})
 
 
-def _shape_numbers(ctx: Context) -> list[int]:
+def _shape_numbers(ctx: Context, *, capped: bool = True) -> list[int]:
+    """The modes to show: every checked mode (else every flexible mode), at most
+    ``max_mode_shapes`` where ``capped``."""
     modes = ctx.modes
     if ctx.resonance is not None and ctx.resonance.checks:
         numbers = [c.mode for c in ctx.resonance.checks]
     else:
         numbers = [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
         numbers = numbers or [int(n) for n in modes.numbers]
-    if ctx.max_mode_shapes is not None:
+    if capped and ctx.max_mode_shapes is not None:
         numbers = numbers[:ctx.max_mode_shapes]
     return numbers
 
@@ -164,7 +166,7 @@ def _shape_numbers(ctx: Context) -> list[int]:
 def frequencies_section(ctx: Context) -> Section:
     modes = ctx.modes
     numbers = list(range(1, len(modes.eigenvalues) + 1))
-    shown = _shape_numbers(ctx)
+    shown = _shape_numbers(ctx, capped=False)  # up to the last checked mode
     last = max(shown) if shown else len(numbers)
     rows = tables.natural_frequencies(modes, [n for n in numbers if n <= last])
     return Section("frequencies", "Natural frequencies and energy shares",
@@ -306,7 +308,7 @@ def _environment():
                               lstrip_blocks=True)
 
 
-def report(model: Model | str | Path, *, max_mode_shapes: int | None = None,
+def html_report(model: Model | str | Path, *, max_mode_shapes: int | None = None,
            referred: bool = True, top: int = 5, date: str | None = None) -> Report:
     """Build the HTML report of a model.
 
@@ -338,8 +340,8 @@ def report(model: Model | str | Path, *, max_mode_shapes: int | None = None,
     data = None
     if isinstance(model, str | Path):
         source = str(model)
+        data = read(model)  # a missing or unreadable file: ModelError
         sha = hashlib.sha256(Path(model).read_bytes()).hexdigest()
-        data = read(model)
         model = from_data(data, source=source)
     ctx = Context(model, data, max_mode_shapes=max_mode_shapes, referred=referred, top=top)
     sections = [s for s in (build(ctx) for build in SECTIONS) if s is not None]
