@@ -37,13 +37,18 @@ def _missing() -> str | None:
     return None
 
 
-@pytest.fixture(scope="module")
-def browser(tmp_path_factory):
+def _require_browser() -> None:
+    """Skip with the reason where the browser cannot run; fail instead under CI=true."""
     reason = _missing()
     if reason:
         if IN_CI:
             pytest.fail(f"CI=true and the browser test cannot run: {reason}")
         pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    _require_browser()
     from selenium import webdriver
     from selenium.webdriver.chrome.options import Options
     from selenium.webdriver.chrome.service import Service
@@ -149,3 +154,18 @@ def test_pdf_through_chromium(browser, tmp_path, capsys):
     pdf = tmp_path / "report.pdf"
     assert pdf.read_bytes().startswith(b"%PDF") and pdf.stat().st_size > 20_000
     assert "PDF written to" in capsys.readouterr().out
+
+
+def test_a_missing_browser_is_a_skip_locally_and_a_failure_in_ci(monkeypatch):
+    import tests.test_report_browser as here
+
+    monkeypatch.setattr(here, "CHROMIUM", "/nonexistent/chromium")
+    reason = here._missing()
+    assert reason is not None and "Chromium is not installed" in reason
+    # the fixture's decision: skip with that reason, unless CI=true
+    monkeypatch.setattr(here, "IN_CI", True)
+    with pytest.raises(pytest.fail.Exception, match="CI=true"):
+        here._require_browser()
+    monkeypatch.setattr(here, "IN_CI", False)
+    with pytest.raises(pytest.skip.Exception, match="Chromium is not installed"):
+        here._require_browser()

@@ -146,3 +146,22 @@ def settle(fig, groups) -> None:
     else:
         fig.canvas.draw()
     fig.set_layout_engine("none")
+
+
+def leaders(fig, items, *, min_px: float = 2.0) -> None:
+    """Short leader lines from the right edge of an axes, at each label's true height, to the
+    label where decluttering moved it; ``items`` are (text, axes, y in data units)."""
+    from matplotlib.lines import Line2D
+
+    renderer = fig.canvas.get_renderer()
+    to_figure = fig.transFigure.inverted()
+    for text, ax, y in items:
+        edge = ax.get_yaxis_transform().transform((1.0, y))
+        box = text.get_window_extent(renderer)
+        middle = 0.5 * (box.y0 + box.y1)
+        if abs(middle - edge[1]) < min_px:
+            continue
+        start = to_figure.transform((edge[0] + 1.0, edge[1]))
+        end = to_figure.transform((box.x0 - 0.5, middle))
+        fig.add_artist(Line2D([start[0], end[0]], [start[1], end[1]], lw=0.5,
+                              color=text.get_color(), transform=fig.transFigure))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import FAIL, KIND_COLORS, KIND_LABELS, PASS, figure, log_ticks, settle
+from ._common import FAIL, KIND_COLORS, KIND_LABELS, PASS, figure, leaders, log_ticks, settle
 
 _MARGIN_ALPHA = 0.10
 _BAND_ALPHA = 0.30
@@ -97,6 +97,7 @@ def _line_names(ax, result) -> list:
         if low <= y <= high:
             texts.append(ax.text(1.01, y, line.name, transform=transform, fontsize=6.5,
                                  va="center", ha="left", color=KIND_COLORS[line.kind]))
+            texts[-1].true_y = (ax, y)
     return texts
 
 
@@ -150,6 +151,7 @@ def _finish_frequency_chart(fig, ax, result, handles, texts, numbers, title) -> 
     fig.suptitle(title, fontsize=9.5)
     names = _line_names(ax, result)
     settle(fig, [(names, "updown", ()), (texts, "up", ())])
+    leaders(fig, [(t, *t.true_y) for t in names])
 
 
 def frequency_chart(result, *, tuned=None, yscale: str = "auto"):
@@ -329,6 +331,7 @@ def _campbell_labels(fig, axes, result, x_max: float):
                 texts_right.append(home.text(1.01, f_end, line.name,
                                              transform=home.get_yaxis_transform(),
                                              fontsize=6.5, va="center", color=color))
+                texts_right[-1].true_y = (home, f_end)
             else:
                 y_top = top_ax.get_ylim()[1]
                 x_leave = (y_top - line.fixed_hz) / line.hz_per_rpm
@@ -343,6 +346,7 @@ def _campbell_labels(fig, axes, result, x_max: float):
                 texts_right.append(home.text(1.01, line.fixed_hz, line.name,
                                              transform=home.get_yaxis_transform(),
                                              fontsize=6.5, va="center", color=color))
+                texts_right[-1].true_y = (home, line.fixed_hz)
     for c in result.checks:
         home = next((ax for ax in axes if ax.get_ylim()[0] <= c.frequency_hz
                      <= ax.get_ylim()[1]), None)
@@ -474,4 +478,5 @@ def campbell_diagram(result, *, max_speed_rpm: float | None = None, yaxis: str =
     crossing_texts = _crossing_marks(axes, result, x_max)
     settle(fig, [(right, "updown", ()), (top, "right", ()), (mode_texts, "up", ()),
                  (crossing_texts, "updown", mode_texts)])
+    leaders(fig, [(t, *t.true_y) for t in right])
     return fig
