@@ -292,4 +292,19 @@ def test_draw_command_writes_every_format(tmp_path, capsys):
         assert main(["draw", str(COMPRESSOR), "-o", str(target)]) == 0
         assert target.read_bytes().startswith(magic)
     assert main(["draw", str(COMPRESSOR), "-o", str(tmp_path / "train.jpg")]) == 2
-    assert "svg, .png or .pdf" in capsys.readouterr().err
+    assert "unknown file type '.jpg' for the drawing" in capsys.readouterr().err
+
+
+def test_modal_plot_pages_are_checked_like_the_first(tmp_path, capsys):
+    from torvib.cli.main import main
+
+    target = tmp_path / "modes.png"
+    args = ["modal", str(COMPRESSOR), "--plot", str(target), "--plot-modes", "2-4",
+            "--per-page", "2"]
+    assert main(args) == 0
+    assert "3 modes on 2 page(s)" in capsys.readouterr().err
+    assert (tmp_path / "modes-2.png").read_bytes().startswith(b"\x89PNG")
+    target.unlink()  # page 2 is still there: it is replaced only with --force
+    assert main(args) == 2
+    assert "modes-2.png: the file exists" in capsys.readouterr().err
+    assert main([*args, "--force"]) == 0

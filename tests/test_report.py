@@ -130,4 +130,13 @@ def test_report_command(tmp_path, capsys):
     assert "report written to" in out and "MB" in out
     html = target.read_text()
     assert "2 mode shapes on 1 page" in html and "as computed (raw)" in html
-    assert main(["report", str(tmp_path / "missing.yaml"), "-o", str(target)]) == 2
+    assert main(["report", str(tmp_path / "missing.yaml"), "-o", str(tmp_path / "x.html")]) == 2
+    # outputs are checked before the work (issue 13's rules): a file that exists needs
+    # --force, the suffix must say HTML, the PDF may not be the HTML
+    args = ["report", str(EXAMPLES / "compressor-train.toml"), "--max-mode-shapes", "1"]
+    assert main([*args, "-o", str(target)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main([*args, "-o", str(tmp_path / "report.yaml")]) == 2
+    assert "for the report" in capsys.readouterr().err
+    assert main([*args, "-o", str(target), "--force", "--pdf", str(target)]) == 2
+    assert main([*args, "-o", str(target), "--force"]) == 0

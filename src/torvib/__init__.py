@@ -16,15 +16,13 @@ then :mod:`torvib.plot`, :mod:`torvib.report` (``torvib.train_drawing``, ``torvi
 and :mod:`torvib.cli`.
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .analysis import (
     Crossing,
     ExcitationLine,
     Excitations,
     FrequencyBands,
     LeftOut,
+    ModalDamping,
     ModeCheck,
     Modes,
     Resonance,
@@ -35,16 +33,33 @@ from .analysis import (
     frequency_bands,
     mac,
     modal,
+    modal_damping,
     pair_modes,
     paired_mac,
     passes,
     resonance,
     separation_margin,
 )
-from .errors import ModelError, ModelWarning
-from .fe import Element, Kinematics, System, assemble, coefficients, kinematics
+from .errors import ArgumentError, ModelError, ModelWarning
+from .fe import (
+    DampingMatrices,
+    Element,
+    Kinematics,
+    StaticTorques,
+    System,
+    TorqueRows,
+    assemble,
+    coefficients,
+    damping_coefficients,
+    damping_matrices,
+    kinematics,
+    static_torques,
+    torque_rows,
+)
 from .model import (
     GROUND,
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -58,7 +73,10 @@ from .model import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
     load,
@@ -71,7 +89,6 @@ from .model import (
     with_values,
     write_model,
 )
-from .report import Report, html_report, train_drawing
 from .sensitivities import (
     Cluster,
     ParameterDerivatives,
@@ -90,16 +107,38 @@ from .sensitivities import (
 )
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
-try:
-    __version__ = _version("torvib")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+_REPORT_NAMES = ("Report", "html_report", "train_drawing")
+"""Public names of :mod:`torvib.report`, imported on first use (they bring the figures)."""
+
+
+def __getattr__(name: str):
+    """``__version__``, looked up on first use (the lookup scans the installed packages);
+    the report's names, imported on first use."""
+    if name in _REPORT_NAMES:
+        from . import report
+
+        return getattr(report, name)
+    if name != "__version__":
+        raise AttributeError(f"module 'torvib' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        value = version("torvib")
+    except PackageNotFoundError:  # running from a source tree that was never installed
+        value = "0+unknown"
+    globals()["__version__"] = value
+    return value
+
 
 __all__ = [
     "GROUND",
+    "ArgumentError",
     "Change",
     "Cluster",
     "Crossing",
+    "Damper",
+    "Damping",
+    "DampingMatrices",
     "Disk",
     "Element",
     "Excitation",
@@ -112,6 +151,7 @@ __all__ = [
     "Kinematics",
     "LeftOut",
     "Material",
+    "ModalDamping",
     "ModeCheck",
     "Model",
     "ModelError",
@@ -129,9 +169,14 @@ __all__ = [
     "Shaft",
     "ShapeSensitivity",
     "SpeedRange",
+    "SpeedTorque",
     "Spring",
+    "StaticTorques",
     "StepStudy",
     "System",
+    "TorqueLoad",
+    "TorqueRows",
+    "TransmissionError",
     "Tuning",
     "TuningSpec",
     "Uncleared",
@@ -143,8 +188,10 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
-    "exclusion_gaps",
+    "damping_coefficients",
+    "damping_matrices",
     "excitations",
+    "exclusion_gaps",
     "find_clusters",
     "finite_differences",
     "fixed_bands",
@@ -155,6 +202,7 @@ __all__ = [
     "loads",
     "mac",
     "modal",
+    "modal_damping",
     "model_from_dict",
     "model_text",
     "pair_modes",
@@ -168,7 +216,9 @@ __all__ = [
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",
+    "static_torques",
     "step_study",
+    "torque_rows",
     "train_drawing",
     "tune",
     "validate",

@@ -22,9 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics, kinematics
+from ..model._frozen import freeze_fields
 
 _SAME = 1e-9
 """Relative tolerance under which two speeds or mesh frequencies count as the same."""
@@ -88,6 +89,9 @@ class Excitations:
     driver: str
     speed_range_rpm: tuple[float, float]
 
+    def __post_init__(self) -> None:
+        freeze_fields(self, "lines", "speed_range_rpm")
+
     def __len__(self) -> int:
         return len(self.lines)
 
@@ -122,7 +126,8 @@ class Excitations:
         for line in self.lines:
             if line.name == name:
                 return line
-        raise KeyError(name)
+        raise ArgumentError(f"no excitation line is called {name!r} (lines: "
+                            f"{', '.join(self.names)})")
 
 
 def _same(a: float, b: float) -> bool:
@@ -186,8 +191,11 @@ def _speed_line(name, kind, sources, harmonic, hz_per_rpm, speeds) -> Excitation
 
 def _mesh_lines(kin: Kinematics, harmonics: int, speeds) -> list[ExcitationLine]:
     # Mesh frequency per driver rpm: z_p |n_p / n_driver| / 60.
+    # A mesh the driver does not turn (NaN ratio) has no mesh frequency: no line (the
+    # model's loading warned about the loose part).
     per_rpm = [(name, teeth * abs(kin.gear_ratio[f"{name}.pinion"]) / 60.0)
-               for name, teeth in kin.mesh_teeth.items()]
+               for name, teeth in kin.mesh_teeth.items()
+               if np.isfinite(kin.gear_ratio[f"{name}.pinion"])]
     lines = []
     for names, slope in _groups(per_rpm):
         for h in range(1, harmonics + 1):
@@ -246,10 +254,10 @@ def _frequency_lines(system: System) -> list[ExcitationLine]:
 
 def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     if speed_rpm is not None and speed_range_rpm is not None:
-        raise ValueError("give speed_rpm or speed_range_rpm, not both")
+        raise ArgumentError("give speed_rpm or speed_range_rpm, not both")
     if speed_rpm is not None:
         if not speed_rpm > 0:
-            raise ModelError(f"the speed must be positive, got {speed_rpm:g} rpm")
+            raise ArgumentError(f"the speed must be positive, got {speed_rpm:g} rpm")
         return float(speed_rpm), float(speed_rpm)
     if speed_range_rpm is None:
         speed_range_rpm = kin.speed_range_rpm
@@ -257,7 +265,7 @@ def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
         return kin.driver_rpm, kin.driver_rpm
     low, high = (float(s) for s in speed_range_rpm)
     if not 0 <= low < high:
-        raise ModelError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
+        raise ArgumentError(f"a speed range needs 0 <= min < max, got {low:g}..{high:g} rpm")
     return low, high
 
 
@@ -287,6 +295,8 @@ def excitations(system: System, *, speed_rpm: float | None = None,
     ModelError
         No ``operation`` section, a locked train, or an order of a node the driver does not
         turn.
+    ArgumentError
+        A speed that is not positive, a range with min >= max, or both a speed and a range.
     """
     kin = kinematics(system)
     speeds = _speeds(kin, speed_rpm, speed_range_rpm)

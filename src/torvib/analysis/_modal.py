@@ -13,8 +13,8 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import eigsh
 
+from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
 
 DENSE_LIMIT = 1500
@@ -25,6 +25,23 @@ SPARSE_FROM = 300
 
 SPARSE_DEFAULT_MODES = 20
 """Modes computed for a model above :data:`DENSE_LIMIT` when no count is asked for."""
+
+DENSE_MAX = 4000
+"""Largest model [DOF] ever solved densely: K and M take 128 MB each, and eigh minutes."""
+
+SPARSE_MEMORY = 1e9
+"""Memory [bytes] the Lanczos vectors of a sparse solution may take (n_dof x (2k + 1))."""
+
+
+def max_modes(n_dof: int) -> int:
+    """Most modes :func:`modal` computes for a model of ``n_dof`` DOF, within its limits.
+
+    All modes up to :data:`DENSE_MAX` DOF; above, as many as the Lanczos vectors of the
+    sparse solver hold in :data:`SPARSE_MEMORY` (with fewer than n - 1 modes).
+    """
+    if n_dof <= DENSE_MAX:
+        return n_dof
+    return max(1, min(n_dof - 2, int((SPARSE_MEMORY / (8.0 * n_dof) - 1) // 2)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,12 +112,13 @@ class Modes:
         return [(self.element_names[i], float(shares[i])) for i in order if shares[i] > 0]
 
 
-def _rigid_basis(system: System) -> np.ndarray:
+def _rigid_basis(system: System, mass=None) -> np.ndarray:
     """M-orthonormal rigid-body shapes (disjoint parts are M-orthogonal already)."""
     shapes = system.rigid_shapes
     if shapes.shape[1] == 0:
         return shapes
-    norms = np.sqrt(np.einsum("ij,ij->j", shapes, system.mass @ shapes))
+    mass = system.mass if mass is None else mass
+    norms = np.sqrt(np.einsum("ij,ij->j", shapes, mass @ shapes))
     return shapes / norms
 
 
@@ -113,6 +131,8 @@ def _dense(system: System, n_modes: int):
 
 
 def _sparse(system: System, n_modes: int):
+    from scipy.sparse.linalg import eigsh
+
     # Shift slightly below zero: K - sigma M is then positive definite even where K is
     # singular (free parts); the shift is tiny against the lowest flexible eigenvalue of any
     # practical model, so shift-invert still converges fast.
@@ -145,9 +165,9 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     """
     n = system.n_dof
     if solver not in ("auto", "dense", "sparse"):
-        raise ValueError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
+        raise ArgumentError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
     if n_modes is not None and not 1 <= n_modes:
-        raise ValueError(f"n_modes must be 1 or more, not {n_modes}")
+        raise ArgumentError(f"n_modes must be 1 or more, not {n_modes}")
     if solver == "auto":
         # All modes of a small model: dense. A few lowest modes: shift-invert Lanczos pays
         # off from a few hundred DOF on (a 1,000-DOF chain: 5 ms against 70 ms dense).
@@ -161,19 +181,27 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     n_modes = min(n_modes, n)
     if solver == "sparse" and n_modes >= n - 1:
         solver = "dense"
+    if solver == "dense" and n > DENSE_MAX and n_modes <= max_modes(n):
+        solver = "sparse"  # too large for a dense solution, and few enough modes for Lanczos
+    if n_modes > max_modes(n) or (solver == "dense" and n > DENSE_MAX):
+        raise ModelError(f"{n_modes} modes of a model of {n} DOF would take more memory "
+                         f"than torvib allows: at most {max_modes(n)} modes of it are "
+                         f"computed (dense solutions up to {DENSE_MAX} DOF)")
     values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
     n_rigid = min(system.n_rigid, n_modes)
     values = np.array(values, dtype=float)
     vectors = np.array(vectors, dtype=float)
     values[:n_rigid] = 0.0
     if n_rigid:
-        rigid_basis = _rigid_basis(system)
+        # the dense path keeps to the dense M it has (no scipy.sparse for a small model)
+        mass = system.dense()[1] if solver == "dense" else system.mass
+        rigid_basis = _rigid_basis(system, mass)
         vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
         # The solver's flexible modes carry round-off along the (exactly known) null space
         # of K; removing it keeps V^T M V = I to machine precision.
         flexible = vectors[:, n_rigid:]
-        flexible -= rigid_basis @ (rigid_basis.T @ (system.mass @ flexible))
-        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, system.mass @ flexible))
+        flexible -= rigid_basis @ (rigid_basis.T @ (mass @ flexible))
+        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, mass @ flexible))
     rigid = np.zeros(n_modes, dtype=bool)
     rigid[:n_rigid] = True
     # A sign convention makes shapes comparable across runs: largest entry positive.

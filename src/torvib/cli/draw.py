@@ -18,7 +18,7 @@ def add_parsers(subparsers) -> None:
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("-o", "--output", metavar="FILE", required=True,
                    help="drawing to write: .svg, .png or .pdf")
-    p.set_defaults(run=run_draw)
+    p.set_defaults(run=run_draw, output_kind=("the drawing", FORMATS))
 
 
 def run_draw(args) -> int:

@@ -27,27 +27,30 @@ def add_parsers(subparsers) -> None:
                    help="mode shapes in raw angles, not referred to the driver's speed")
     p.add_argument("--top", type=positive_int, default=5, metavar="N",
                    help="sensitivities listed per violating mode (default 5)")
-    p.set_defaults(run=run_report)
+    p.set_defaults(run=run_report, output_kind=("the report", (".html", ".htm")))
 
 
 def run_report(args) -> int:
-    from ..errors import ModelError
     from ..report import html_report, print_pdf
+    from ._files import approved, check_output, write_atomic
 
+    target = approved(args.output)
+    pdf = None
+    if args.pdf is not None:  # checked before the work, like every output
+        pdf = check_output(args.pdf or str(Path(args.output).with_suffix(".pdf")),
+                           flag="--pdf", what="the PDF", suffixes=(".pdf",),
+                           inputs=[args.model], others=[("-o/--output", target.path)],
+                           force=target.force, stdout=False)
     result = html_report(args.model, max_mode_shapes=args.max_mode_shapes,
-                    referred=not args.raw_angles, top=args.top)
-    try:
-        Path(args.output).write_text(result.html, encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot write '{args.output}': {exc.strerror}") from None
+                         referred=not args.raw_angles, top=args.top)
+    write_atomic(target.path, result.html)
     size = len(result.html.encode("utf-8"))
     out(f"report written to {args.output}: {len(result.sections)} sections, "
         f"{len(result.figures)} figures, {size / 1e6:.2f} MB, built in "
         f"{result.build_seconds:.1f} s", args)
     for note in result.notes:
         out(f"  note: {note}", args)
-    if args.pdf is not None:
-        target = args.pdf or str(Path(args.output).with_suffix(".pdf"))
-        print_pdf(args.output, target)
-        out(f"PDF written to {target}", args)
+    if pdf is not None:
+        print_pdf(target.path, pdf.path)
+        out(f"PDF written to {pdf.path}", args)
     return 0

@@ -36,22 +36,22 @@ def add_parsers(subparsers) -> None:
 
 
 def _option(text: str, kind, flag: str) -> float:
-    from ..errors import ModelError
+    from ..errors import ArgumentError, ModelError
     from ..model import _units as units
 
     try:
         return units.parse(text, kind, path=flag)
     except ModelError as exc:
-        raise ModelError(f"{flag} {text}: {exc.message}") from None
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
 
 
 def _speed_range(text: str) -> tuple[float, float]:
-    from ..errors import ModelError
+    from ..errors import ArgumentError
     from ..model import _units as units
 
     low, sep, high = text.partition(":")
     if not sep or not low.strip() or not high.strip():
-        raise ModelError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
+        raise ArgumentError(f"--speed-range {text}: expected MIN:MAX, e.g. '600rpm:1000rpm'")
     return (_option(low, units.SPEED, "--speed-range"),
             _option(high, units.SPEED, "--speed-range"))
 
@@ -239,10 +239,18 @@ def resonance_json(result) -> dict:
 
 def run_resonance(args) -> int:
     from .. import load
+    from ..analysis._convergence import convergence, convergence_warnings
     from ..analysis._resonance import resonance
+    from ..errors import ModelError
 
     kwargs = options(args)
-    result = resonance(load(args.model), **kwargs)
+    model = load(args.model)
+    if model.operation is None:
+        raise ModelError("the model has no 'operation' section (driver and speed), which the "
+                         "resonance check needs", path="operation", source=args.model)
+    result = resonance(model, **kwargs)
+    convergence_warnings(convergence(result.modes, numbers=[c.mode for c in result.checks]),
+                         resonance=result, source=args.model)
     if args.json:
         write_json(resonance_json(result), args.json)
     if args.json != "-":

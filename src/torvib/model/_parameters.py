@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ArgumentError, ModelError
+from . import _limits as limits
 from . import _units as units
 from ._types import Model
 
@@ -91,10 +92,15 @@ def parameters(model: Model) -> tuple[Parameter, ...]:
 def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
     """The parameter a full or short path names.
 
+    ``path`` is the key path where the model file names the parameter
+    (``resonance.ranges.NAME``); without it, ``name`` is an argument of a library call.
+
     Raises
     ------
     ModelError
-        No parameter or several match ``name``.
+        No parameter or several match ``name``, which the model names at ``path``.
+    ArgumentError
+        The same, for a ``name`` given as an argument (no ``path``).
     """
     catalogue = parameters(model)
     exact = [p for p in catalogue if p.path == name]
@@ -104,10 +110,11 @@ def resolve(model: Model, name: str, *, path: str | None = None) -> Parameter:
     if len(matches) == 1:
         return matches[0]
     if matches:
-        raise ModelError(f"'{name}' is ambiguous: it may be "
-                         + ", ".join(p.path for p in matches), path=path)
-    raise ModelError(f"'{name}' is not a design parameter of this model (see "
-                     f"'torvib sensitivity MODEL --list')", path=path)
+        message = f"'{name}' is ambiguous: it may be " + ", ".join(p.path for p in matches)
+    else:
+        message = (f"'{name}' is not a design parameter of this model (see "
+                   f"'torvib sensitivity MODEL --list')")
+    raise ModelError(message, path=path) if path is not None else ArgumentError(message)
 
 
 class ParameterColumns:
@@ -153,9 +160,29 @@ def convert_ranges(model: Model) -> Model:
         where = f"resonance.ranges.{name}"
         parameter = resolve(model, name, path=where)
         ranges[parameter.path] = tuple(
-            units.parse(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
+            limits.quantity(b, parameter.kind, path=f"{where}.{i}") for i, b in enumerate(bounds))
     return dataclasses.replace(model, resonance=dataclasses.replace(model.resonance,
                                                                     ranges=ranges))
+
+
+def check_start(parameter: Parameter, low: float, high: float, *, path: str) -> None:
+    """Tuning starts from the model's value: bounds [SI] must contain it.
+
+    Raises
+    ------
+    ModelError
+        The bounds miss the start value (with the unit that would fit, where one does).
+    """
+    if low <= parameter.value <= high or not low < high:
+        return  # bounds out of order are reported by the checks of the tuning section
+    shown, unit = units.in_display_unit(parameter.value, parameter.kind)
+    lo, _ = units.in_display_unit(low, parameter.kind)
+    hi, _ = units.in_display_unit(high, parameter.kind)
+    raise ModelError(
+        f"the bounds {lo:.6g} .. {hi:.6g} {unit} do not contain the start value "
+        f"{shown:.6g} {unit} of '{parameter.path}'"
+        + units.bounds_hint(low, high, parameter.value, parameter.kind, key=parameter.field),
+        path=path)
 
 
 def convert_tuning(model: Model) -> Model:
@@ -166,9 +193,10 @@ def convert_tuning(model: Model) -> Model:
         parameter = resolve(model, name, path=where)
         if parameter.path in vary:
             raise ModelError(f"'{parameter.path}' is listed twice", path=where)
-        si = {key: None if value is None else units.parse(value, parameter.kind,
-                                                          path=f"{where}.{key}")
+        si = {key: None if value is None else limits.quantity(value, parameter.kind,
+                                                              path=f"{where}.{key}")
               for key, value in (("low", v.low), ("high", v.high), ("step", v.step))}
+        check_start(parameter, si["low"], si["high"], path=where)
         vary[parameter.path] = dataclasses.replace(v, **si)
     return dataclasses.replace(model, tuning=dataclasses.replace(model.tuning, vary=vary))
 

@@ -7,11 +7,16 @@ afterwards by :func:`torvib.validate.validate`, the same for file and Python-bui
 
 from __future__ import annotations
 
+import re
+import warnings
 from collections.abc import Callable
 
 from ..errors import ModelError
+from . import _limits as limits
 from . import _units as units
 from ._types import (
+    Damper,
+    Damping,
     Disk,
     Excitation,
     Gear,
@@ -24,7 +29,10 @@ from ._types import (
     Section,
     Shaft,
     SpeedRange,
+    SpeedTorque,
     Spring,
+    TorqueLoad,
+    TransmissionError,
     TuningSpec,
     Variable,
 )
@@ -45,15 +53,22 @@ def _mapping(data: object, path: Path, *, what: str = "a mapping of keys") -> di
 def _describe(value: object) -> str:
     if value is None:
         return "nothing (an empty value)"
-    return f"{type(value).__name__} {value!r}"
+    return f"{type(value).__name__} {limits.short(value)}"  # bounded: aliases, long texts
 
 
 def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ()) -> None:
     allowed = set(required) | set(optional)
     for key in data:
         if key not in allowed:
+            if isinstance(key, str | int | float) and re.match(r"\d", str(key)):
+                # YAML's flow mapping {inertia: 1,4 kg*m^2} splits at the comma
+                raise ModelError(
+                    f"unknown key '{key}': this looks like the end of a number written with "
+                    f"a decimal comma (e.g. '1,4 kg*m^2' read as 1 and '4 kg*m^2'); write a "
+                    f"decimal point", path=dotted((*path, key)))
             raise ModelError(
-                f"unknown key '{key}'; allowed here: {', '.join(sorted(allowed))}",
+                f"unknown key '{limits.short_text(key)}'; allowed here: "
+                f"{', '.join(sorted(allowed))}",
                 path=dotted((*path, key)),
             )
     for key in required:
@@ -64,17 +79,31 @@ def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ())
 def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
     if key not in data:
         return default
-    return units.parse(data[key], kind, path=dotted((*path, key)))
+    where = dotted((*path, key))
+    value = limits.quantity(data[key], kind, path=where)
+    warning = units.plausibility(data[key], value, kind, key=key, path=where)
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
+    return value
 
 
-def _integer(data: dict, key: str, path: Path, default=None) -> int | None:
+def _integer(data: dict, key: str, path: Path, default=None, *, field: str | None = None
+             ) -> int | None:
+    """A whole number, finite and within its range (:data:`limits.WHOLE_RANGES`)."""
     if key not in data:
         return default
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value):
-        raise ModelError(f"expected a whole number, got {_describe(value)}",
-                         path=dotted((*path, key)))
-    return int(value)
+    return limits.whole(data[key], field or key, path=dotted((*path, key)))
+
+
+def _name(key: object, path: Path) -> str:
+    """A mapping key as a name (text, or a number written as a key)."""
+    if isinstance(key, bool) or not isinstance(key, str | int | float):
+        raise ModelError(f"expected a name as the key, got {_describe(key)}",
+                         path=dotted(path))
+    if isinstance(key, int) and abs(key) > 10**40:
+        raise ModelError(f"expected a name as the key, got the number {limits.short(key)}",
+                         path=dotted(path))
+    return str(key)
 
 
 def _string(data: dict, key: str, path: Path, default=None) -> str | None:
@@ -83,7 +112,7 @@ def _string(data: dict, key: str, path: Path, default=None) -> str | None:
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, str | int):
         raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
-    return str(value)
+    return _name(value, (*path, key))
 
 
 def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
@@ -93,28 +122,32 @@ def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
     section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
     out = {}
     for name, item in section.items():
-        out[str(name)] = build(item, (*path, key, name))
+        out[_name(name, (*path, key))] = build(item, (*path, key, name))
     return out
 
 
 def _material(data, path: Path) -> Material:
     data = _mapping(data, path)
-    _keys(data, path, required=("shear_modulus", "density"))
+    _keys(data, path, required=("shear_modulus", "density"),
+          optional=("loss_factor", "allowable_shear_stress"))
     return Material(
         shear_modulus=_value(data, "shear_modulus", units.MODULUS, path),
         density=_value(data, "density", units.DENSITY, path),
+        loss_factor=_value(data, "loss_factor", units.FRACTION, path, 0.0),
+        allowable_shear_stress=_value(data, "allowable_shear_stress", units.STRESS, path),
     )
 
 
 def _section(data, path: Path) -> Section:
     data = _mapping(data, path)
     _keys(data, path, required=("length", "outer_diameter"),
-          optional=("inner_diameter", "elements"))
+          optional=("inner_diameter", "elements", "stress_concentration"))
     return Section(
         length=_value(data, "length", units.LENGTH, path),
         outer_diameter=_value(data, "outer_diameter", units.LENGTH, path),
         inner_diameter=_value(data, "inner_diameter", units.LENGTH, path, 0.0),
         elements=_integer(data, "elements", path, 1),
+        stress_concentration=_value(data, "stress_concentration", units.FRACTION, path, 1.0),
     )
 
 
@@ -130,7 +163,8 @@ def _shaft(data, path: Path) -> Shaft:
         raw = _mapping(data["stations"], (*path, "stations"),
                        what="a mapping of station names to node numbers")
         for name in raw:
-            stations[str(name)] = _integer(raw, name, (*path, "stations"))
+            stations[_name(name, (*path, "stations"))] = _integer(
+                raw, name, (*path, "stations"), field="stations")
     return Shaft(
         material=_string(data, "material", path),
         sections=tuple(_section(s, (*path, "sections", i)) for i, s in enumerate(sections)),
@@ -154,20 +188,41 @@ def _nodes(value, path: Path) -> tuple[str, ...]:
 
 def _disk(data, path: Path) -> Disk:
     data = _mapping(data, path)
-    _keys(data, path, required=("inertia",), optional=("at",))
+    _keys(data, path, required=("inertia",), optional=("at", "damping"))
     at = _nodes(data["at"], (*path, "at")) if "at" in data else None
-    return Disk(inertia=_value(data, "inertia", units.INERTIA, path), at=at)
+    return Disk(inertia=_value(data, "inertia", units.INERTIA, path), at=at,
+                damping=_value(data, "damping", units.DAMPING, path, 0.0))
 
 
-def _spring(data, path: Path) -> Spring:
-    data = _mapping(data, path)
-    _keys(data, path, required=("between", "stiffness"))
+def _between(data: dict, path: Path) -> tuple[str, str]:
     between = _nodes(data["between"], (*path, "between"))
     if len(between) != 2:
         raise ModelError(f"expected two nodes (one may be 'ground'), got {len(between)}",
                          path=dotted((*path, "between")))
-    return Spring(between=between,
-                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path))
+    return between
+
+
+def _spring(data, path: Path) -> Spring:
+    data = _mapping(data, path)
+    _keys(data, path, required=("between", "stiffness"),
+          optional=("loss_factor", "relative_damping", "damping", "rated_vibratory_torque"))
+    if "loss_factor" in data and "relative_damping" in data:
+        raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = 2 pi "
+                         "eta), not both", path=dotted((*path, "relative_damping")))
+    return Spring(between=_between(data, path),
+                  stiffness=_value(data, "stiffness", units.TORSIONAL_STIFFNESS, path),
+                  loss_factor=_value(data, "loss_factor", units.FRACTION, path),
+                  relative_damping=_value(data, "relative_damping", units.FRACTION, path),
+                  damping=_value(data, "damping", units.DAMPING, path, 0.0),
+                  rated_vibratory_torque=_value(data, "rated_vibratory_torque", units.TORQUE,
+                                                path))
+
+
+def _damper(data, path: Path) -> Damper:
+    data = _mapping(data, path)
+    _keys(data, path, required=("between", "coefficient"))
+    return Damper(between=_between(data, path),
+                  coefficient=_value(data, "coefficient", units.DAMPING, path))
 
 
 def _gear(data, path: Path) -> Gear:
@@ -195,7 +250,7 @@ def _gear(data, path: Path) -> Gear:
 
 
 _MESH_KEYS = ("kind", "normal_module", "pressure_angle", "helix_angle", "mesh_stiffness",
-              "stiffness_per_width", "face_width")
+              "stiffness_per_width", "face_width", "loss_factor")
 
 
 def _mesh(data, path: Path) -> GearMesh:
@@ -216,12 +271,13 @@ def _mesh(data, path: Path) -> GearMesh:
         mesh_stiffness=_value(data, "mesh_stiffness", units.LINEAR_STIFFNESS, path),
         stiffness_per_width=_value(data, "stiffness_per_width", units.STIFFNESS_PER_WIDTH, path),
         face_width=_value(data, "face_width", units.LENGTH, path),
+        loss_factor=_value(data, "loss_factor", units.FRACTION, path, 0.0),
     )
 
 
 def _operation(data, path: Path) -> Operation:
     data = _mapping(data, path)
-    _keys(data, path, required=("driver", "speed"))
+    _keys(data, path, required=("driver", "speed"), optional=("power", "absorbed"))
     speed = data["speed"]
     if isinstance(speed, dict):
         _keys(speed, (*path, "speed"), required=("min", "max"))
@@ -231,7 +287,113 @@ def _operation(data, path: Path) -> Operation:
         )
     else:
         speed_rpm = _value(data, "speed", units.SPEED, path)
-    return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm)
+    absorbed = {}
+    if data.get("absorbed") is not None:
+        raw = _mapping(data["absorbed"], (*path, "absorbed"),
+                       what="a mapping of nodes to their shares of the power (e.g. 60 %)")
+        for node in raw:
+            absorbed[str(node)] = units.parse(raw[node], units.FRACTION,
+                                              path=dotted((*path, "absorbed", node)))
+    return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm,
+                     power=_value(data, "power", units.POWER, path), absorbed=absorbed)
+
+
+def _damping(data, path: Path) -> Damping:
+    data = _mapping(data, path)
+    _keys(data, path, optional=("modal", "rayleigh"))
+    modal, modes = None, {}
+    if data.get("modal") is not None:
+        raw = data["modal"]
+        where = (*path, "modal")
+        if isinstance(raw, dict):
+            _keys(raw, where, optional=("default", "modes"))
+            modal = _value(raw, "default", units.FRACTION, where)
+            if raw.get("modes") is not None:
+                table = _mapping(raw["modes"], (*where, "modes"),
+                                 what="a mapping of mode numbers to damping ratios")
+                for number, ratio in table.items():
+                    key = (*where, "modes", number)
+                    text = str(number).strip()
+                    if isinstance(number, bool) or not text.isdigit() or int(text) < 1:
+                        raise ModelError(f"expected a mode number (1, 2, ...), got "
+                                         f"{_describe(number)}", path=dotted(key))
+                    modes[int(text)] = units.parse(ratio, units.FRACTION, path=dotted(key))
+        else:
+            modal = units.parse(raw, units.FRACTION, path=dotted(where))
+    a = b = 0.0
+    if data.get("rayleigh") is not None:
+        where = (*path, "rayleigh")
+        raw = _mapping(data["rayleigh"], where, what="a mapping {mass: A 1/s, stiffness: B s}")
+        _keys(raw, where, optional=("mass", "stiffness"))
+        a = _value(raw, "mass", units.RATE, where, 0.0)
+        b = _value(raw, "stiffness", units.TIME, where, 0.0)
+    return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
+
+
+def _number(data: dict, key: str, path: Path, default=None) -> float | None:
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(f"expected a number, got {_describe(value)}", path=dotted((*path, key)))
+    return float(value)
+
+
+def speed_torque(data, path: Path) -> SpeedTorque:
+    """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
+    table ``{speeds: [...], values: [...]}``."""
+    if not isinstance(data, dict):
+        return SpeedTorque(value=units.parse(data, units.TORQUE, path=dotted(path)))
+    if "speeds" in data or "values" in data:
+        _keys(data, path, required=("speeds", "values"))
+        lists = {}
+        for key, kind in (("speeds", units.SPEED), ("values", units.TORQUE)):
+            raw = data[key]
+            if not isinstance(raw, list) or len(raw) < 2:
+                raise ModelError(f"expected a list of two or more {key}, got {_describe(raw)}",
+                                 path=dotted((*path, key)))
+            lists[key] = tuple(units.parse(v, kind, path=dotted((*path, key, i)))
+                               for i, v in enumerate(raw))
+        if len(lists["speeds"]) != len(lists["values"]):
+            raise ModelError(f"{len(lists['speeds'])} speeds but {len(lists['values'])} "
+                             f"values: the table needs one torque per speed",
+                             path=dotted((*path, "values")))
+        return SpeedTorque(speeds_rpm=lists["speeds"], values=lists["values"])
+    _keys(data, path, required=("value",), optional=("at_speed", "exponent"))
+    if "exponent" in data and "at_speed" not in data:
+        raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
+                         path=dotted((*path, "at_speed")))
+    return SpeedTorque(value=_value(data, "value", units.TORQUE, path),
+                       at_speed_rpm=_value(data, "at_speed", units.SPEED, path),
+                       exponent=_number(data, "exponent", path, 0.0))
+
+
+def _load(data, path: Path) -> TorqueLoad | TransmissionError:
+    data = _mapping(data, path, what="a load: {mesh, transmission_error} or {at, torque, "
+                    "frequency or order}")
+    phase = _value(data, "phase", units.ANGLE, path, 0.0)
+    if "mesh" in data or "transmission_error" in data:
+        _keys(data, path, required=("mesh", "transmission_error"), optional=("phase",))
+        raw = data["transmission_error"]
+        if not isinstance(raw, list):
+            raw = [raw]
+        if not raw:
+            raise ModelError("expected the amplitudes of mesh harmonics 1, 2, ... (e.g. "
+                             "[4 um, 1.5 um])", path=dotted((*path, "transmission_error")))
+        return TransmissionError(
+            mesh=_nodes(data["mesh"], (*path, "mesh"))[0],
+            amplitudes=tuple(units.parse(v, units.LENGTH,
+                                         path=dotted((*path, "transmission_error", i)))
+                             for i, v in enumerate(raw)),
+            phase=phase)
+    _keys(data, path, required=("at", "torque"), optional=("frequency", "order", "phase"))
+    if ("frequency" in data) == ("order" in data):
+        raise ModelError("give either 'frequency' (a fixed frequency) or 'order' (of the "
+                         "speed of the node it acts on)", path=dotted((*path, "frequency")))
+    return TorqueLoad(at=_nodes(data["at"], (*path, "at"))[0],
+                      torque=speed_torque(data["torque"], (*path, "torque")),
+                      frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
+                      order=_number(data, "order", path), phase=phase)
 
 
 def _excitation(data, path: Path) -> Excitation:
@@ -239,17 +401,19 @@ def _excitation(data, path: Path) -> Excitation:
         _keys(data, path, required=("frequency",), optional=("harmonics",))
         return Excitation(frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
                           harmonics=_integer(data, "harmonics", path, 1))
-    return Excitation(frequency_hz=units.parse(data, units.FREQUENCY, path=dotted(path)))
+    value = limits.quantity(data, units.FREQUENCY, path=dotted(path))
+    warning = units.plausibility(data, value, units.FREQUENCY, key="frequency",
+                                 path=dotted(path))
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
+    return Excitation(frequency_hz=value)
 
 
 def _order(data, path: Path) -> Order:
     data = _mapping(data, path, what="a mapping {of: NODE, order: NUMBER}")
     _keys(data, path, required=("of", "order"))
-    order = data["order"]
-    if isinstance(order, bool) or not isinstance(order, int | float):
-        raise ModelError(f"expected a number, got {_describe(order)}",
-                         path=dotted((*path, "order")))
-    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=float(order))
+    order = limits.plain(data["order"], "order", path=dotted((*path, "order")))
+    return Order(of=_nodes(data["of"], (*path, "of"))[0], order=order)
 
 
 def _resonance(data, path: Path) -> ResonanceSpec:
@@ -262,6 +426,11 @@ def _resonance(data, path: Path) -> ResonanceSpec:
     ):
         raise ModelError(f"expected a list of numbers, got {_describe(orders)}",
                          path=dotted((*path, "running_orders")))
+    if len(orders) > limits.MAX_RUNNING_ORDERS:
+        raise ModelError(f"{len(orders)} running orders; at most {limits.MAX_RUNNING_ORDERS}",
+                         path=dotted((*path, "running_orders")))
+    orders = [limits.plain(o, "running_orders", path=dotted((*path, "running_orders", i)))
+              for i, o in enumerate(orders)]
     ranges = {}
     if data.get("ranges") is not None:
         raw = _mapping(data["ranges"], (*path, "ranges"),
@@ -271,12 +440,12 @@ def _resonance(data, path: Path) -> ResonanceSpec:
             if not isinstance(bounds, list) or len(bounds) != 2:
                 raise ModelError(f"expected [low, high], got {_describe(bounds)}",
                                  path=dotted(where))
-            ranges[str(name)] = tuple(bounds)  # converted once the parameter is known
+            ranges[_name(name, where)] = tuple(bounds)  # converted once the parameter is known
     return ResonanceSpec(
         mesh_harmonics=_integer(data, "mesh_harmonics", path, ResonanceSpec.mesh_harmonics),
         separation_margin=_value(data, "separation_margin", units.FRACTION, path,
                                  ResonanceSpec.separation_margin),
-        running_orders=tuple(float(o) for o in orders),
+        running_orders=tuple(orders),
         frequencies=_named(data, "frequencies", path, _excitation),
         orders=_named(data, "orders", path, _order),
         max_frequency_hz=_value(data, "max_frequency", units.FREQUENCY, path),
@@ -293,12 +462,8 @@ def _variable(data, path: Path) -> Variable:
         return Variable(low=data[0], high=data[1])
     data = _mapping(data, path, what="[low, high] or {low, high, step, weight}")
     _keys(data, path, required=("low", "high"), optional=("step", "weight"))
-    weight = data.get("weight", 1.0)
-    if isinstance(weight, bool) or not isinstance(weight, int | float):
-        raise ModelError(f"expected a number, got {_describe(weight)}",
-                         path=dotted((*path, "weight")))
-    return Variable(low=data["low"], high=data["high"], step=data.get("step"),
-                    weight=float(weight))
+    weight = limits.plain(data.get("weight", 1.0), "weight", path=dotted((*path, "weight")))
+    return Variable(low=data["low"], high=data["high"], step=data.get("step"), weight=weight)
 
 
 def _tuning(data, path: Path) -> TuningSpec:
@@ -311,13 +476,27 @@ def _tuning(data, path: Path) -> TuningSpec:
         ):
             raise ModelError(f"expected a list of mode numbers, got {_describe(modes)}",
                              path=dotted((*path, "modes")))
-        modes = tuple(modes)
+        modes = tuple(limits.whole(m, "modes", path=dotted((*path, "modes", i)))
+                      for i, m in enumerate(modes))
     return TuningSpec(vary=_named(data, "vary", path, _variable), modes=modes,
                       margin=_value(data, "margin", units.FRACTION, path))
 
 
 TOP_LEVEL = ("name", "materials", "shafts", "disks", "springs", "gear_meshes", "operation",
-             "resonance", "tuning")
+             "resonance", "tuning", "dampers", "damping", "loads", "units")
+
+
+def explicit_units(data: object) -> bool:
+    """True where a model file says ``units: explicit`` (every dimensioned value needs its
+    unit); the default ``units: si`` reads plain numbers in SI (speeds in rpm)."""
+    if not isinstance(data, dict) or "units" not in data:
+        return False
+    value = data["units"]
+    if value not in ("explicit", "si"):
+        raise ModelError(f"units must be 'explicit' (every value with its unit) or 'si' "
+                         f"(plain numbers in SI units, the default), got {_describe(value)}",
+                         path="units")
+    return value == "explicit"
 
 
 def model_from_dict(data: dict) -> Model:
@@ -328,6 +507,11 @@ def model_from_dict(data: dict) -> Model:
     """
     data = _mapping(data, (), what="a mapping at the top level")
     _keys(data, (), required=("name",), optional=TOP_LEVEL)
+    with units.explicit(explicit_units(data)):
+        return _model(data)
+
+
+def _model(data: dict) -> Model:
     name = data["name"]
     if not isinstance(name, str) or not name.strip():
         raise ModelError(f"expected the model's name as text, got {_describe(name)}",
@@ -344,5 +528,9 @@ def model_from_dict(data: dict) -> Model:
         if data.get("resonance") is not None else ResonanceSpec(),
         tuning=_tuning(data["tuning"], ("tuning",))
         if data.get("tuning") is not None else TuningSpec(),
+        dampers=_named(data, "dampers", (), _damper),
+        damping=_damping(data["damping"], ("damping",))
+        if data.get("damping") is not None else Damping(),
+        loads=_named(data, "loads", (), _load),
     )
     return model

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import tempfile
 from pathlib import Path
 
 from ..errors import ModelError
@@ -19,6 +16,8 @@ HEADLESS_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
 
 def find_chromium() -> str | None:
     """The path of a Chromium (or Chrome) executable, None where there is none."""
+    import shutil
+
     for name in CHROMIUM_NAMES:
         path = shutil.which(name)
         if path:
@@ -35,6 +34,9 @@ def print_pdf(html_path: str | Path, pdf_path: str | Path, *, chromium: str | No
     ModelError
         No Chromium is installed, or it failed to write the PDF.
     """
+    import subprocess
+    import tempfile
+
     exe = chromium or find_chromium()
     if exe is None:
         raise ModelError("--pdf needs Chromium (Debian: apt-get install chromium); the HTML "

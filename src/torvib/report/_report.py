@@ -10,10 +10,8 @@ a new stage (forced response, transients) plugs in as one more function and one 
 
 from __future__ import annotations
 
-import hashlib
 import time
 from dataclasses import dataclass, field
-from datetime import UTC, datetime
 from functools import cached_property
 from pathlib import Path
 
@@ -331,6 +329,9 @@ def html_report(model: Model | str | Path, *, max_mode_shapes: int | None = None
     -------
     Report
     """
+    import hashlib
+    from datetime import UTC, datetime
+
     from .. import __version__
     from ..model._files import read
     from ..model._load import from_data
