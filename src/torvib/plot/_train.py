@@ -209,19 +209,24 @@ def shape_nodes(train: Train, y: np.ndarray, *, meshes: bool = True) -> list[flo
 
     Along a shaft: linear interpolation between neighbouring nodes of opposite sign; across a
     spring or mesh joining two parts: interpolated between its two nodes (meshes only where
-    ``meshes``: raw angles change sign across an external mesh without a node). Values below
-    1e-6 of the peak count as zero.
+    ``meshes``: raw angles change sign across an external mesh without a node). Values within
+    0.1 % of the peak count as zero: a stretch that stays at zero has no node of its own, and
+    a node is placed between the nearest values clearly off zero on either side.
     """
     x = train.x_of()
-    tol = 1e-6 * (np.max(np.abs(y)) or 1.0)
+    tol = 1e-3 * (np.max(np.abs(y)) or 1.0)
     found = []
     for part in train.parts:
         values = y[part.dofs]
         pos = part.x
-        for i in range(len(values) - 1):
-            a, b = values[i], values[i + 1]
-            if (a > tol and b < -tol) or (a < -tol and b > tol):
-                found.append(float(pos[i] + (pos[i + 1] - pos[i]) * a / (a - b)))
+        last = None  # the last node clearly off zero: (index, value)
+        for i, v in enumerate(values):
+            if abs(v) <= tol:
+                continue
+            if last is not None and (last[1] > 0) != (v > 0):
+                j, a = last
+                found.append(float(pos[j] + (pos[i] - pos[j]) * a / (a - v)))
+            last = (i, v)
     for link in train.links:
         if link.b is None or (not meshes and link.kind != "spring"):
             continue
