@@ -194,12 +194,20 @@ def train_drawing(model_or_system, *, title: str | None = None):
             y_p, y_w = y_of[p], y_of[w]
             sign = -1.0 if y_w < y_p else 1.0
             reach = abs(y_w - y_p) if y_w != y_p else LANE
+            far = reach > 1.5 * LANE  # another lane lies between: gears short, joined dashed
+            if far:
+                reach = 0.7 * LANE
             pitch = y_p + sign * reach * r_p / (r_p + r_w) if y_w != y_p else y_p + 0.4
-            for dof, y0 in ((p, y_p), (w, y_w)):
-                lo, hi = sorted((y0, pitch))
+            ends = ((p, y_p, pitch), (w, y_w, pitch)) if not far else (
+                (p, y_p, pitch), (w, y_w, y_w - sign * reach * r_w / (r_p + r_w)))
+            for dof, y0, y1 in ends:
+                lo, hi = sorted((y0, y1))
                 ax.add_patch(Rectangle((x[dof] - gear_w / 2, lo), gear_w, hi - lo,
                                        facecolor="#f4c7c3", edgecolor=color, lw=0.8, zorder=4,
                                        hatch="..." if internal and dof == w else None))
+            if far:  # the mesh passes behind the lanes between its shafts
+                ax.plot([x[p], x[w]], [pitch, ends[1][2]], color=color, lw=0.9,
+                        ls=(0, (3, 2)), zorder=1)
             if x[p] != x[w]:
                 ax.plot([x[p], x[w]], [pitch, pitch], color=color, lw=1.0, zorder=4)
             kind = " (internal)" if internal else ""
