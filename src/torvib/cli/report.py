@@ -43,6 +43,7 @@ def run_report(args) -> int:
                            force=target.force, stdout=False)
     result = html_report(args.model, max_mode_shapes=args.max_mode_shapes,
                          referred=not args.raw_angles, top=args.top)
+    assert target.path is not None  # '-' (stdout) is no report file
     write_atomic(target.path, result.html)
     size = len(result.html.encode("utf-8"))
     out(f"report written to {args.output}: {len(result.sections)} sections, "
@@ -50,7 +51,7 @@ def run_report(args) -> int:
         f"{result.build_seconds:.1f} s", args)
     for note in result.notes:
         out(f"  note: {note}", args)
-    if pdf is not None:
+    if pdf is not None and pdf.path is not None:
         print_pdf(target.path, pdf.path)
         out(f"PDF written to {pdf.path}", args)
     return 0

@@ -184,9 +184,12 @@ def power_path(system) -> Train:
             branches.append(len(branches))
             place(k, None, x0, branches[-1], None, None, reached=False)
     position = {k: i for i, k in enumerate(order)}  # parents by visiting order
-    parts = tuple(Part(**{**placed[k].__dict__,
-                          "parent": None if placed[k].parent is None
-                          else position[placed[k].parent]}) for k in order)
+
+    def renumbered(part: Part) -> Part:
+        parent = None if part.parent is None else position[part.parent]
+        return Part(**{**part.__dict__, "parent": parent})
+
+    parts = tuple(renumbered(placed[k]) for k in order)
     length = max(float(np.max(p.x)) for p in parts)
     return Train(parts=parts, links=tuple(links), length=length, gap=gap,
                  start=raw[start][0])

@@ -172,7 +172,7 @@ def mode_shapes(modes, *, numbers=None, speeds=None, max_panels: int = 12,
     fig = figure(width_in, PANEL_HEIGHT_IN * len(drawn) + strip_in + 1.0)
     grid = fig.add_gridspec(len(drawn) + 1, 1,
                             height_ratios=[PANEL_HEIGHT_IN] * len(drawn) + [strip_in])
-    axes = []
+    axes: list = []
     for k, number in enumerate(drawn):
         ax = fig.add_subplot(grid[k, 0], sharex=axes[0] if axes else None)
         ax.set_label(f"mode panel {number}")
@@ -203,7 +203,7 @@ def _legend(fig, train) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = []
+    handles: list = []
     branches = sorted({p.branch for p in train.parts})
     for b in branches:
         members = [p.name for p in train.parts if p.branch == b]

@@ -38,7 +38,7 @@ def _legend_handles(result, *, speed_lines: bool, extra=()):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = []
+    handles: list = []
     kinds = [k for k in KIND_COLORS if any(line.kind == k for line in result.excitations)]
     for kind in kinds:
         fixed = all(not line.moves_with_speed for line in result.excitations
@@ -456,7 +456,7 @@ def campbell_diagram(result, *, max_speed_rpm: float | None = None, yaxis: str =
     axes[0].set_ylabel("frequency [Hz]", fontsize=8)
     if kind == "split":
         axes[1].set_ylabel("frequency [Hz]\n(low, split axis)", fontsize=8)
-    extra = []
+    extra: list = []
     if low < high:
         extra.append(Patch(facecolor="0.82", alpha=0.55, label="operating speed range"))
     else:

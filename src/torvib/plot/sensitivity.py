@@ -98,7 +98,7 @@ def sensitivity_bars(result, *, numbers=None, top: int = 10, max_panels: int = 6
     fig = figure(8.5, sum(heights) + 1.1)
     grid = fig.add_gridspec(len(drawn), 1, height_ratios=heights)
     texts = []
-    axes = []
+    axes: list = []
     for k, number in enumerate(drawn):
         ax = fig.add_subplot(grid[k, 0], sharex=axes[0] if (shared_scale and axes) else None)
         ax.set_label(f"sensitivity panel {number}")

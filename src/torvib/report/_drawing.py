@@ -217,7 +217,8 @@ def train_drawing(model_or_system, *, title: str | None = None):
         else:
             dof = p if p is not None else w
             y0 = y_of[dof]
-            ax.add_patch(Rectangle((x[dof] - gear_w / 2, y0 - 0.3 * LANE), gear_w, 0.3 * LANE,
+            ax.add_patch(Rectangle((float(x[dof]) - gear_w / 2, float(y0) - 0.3 * LANE), gear_w,
+                                   0.3 * LANE,
                                    facecolor="#f4c7c3", edgecolor=color, lw=0.8, zorder=4))
             _hatched(ax, x[dof] - 0.05 * span, y0 - 0.42 * LANE, 0.1 * span, 0.12 * LANE)
             above.append(ax.text(x[dof] + 0.055 * span, y0 - 0.36 * LANE,
@@ -234,7 +235,7 @@ def train_drawing(model_or_system, *, title: str | None = None):
     ax.set_xlabel("axial position [m] (shafts to scale; each shaft geared to another on its "
                   "own lane)", fontsize=7.5)
     ax.tick_params(labelsize=7)
-    handles = [Patch(facecolor="#c9d3e0", edgecolor="#34495e",
+    handles: list = [Patch(facecolor="#c9d3e0", edgecolor="#34495e",
                      label="shaft section (diameter to scale across)"),
                Patch(facecolor="#6c8ebf", edgecolor="#1f3b73", label="disk on a shaft"),
                Patch(facecolor="#3d5a80", edgecolor="#1f3b73",
@@ -248,7 +249,7 @@ def train_drawing(model_or_system, *, title: str | None = None):
     if grounded:
         handles.append(Patch(facecolor="white", edgecolor="0.2", hatch="////", label="frame"))
     if not model.gear_meshes:
-        handles = [h for h in handles if not h.get_label().startswith("gears")]
+        handles = [h for h in handles if not str(h.get_label()).startswith("gears")]
     fig.legend(handles=handles, loc="outside lower center", ncol=3, fontsize=7,
                frameon=False)
     fig.suptitle(title or f"{model.name}: the train", fontsize=9.5)

@@ -174,13 +174,14 @@ def frequencies_section(ctx: Context) -> Section:
 
 
 def mode_shapes_section(ctx: Context) -> Section:
-    from ..plot.modes import mode_shape_pages
+    from ..plot.modes import PER_PAGE, mode_shape_pages
 
     numbers = _shape_numbers(ctx)
     speeds = ctx.speeds if ctx.referred else None
-    pages = mode_shape_pages(ctx.modes, numbers=numbers, speeds=speeds)
+    pages = mode_shape_pages(ctx.modes, numbers=numbers, speeds=speeds, per_page=PER_PAGE)
+    chunks = [numbers[k:k + PER_PAGE] for k in range(0, len(numbers), PER_PAGE)]
     figures = [ctx.figure(fig, f"Mode shapes, page {k + 1} of {len(pages)}: modes "
-                          f"{', '.join(map(str, numbers[k * 6:(k + 1) * 6]))}.")
+                          f"{', '.join(map(str, chunks[k]))}.")
                for k, fig in enumerate(pages)]
     return Section("mode-shapes", "Mode shapes", "mode_shapes.html.j2",
                    {"figures": figures, "numbers": numbers, "referred": speeds is not None,
