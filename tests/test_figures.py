@@ -308,3 +308,16 @@ def test_modal_plot_pages_are_checked_like_the_first(tmp_path, capsys):
     assert main(args) == 2
     assert "modes-2.png: the file exists" in capsys.readouterr().err
     assert main([*args, "--force"]) == 0
+
+
+def test_resonance_plot_takes_the_frequency_axis(tmp_path, capsys):
+    from torvib.cli.main import main
+
+    target = tmp_path / "campbell.png"
+    assert main(["resonance", str(CONVEYOR), "--plot", str(target), "--frequency-axis",
+                 "log"]) == 0
+    assert target.read_bytes().startswith(b"\x89PNG")
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        main(["resonance", str(CONVEYOR), "--frequency-axis", "cubic"])
+    assert "invalid choice" in capsys.readouterr().err

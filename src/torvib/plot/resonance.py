@@ -332,6 +332,8 @@ def _campbell_labels(fig, axes, result, x_max: float):
                                              transform=home.get_yaxis_transform(),
                                              fontsize=6.5, va="center", color=color))
                 texts_right[-1].true_y = (home, f_end)
+            elif f_end < axes[-1].get_ylim()[0]:  # below the whole diagram: not drawn
+                continue
             else:
                 y_top = top_ax.get_ylim()[1]
                 x_leave = (y_top - line.fixed_hz) / line.hz_per_rpm
@@ -445,7 +447,11 @@ def campbell_diagram(result, *, max_speed_rpm: float | None = None, yaxis: str =
         axes = [upper, lower]
     else:
         ax = fig.add_subplot()
-        floor = min([c.low_hz for c in result.checks] + [y_max / 100]) / 1.5
+        # a log axis down to the lowest mode, fixed line, or line at the lowest speed
+        lowest = [c.low_hz for c in result.checks] + [y_max / 100]
+        lowest += [float(line.frequency_hz(low)) if line.moves_with_speed else line.fixed_hz
+                   for line in result.excitations]
+        floor = min(v for v in lowest if v > 0) / 1.5
         _draw_campbell(ax, result, x_max, floor if kind == "log" else 0.0, y_max,
                        log=kind == "log")
         axes = [ax]
