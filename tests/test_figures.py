@@ -42,6 +42,8 @@ disks:
 springs:
   flywheel_coupling: {between: [engine, intermediate.0], stiffness: 20 MN*m/rad}
   flange: {between: [intermediate.2, propeller_shaft.NEAR], stiffness: 1000 MN*m/rad}
+dampers:
+  water: {between: [propeller_shaft.FAR, ground], coefficient: 50 kN*m*s/rad}
 operation: {driver: engine, speed: 100 rpm}
 """
 
@@ -272,13 +274,15 @@ def test_tuning_chart_puts_before_and_after_side_by_side():
 # ------------------------------------------------------------------------ drawing
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.*")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [*sorted(EXAMPLES.glob("*.*")), "marine"],
+                         ids=lambda p: getattr(p, "name", p))
 def test_train_drawing_names_every_element(path):
-    model = torvib.load(path)
+    model = (torvib.loads(MARINE.replace("NEAR", "0").replace("FAR", "4")) if path == "marine"
+             else torvib.load(path))
     fig = train_drawing(model)
     assert_clean(fig)
     texts = " ".join(t.get_text() for t in drawn_texts(fig))
-    for name in [*model.disks, *model.springs, *model.gear_meshes]:
+    for name in [*model.disks, *model.springs, *model.gear_meshes, *model.dampers]:
         assert name in texts
     for name in model.shafts:
         assert f"shaft {name}" in texts

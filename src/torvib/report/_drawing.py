@@ -183,6 +183,27 @@ def train_drawing(model_or_system, *, title: str | None = None):
                 y = 0.5 * (y_of[a] + y_of[b])
             above.append(ax.text(0.5 * (lo + hi), y + 0.12 * LANE, name, ha="center",
                                  va="bottom", fontsize=6.5, color="#2a7f62", zorder=9))
+    # dampers (issue 9): a dashpot below the lane, to the frame where one end is the frame
+    for name, damper in getattr(model, "dampers", {}).items():
+        ends = [None if r == GROUND else nodes.resolve(r, path=f"dampers.{name}")
+                for r in damper.between]
+        a = ends[0] if ends[0] is not None else ends[1]
+        b = ends[1] if ends[0] is not None else None
+        y = y_of[a] - 0.22 * LANE
+        x_a = float(x[a])
+        x_b = float(x[b]) if b is not None and y_of[b] == y_of[a] else x_a + 0.03 * span
+        lo, hi = sorted((x_a, x_b))
+        ax.plot([x_a, x_a], [y_of[a], y], color="#8c564b", lw=0.8, zorder=4)
+        ax.plot([lo, hi], [y, y], color="#8c564b", lw=0.9, zorder=4)
+        ax.add_patch(Rectangle((0.5 * (lo + hi) - 0.006 * span, y - 0.04 * LANE),
+                               0.012 * span, 0.08 * LANE, facecolor="white",
+                               edgecolor="#8c564b", lw=0.9, zorder=5))
+        if b is None or y_of[b] != y_of[a]:
+            _hatched(ax, hi, y - 0.06 * LANE, 0.015 * span, 0.12 * LANE)
+        else:
+            ax.plot([x_b, x_b], [y_of[b], y], color="#8c564b", lw=0.8, zorder=4)
+        below.append(ax.text(0.5 * (lo + hi), y - 0.07 * LANE, name, ha="center", va="top",
+                             fontsize=6.5, color="#8c564b"))
     # gear meshes
     for name, mesh in model.gear_meshes.items():
         p, w = system.layout.mesh_dofs[name]
@@ -244,7 +265,11 @@ def train_drawing(model_or_system, *, title: str | None = None):
                Patch(facecolor="#f4c7c3", edgecolor="#a33",
                      label="gears of a mesh (pinion:wheel teeth)"),
                ]
+    if getattr(model, "dampers", None):
+        handles.append(Line2D([], [], color="#8c564b", lw=0.9, marker="s", ms=5,
+                              markerfacecolor="white", label="damper (dashpot)"))
     grounded = any(GROUND in s.between for s in model.springs.values()) or any(
+        GROUND in d.between for d in getattr(model, "dampers", {}).values()) or any(
         m.pinion.ground or m.wheel.ground for m in model.gear_meshes.values())
     if grounded:
         handles.append(Patch(facecolor="white", edgecolor="0.2", hatch="////", label="frame"))

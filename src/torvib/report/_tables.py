@@ -81,6 +81,11 @@ def mass_elastic(system, speeds, data: dict | None) -> list[dict]:
         row(name, "spring", f"{written(raw, 'stiffness')} between "
             + " and ".join(spring.between), speed(nodes.resolve(end, path=f"springs.{name}")),
             stiffness=spring.stiffness)
+    for name, damper in getattr(model, "dampers", {}).items():
+        raw = _raw(data, "dampers", name)
+        end = next(r for r in damper.between if r != "ground")
+        row(name, "damper", f"c {written(raw, 'coefficient')} between "
+            + " and ".join(damper.between), speed(nodes.resolve(end, path=f"dampers.{name}")))
     for name, mesh in model.gear_meshes.items():
         raw = _raw(data, "gear_meshes", name)
         parts = [f"z {mesh.pinion.teeth}:{mesh.wheel.teeth}"]
