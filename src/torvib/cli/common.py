@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ArgumentError, ModelWarning
 from ._files import approved, write_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..model._units import Kind
 
 #: The warnings recorded while the current command runs (set by :func:`torvib.cli.main.main`).
 RECORDED_WARNINGS: list = []
@@ -15,15 +23,20 @@ RECORDED_WARNINGS: list = []
 
 def model_warnings() -> list[dict]:
     """The model warnings issued so far by the current command, in JSON form."""
-    return [w.message.as_dict() for w in RECORDED_WARNINGS
-            if isinstance(w.message, ModelWarning)]
+    out, seen = [], set()
+    for w in RECORDED_WARNINGS:
+        if isinstance(w.message, ModelWarning) and str(w.message) not in seen:
+            seen.add(str(w.message))
+            out.append(w.message.as_dict())
+    return out
 
 
 def percent(share: float) -> str:
+    """An energy share as a whole percentage: 0.449 -> '45%'."""
     return f"{100 * share:.0f}%"
 
 
-def finite_json(data):
+def finite_json(data: Any) -> Any:
     """``data`` with every non-finite float (NaN, +-inf) as None (JSON ``null``).
 
     JSON has no NaN or infinity; a value that is not a number (a margin "above the cut-off")
@@ -36,6 +49,51 @@ def finite_json(data):
     if isinstance(data, list | tuple):
         return [finite_json(v) for v in data]
     return data
+
+
+def margin_percent(fraction: float) -> str:
+    """A separation margin as written in the model file: 0.1 -> '10 %'."""
+    return f"{100 * fraction:g} %"
+
+
+def signed_percent(fraction: float) -> str:
+    """A signed margin of a mode from an excitation: -0.0153 -> '-1.53%'."""
+    return f"{100 * fraction:+.2f}%"
+
+
+def unit_option(text: str, kind: Kind, flag: str) -> float:
+    """A command-line value with a unit (``--margin 10%``, ``--speed 990rpm``) in SI.
+
+    Raises
+    ------
+    ArgumentError
+        The text is no value of ``kind``; the message names the option.
+    """
+    from ..errors import ModelError
+    from ..model import _limits as limits
+
+    try:  # finite and within the magnitude range of its kind (1e999rpm is refused)
+        return limits.quantity(text, kind, path=flag)
+    except ModelError as exc:
+        raise ArgumentError(f"{flag} {text}: {exc.message}") from None
+
+
+def mode_list(text: str) -> list[int]:
+    """``--modes``: 1-based mode numbers, '3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
+    import argparse
+
+    numbers: list[int] = []
+    for part in text.split(","):
+        low, dash, high = part.strip().partition("-")
+        try:
+            first, last = int(low), int(high) if dash else int(low)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
+        if first < 1 or last < first:
+            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
+        numbers.extend(range(first, last + 1))
+    return numbers
 
 
 def write_json(data: dict, target: str) -> None:
@@ -54,7 +112,7 @@ def write_json(data: dict, target: str) -> None:
     write_atomic(output.path, text)
 
 
-def save_figure(figure, target: str) -> None:
+def save_figure(figure: Figure, target: str) -> None:
     """Save a figure atomically to a checked target (format from the suffix)."""
     output = approved(target)
     fmt = output.path.suffix.lower().lstrip(".")
@@ -70,7 +128,7 @@ def save_figure(figure, target: str) -> None:
         plt.close(figure)
 
 
-def out(text: str, args) -> None:
+def out(text: str, args: argparse.Namespace) -> None:
     """Print the human-readable table, to stderr when stdout carries JSON."""
     stream = sys.stderr if getattr(args, "json", None) == "-" else sys.stdout
     print(text, file=stream)
@@ -103,7 +161,7 @@ def page_names(target: str, count: int) -> list[str]:
                        for k in range(2, count + 1)]
 
 
-def save_pages(figures, target: str) -> list[str]:
+def save_pages(figures: Sequence[Any], target: str) -> list[str]:
     """Save the pages of a plot (FILE.png, FILE-2.png, ...); return the file names."""
     from ..plot._common import close
     from ._files import _APPROVED, check_output
@@ -113,7 +171,8 @@ def save_pages(figures, target: str) -> list[str]:
     for name in names[1:]:  # the further pages get the first page's checks (and --force)
         checked = check_output(name, flag="--plot", what="a page of the plot", suffixes=None,
                                force=first.force, stdout=False)
-        _APPROVED[name] = checked
+        if checked is not None:
+            _APPROVED[name] = checked
     for figure, name in zip(figures, names, strict=True):
         try:
             save_figure(figure, name)

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import Any
 
 from .common import out, save_figure
 
 FORMATS = (".svg", ".png", ".pdf")
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "draw", help="draw the train: shafts, disks, couplings, gear meshes, the frame",
         description="Draw a model's topology: shafts as bars with their diameters to scale, "
@@ -21,7 +23,7 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_draw, output_kind=("the drawing", FORMATS))
 
 
-def run_draw(args) -> int:
+def run_draw(args: argparse.Namespace) -> int:
     from .. import load
     from ..errors import ModelError
     from ..plot._common import close

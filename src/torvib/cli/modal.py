@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import argparse
+import sys
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
-from .common import note, out, percent, positive_int, save_pages, write_json
+from .common import mode_list, note, out, percent, positive_int, save_pages, write_json
+
+if TYPE_CHECKING:
+    from ..analysis import Modes
+    from ..analysis._convergence import Convergence
+    from ..fe import Kinematics, System
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser("modal", help="eigenfrequencies, mode shapes, modal energies",
                               description="Modal analysis of a drivetrain model.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
@@ -18,7 +27,7 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the mode shapes along the power path (several pages: FILE.png, "
                    "FILE-2.png, ...)")
-    p.add_argument("--plot-modes", metavar="LIST",
+    p.add_argument("--plot-modes", type=mode_list, metavar="LIST",
                    help="modes to draw, e.g. 2-7,13 (default: every flexible mode computed)")
     p.add_argument("--per-page", type=positive_int, default=6, metavar="N",
                    help="mode panels per page of the plot (default 6)")
@@ -39,16 +48,19 @@ def add_parsers(subparsers) -> None:
 
 
 def _shares(row, names, count=3) -> str:
-    order = np.argsort(row)[::-1][:count]
+    from ..analysis._modal import ranked_by_share
+
+    order = ranked_by_share(row, names)[:count]
     return ", ".join(f"{names[i]} {percent(row[i])}" for i in order if row[i] >= 0.005)
 
 
-def modal_table(modes) -> str:
+def modal_table(modes: Modes) -> str:
     system = modes.system
     names = system.element_names
     rows = []
     for i, f in enumerate(modes.frequencies_hz):
-        strain = ("rigid-body mode" if modes.rigid[i]
+        strain = ("rigid-body mode" if modes.rigid[i] else
+                  "lost in round-off (see the warning)" if modes.unresolved[i]
                   else _shares(modes.strain_energy[i], names))
         rows.append((i + 1, f, strain, _shares(modes.kinetic_energy[i], names)))
     title = "strain energy (largest shares)"
@@ -61,12 +73,16 @@ def modal_table(modes) -> str:
     return "\n".join(lines)
 
 
-def modal_json(modes) -> dict:
+def modal_json(modes: Modes) -> dict[str, Any]:
     system = modes.system
     names = system.element_names
     return {
         "model": system.model.name,
         "solver": modes.solver,
+        "conditioning": None if modes.conditioning is None else {
+            "eigenvalue_ratio": modes.conditioning.ratio,
+            "estimated_error": modes.conditioning.error,
+            "round_off_hz": modes.conditioning.floor_hz},
         "dof_labels": list(system.dof_labels),
         "elements": [{"name": e.name, "kind": e.kind} for e in system.elements],
         "frequencies_hz": [float(f) for f in modes.frequencies_hz],
@@ -75,6 +91,7 @@ def modal_json(modes) -> dict:
                 "number": i + 1,
                 "frequency_hz": float(modes.frequencies_hz[i]),
                 "rigid": bool(modes.rigid[i]),
+                "unresolved": bool(modes.unresolved[i]),
                 "strain_energy": dict(zip(names, map(float, modes.strain_energy[i]),
                                           strict=True)),
                 "kinetic_energy": dict(zip(names, map(float, modes.kinetic_energy[i]),
@@ -86,7 +103,7 @@ def modal_json(modes) -> dict:
     }
 
 
-def convergence_table(conv) -> str:
+def convergence_table(conv: Convergence) -> str:
     """The discretisation estimate, one line per mode."""
     lines = [f"discretisation error (every shaft element halved, Richardson extrapolation; "
              f"tolerance {100 * conv.tolerance:g} %):",
@@ -101,7 +118,7 @@ def convergence_table(conv) -> str:
     return "\n".join(lines)
 
 
-def convergence_json(conv) -> list[dict]:
+def convergence_json(conv: Convergence) -> list[dict]:
     return [{"mode": n, "frequency_hz": float(conv.frequencies_hz[k]),
              "halved_hz": float(conv.refined_hz[k]),
              "extrapolated_hz": float(conv.extrapolated_hz[k]),
@@ -109,10 +126,15 @@ def convergence_json(conv) -> list[dict]:
              "sections": list(conv.sections[k])} for k, n in enumerate(conv.modes)]
 
 
-def run_modal(args) -> int:
+def run_modal(args: argparse.Namespace) -> int:
     from .. import assemble, load, modal
 
     system = assemble(load(args.model))
+    if args.modes is not None and args.modes > system.n_free:
+        # a clear note, not an error: every mode there is is given
+        print(f"torvib: note: --modes {args.modes}: the model has only {system.n_free} modes "
+              f"({system.n_free} independent degrees of freedom); all {system.n_free} are "
+              f"given", file=sys.stderr)
     modes = modal(system, n_modes=args.modes)
     conv = None
     if args.convergence:
@@ -134,25 +156,18 @@ def run_modal(args) -> int:
     return 0
 
 
-def plot_modes(modes, args) -> None:
+def plot_modes(modes: Modes, args: argparse.Namespace) -> None:
     """Every requested mode shape, over as many pages as needed; say how many."""
     from .. import kinematics
     from ..errors import ModelError
     from ..plot import mode_shape_pages
-    from .sensitivity import _mode_list
 
-    numbers = None
-    if args.plot_modes:
-        import argparse
-
-        try:
-            numbers = _mode_list(args.plot_modes)
-        except argparse.ArgumentTypeError as exc:
-            raise ModelError(f"--plot-modes: {exc}") from None
+    numbers = args.plot_modes
+    if numbers:
         computed = len(modes.eigenvalues)
         if max(numbers) > computed:
-            raise ModelError(f"--plot-modes {args.plot_modes}: only modes 1..{computed} were "
-                             "computed")
+            raise ModelError(f"--plot-modes: only modes 1..{computed} were computed, not "
+                             f"{max(numbers)}")
     speeds = None
     if not args.raw_angles and modes.system.model.operation is not None:
         speeds = kinematics(modes.system)
@@ -161,10 +176,10 @@ def plot_modes(modes, args) -> None:
     drawn = numbers or [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
     angles = "referred to the driver's speed" if speeds is not None else "raw angles"
     note(f"mode shapes: {len(drawn) or len(modes.eigenvalues)} modes on {len(names)} "
-        f"page(s), {angles}: {', '.join(names)}")
+         f"page(s), {angles}: {', '.join(names)}")
 
 
-def body_speeds(system, speeds) -> dict[str, float | None]:
+def body_speeds(system: System, speeds: Kinematics) -> dict[str, float | None]:
     """Speed [rpm] of each shaft and rigid body (None: the driver does not turn it)."""
     rpm = speeds.speed_rpm()
     out: dict[str, float | None] = {}
@@ -175,7 +190,7 @@ def body_speeds(system, speeds) -> dict[str, float | None]:
     return out
 
 
-def check_summary(system, speeds) -> str:
+def check_summary(system: System, speeds: Kinematics | None) -> str:
     model = system.model
     kinds: dict[str, int] = {}
     for e in system.elements:
@@ -211,7 +226,7 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-def check_json(system, speeds, conv) -> dict:
+def check_json(system: System, speeds: Kinematics | None, conv: Convergence) -> dict:
     """``torvib check --json``: nodes, speeds, mesh frequencies (None: not driven)."""
     rpm = speeds.speed_rpm() if speeds is not None else None
     data = {
@@ -233,7 +248,7 @@ def check_json(system, speeds, conv) -> dict:
     return data
 
 
-def run_check(args) -> int:
+def run_check(args: argparse.Namespace) -> int:
     import warnings
 
     from .. import assemble, kinematics, load

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import Any
 
 from .common import out, positive_int
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "report", help="a self-contained HTML report: drawing, data, modes, margins...",
         description="Build one self-contained HTML file (inline SVG figures and CSS, nothing "
@@ -30,7 +32,7 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_report, output_kind=("the report", (".html", ".htm")))
 
 
-def run_report(args) -> int:
+def run_report(args: argparse.Namespace) -> int:
     from ..report import html_report, print_pdf
     from ._files import approved, check_output, write_atomic
 

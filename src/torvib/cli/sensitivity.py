@@ -3,47 +3,47 @@
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .common import note, out, positive_int, save_pages, write_json
+from .common import mode_list, note, out, positive_int, save_pages, write_json
+
+if TYPE_CHECKING:
+    from ..analysis import Modes
+    from ..model import Model, Parameter
+    from ..sensitivities import Sensitivity, StepStudy
 
 TABLE_TOP = 10
 """Parameters per mode in the table and the plot unless ``--top`` says otherwise."""
 
 
-def _mode_list(text: str) -> list[int]:
-    """'3,10' or '2-5,13' -> [3, 10] or [2, 3, 4, 5, 13]."""
-    numbers = []
-    for part in text.split(","):
-        low, dash, high = part.strip().partition("-")
-        try:
-            first, last = int(low), int(high) if dash else int(low)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected mode numbers such as '3,10' or '2-5', got {text!r}") from None
-        if first < 1 or last < first:
-            raise argparse.ArgumentTypeError(f"mode numbers start at 1, got {part.strip()!r}")
-        numbers.extend(range(first, last + 1))
-    return numbers
-
-
 def _name_list(text: str) -> list[str]:
-    return [name.strip() for name in text.split(",") if name.strip()]
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected parameter names such as "
+                                         f"'stage_1.face_width', got {text!r}")
+    return names
 
 
-def _number(text: str, *, allow_zero: bool) -> float:
+def _number(text: str, *, allow_zero: bool, below: float | None = None) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
     if not (value >= 0 if allow_zero else value > 0):
         kind = "non-negative" if allow_zero else "positive"
         raise argparse.ArgumentTypeError(f"expected a {kind} number, got {text!r}")
+    if below is not None and not value < below:
+        raise argparse.ArgumentTypeError(f"expected a number below {below:g}, got {text!r}")
     return value
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     from ..sensitivities._analytic import METHODS
     from ..sensitivities._clusters import CLUSTER_TOL
 
@@ -54,14 +54,15 @@ def add_parsers(subparsers) -> None:
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("--list", action="store_true",
                    help="list the design parameters with their values and units, and stop")
-    p.add_argument("--modes", type=_mode_list, metavar="LIST",
+    p.add_argument("--modes", type=mode_list, metavar="LIST",
                    help="1-based mode numbers, e.g. 3,10 or 2-5 (default: all)")
     p.add_argument("--parameters", type=_name_list, metavar="P,...",
                    help="parameter paths, full or short (stage_1.face_width); default: all")
     p.add_argument("--method", choices=METHODS, default="analytic",
                    help="analytic (eq. 23-25, default), forward (eq. 18) or central "
                    "differences, or complex-step")
-    p.add_argument("--step", type=lambda t: _number(t, allow_zero=False), metavar="REL",
+    p.add_argument("--step", type=lambda t: _number(t, allow_zero=False, below=1.0),
+                   metavar="REL",
                    help="relative step of a numerical method (default 1e-6 forward, 1e-4 "
                    "central, 1e-20 complex-step)")
     p.add_argument("--top", type=positive_int, metavar="N",
@@ -88,10 +89,10 @@ def add_parsers(subparsers) -> None:
     p.set_defaults(run=run_sensitivity)
 
 
-def list_table(chosen) -> str:
+def list_table(chosen: Sequence[Parameter]) -> str:
     width = max([len(p.path) for p in chosen] + [9])
-    lines = [f"{'parameter':<{width}}  {'value':>12}  unit"]
-    lines += [f"{p.path:<{width}}  {p.value:>12.6g}  {p.unit}" for p in chosen]
+    lines = [f"{'parameter':<{width}}  {'value':>12}  unit (as the file writes it)"]
+    lines += [f"{p.path:<{width}}  {p.shown():>12.6g}  {p.display_unit}" for p in chosen]
     return "\n".join(lines)
 
 
@@ -99,6 +100,9 @@ def _mode_heading(result, row: int) -> str:
     number = int(result.numbers[row])
     if result.rigid[row]:
         return f"mode {number}: rigid-body mode, 0 Hz: every derivative is 0 (f stays 0)"
+    if result.unresolved[row]:
+        return (f"mode {number}: lost in the solver's round-off (see the warning): no "
+                f"sensitivity")
     text = f"mode {number}: {result.frequencies_hz[row]:.3f} Hz"
     cluster = result.cluster_of(number)
     if cluster is not None:
@@ -108,7 +112,7 @@ def _mode_heading(result, row: int) -> str:
     return text
 
 
-def sensitivity_table(result, top: int) -> str:
+def sensitivity_table(result: Sensitivity, top: int) -> str:
     model = result.modes.system.model
     method = {"analytic": "analytic (eq. 23-25)", "forward": "forward differences (eq. 18)",
               "central": "central differences", "complex-step": "complex step"}[result.method]
@@ -122,26 +126,50 @@ def sensitivity_table(result, top: int) -> str:
     for row, number in enumerate(result.numbers):
         lines.append("")
         lines.append(_mode_heading(result, row))
-        if result.rigid[row]:
+        if result.rigid[row] or result.unresolved[row]:
             continue
-        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<8}  "
+        lines.append(f"  {'parameter':<{width}}  {'value':>10}  {'unit':<9}  "
                      f"{'df/dp [Hz/unit]':>15}  {'relative':>9}")
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
-            lines.append(f"  {p.path:<{width}}  {p.value:>10.4g}  {p.unit:<8}  "
-                         f"{result.derivatives[row, j]:>+15.4e}  {result.relative[row, j]:>+9.4f}")
+            # df/dp per the unit shown: df/dp [Hz/SI] / (display units per SI unit)
+            per_unit = result.derivatives[row, j] / p.shown(1.0)
+            lines.append(f"  {p.path:<{width}}  {p.shown():>10.4g}  {p.display_unit:<9}  "
+                         f"{per_unit:>+15.4e}  {result.relative[row, j]:>+9.4f}")
         if top < len(result.parameters):
             lines.append(f"  ({top} of {len(result.parameters)} parameters; --top N for more)")
+    note = fixed_gears_note(model, result.names)
+    if note:
+        lines += ["", note]
     return "\n".join(lines)
 
 
-def sensitivity_json(result, top: int | None) -> dict:
+_GEOMETRY = ("normal_module", "face_width", "helix_angle", "radius")
+
+
+def fixed_gears_note(model: Model, names: Iterable[str]) -> str:
+    """A footnote where gear inertias are fixed disks but the mesh geometry is a parameter."""
+    fixed = [f"{n}.{role}" for n, mesh in model.gear_meshes.items()
+             for role in ("pinion", "wheel")
+             if not getattr(mesh, role).ground and getattr(mesh, role).rim is None]
+    moved = any(name.startswith("gear_meshes.") and name.rpartition(".")[2] in _GEOMETRY
+                for name in names)
+    if not fixed or not moved:
+        return ""
+    return ("note: the gears' inertias are fixed disks, so the sensitivities to normal_module, "
+            "face_width, helix_angle and radius move the pitch radii and the mesh stiffness "
+            "only, not the inertias (give a gear 'inertia: auto' to derive its inertia from "
+            "its geometry)")
+
+
+def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
     entries = []
     for row, number in enumerate(result.numbers):
         for j in result.ranked(int(number), top=top):
             p = result.parameters[j]
             entries.append({"mode": int(number), "frequency_hz": float(result.frequencies_hz[row]),
                             "parameter": p.path, "value": p.value, "unit": p.unit,
+                            "display": p.text(),
                             "derivative": float(result.derivatives[row, j]),
                             "relative": float(result.relative[row, j]),
                             "clustered": bool(result.clustered[row])})
@@ -153,25 +181,92 @@ def sensitivity_json(result, top: int | None) -> dict:
         "clusters": [list(c.numbers) for c in result.clusters],
         "modes": [{"mode": int(n), "frequency_hz": float(result.frequencies_hz[i]),
                    "rigid": bool(result.rigid[i]),
+                   "unresolved": bool(result.unresolved[i]),
                    "cluster": list(c.numbers) if (c := result.cluster_of(int(n))) else None}
                   for i, n in enumerate(result.numbers)],
-        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                       for p in result.parameters],
+        "parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                        "display": p.text()} for p in result.parameters],
         "sensitivities": entries,
     }
 
 
-def compare(analytic, others: dict, top: int) -> tuple[str, list]:
+STEP_GRID = 10.0 ** -np.arange(2.0, 6.01, 0.5)
+"""Relative steps --compare chooses from (1e-2 .. 1e-6)."""
+
+TRUNCATION = 1e3
+"""Coefficient C of the truncation error C h^2 (central) or C h (forward) of a relative
+sensitivity; of the order the examples show where modes veer (1e3 on the mill)."""
+
+
+def _noise(modes, analytic) -> np.ndarray:
+    """Relative round-off e_i of each row's frequency: (eps / 2) lambda_max / lambda_i."""
+    lam = modes.eigenvalues[analytic.numbers - 1]
+    top = float(np.max(modes.eigenvalues)) if len(modes.eigenvalues) else 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(lam > 0, np.maximum(1e-14, 1.1e-16 * top / lam), np.inf)
+
+
+def scaled_steps(modes: Modes, analytic: Sensitivity, method: str,
+                 options: dict[str, Any]) -> tuple[Any, np.ndarray]:
+    """Finite differences with steps that suit each parameter's scale.
+
+    A difference of f_i over a relative step h has a round-off of e_i / (h |S_ij|) relative
+    to S_ij (e_i from the conditioning, :func:`_noise`) and a truncation of about C h^2
+    (central) or C h (forward), :data:`TRUNCATION`. Every value is first taken at the
+    default step; a parameter whose values there drown in round-off (e / step above a tenth
+    of max(|S|, floor)) is differenced again with the step that balances the two for its
+    worst such mode, rounded to :data:`STEP_GRID`, and those values are taken from it: a
+    stiff spring of an ill-conditioned model gets a larger step, a well-conditioned model
+    keeps the default. Returns the sensitivities (an object with ``relative`` and
+    ``below_round_off``: values whose round-off still exceeds a tenth at the step used, which
+    the summary leaves out) and the step of each parameter (the larger one where used).
+    """
+    from types import SimpleNamespace
+
+    from ..sensitivities._analytic import DEFAULT_STEP, SENSITIVITY_FLOOR, sensitivity
+
+    default = DEFAULT_STEP[method]
+    noise = _noise(modes, analytic)[:, None]
+    size = np.maximum(np.abs(analytic.relative), SENSITIVITY_FLOOR)
+    flexible = ~analytic.rigid[:, None] & ~analytic.unresolved[:, None]
+    order, factor = (2.0, 1.0) if method == "forward" else (3.0, 2.0)
+
+    def drowned(step):
+        return flexible & (noise / (step * size) > 0.1)
+
+    relative = sensitivity(modes, method=method, step=default, **options).relative.copy()
+    steps = np.full(len(analytic.names), default)
+    noisy = drowned(steps[None, :])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        best = np.where(noisy, (noise / (factor * TRUNCATION * size)) ** (1.0 / order), 0.0)
+    best = best.max(axis=0, initial=0.0)
+    grid = np.sort(STEP_GRID)
+    larger = grid[np.minimum(np.searchsorted(grid, best), len(grid) - 1)]
+    for h in np.unique(larger[larger > default]):
+        columns = np.flatnonzero(larger == h)
+        part = sensitivity(modes, method=method, step=float(h),
+                           **{**options, "parameters": [analytic.names[j] for j in columns]})
+        rows = noisy[:, columns]
+        relative[:, columns] = np.where(rows, part.relative, relative[:, columns])
+        steps[columns] = h
+    below = drowned(steps[None, :])
+    return SimpleNamespace(relative=relative, method=method, below_round_off=below), steps
+
+
+def compare(analytic: Sensitivity, others: dict[str, Sensitivity],
+            top: int) -> tuple[str, list[dict[str, Any]]]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
     from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
 
     diffs = {m: relative_difference(r.relative, analytic.relative) for m, r in others.items()}
+    noisy = {m: getattr(r, "below_round_off", np.zeros(analytic.relative.shape, dtype=bool))
+             for m, r in others.items()}
     width = max([len(n) for n in analytic.names] + [9])
     head = f"  {'parameter':<{width}}  {'analytic':>10}" + "".join(
         f"  {m:>12}  {'rel. diff':>9}" for m in others)
     lines, rows = [], []
     for row, number in enumerate(analytic.numbers):
-        if analytic.rigid[row]:
+        if analytic.rigid[row] or analytic.unresolved[row]:
             continue
         lines += ["", _mode_heading(analytic, row), head]
         for j in analytic.ranked(int(number), top=top):
@@ -185,15 +280,19 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
                 entry[f"{m} difference"] = float(diffs[m][row, j])
             lines.append(text)
             rows.append(entry)
-    simple = ~analytic.clustered & ~analytic.rigid
+    simple = ~analytic.clustered & ~analytic.rigid & ~analytic.unresolved
     large = simple[:, None] & (np.abs(analytic.relative) >= 0.01)
     lines.append("")
     lines.append(f"largest relative difference |S - S_analytic| / max(|S_analytic|, "
                  f"{SENSITIVITY_FLOOR:g}) over all {len(analytic.names)} parameters:")
     for m, d in diffs.items():
+        d = np.where(noisy[m], 0.0, d)
         text = (f"  {m}: {d[simple].max() if simple.any() else 0.0:.2e} over modes with "
                 f"simple eigenvalues ({d[large].max() if large.any() else 0.0:.2e} where "
                 f"|S| >= 0.01)")
+        if noisy[m][simple].any():
+            text += (f"; {int(noisy[m][simple].sum())} values below the method's round-off "
+                     f"(e / step > |S| / 10) left out")
         if analytic.clustered.any():
             text += f"; {d[analytic.clustered].max():.2e} over clustered modes"
             if m != "complex-step":
@@ -202,7 +301,7 @@ def compare(analytic, others: dict, top: int) -> tuple[str, list]:
     return "\n".join(lines), rows
 
 
-def study_table(study) -> str:
+def study_table(study: StepStudy) -> str:
     p = study.parameter
     lines = [f"step study: mode {study.number} ({study.frequency_hz:.3f} Hz), {p.path} = "
              f"{p.value:g} {p.unit}; analytic S = {study.analytic:+.10f}"
@@ -216,7 +315,7 @@ def study_table(study) -> str:
     return "\n".join(lines)
 
 
-def study_json(study) -> dict:
+def study_json(study: StepStudy) -> dict[str, Any]:
     return {"mode": study.number, "parameter": study.parameter.path,
             "analytic": study.analytic, "steps": study.steps.tolist(),
             **{m: getattr(study, m.replace("-", "_")).tolist()
@@ -225,7 +324,8 @@ def study_json(study) -> dict:
                for m in ("forward", "central", "complex-step")}}
 
 
-def shapes_report(result, top: int, cluster_tol: float) -> tuple[str, list]:
+def shapes_report(result: Sensitivity, top: int,
+                  cluster_tol: float) -> tuple[str, list[dict[str, Any]]]:
     """Nelson's mode-shape sensitivities of the simple flexible modes of ``result``."""
     from ..sensitivities._nelson import shape_sensitivity
 
@@ -258,7 +358,7 @@ def _modes(args, system):
     return modal(system, n_modes=n_modes)
 
 
-def run_sensitivity(args) -> int:
+def run_sensitivity(args: argparse.Namespace) -> int:
     from .. import assemble, load
     from ..sensitivities._analytic import choose_parameters, sensitivity
 
@@ -266,8 +366,8 @@ def run_sensitivity(args) -> int:
     chosen = choose_parameters(model, args.parameters)
     if args.list:
         if args.json:
-            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit}
-                                       for p in chosen]}, args.json)
+            write_json({"parameters": [{"parameter": p.path, "value": p.value, "unit": p.unit,
+                                        "display": p.text()} for p in chosen]}, args.json)
         if args.json != "-":
             out(list_table(chosen), args)
         return 0
@@ -281,11 +381,22 @@ def run_sensitivity(args) -> int:
     if args.compare:
         analytic = result if result.method == "analytic" else sensitivity(modes, **options)
         methods = ["central", "complex-step"] if result.method == "analytic" else [args.method]
-        others = {m: result if m == result.method else
-                  sensitivity(modes, method=m, step=args.step, **options) for m in methods}
+        others, steps = {}, {}
+        for m in methods:
+            if args.step is None and m != "complex-step":
+                others[m], steps[m] = scaled_steps(modes, analytic, m, options)
+            else:
+                others[m] = result if m == result.method else sensitivity(
+                    modes, method=m, step=args.step, **options)
         table, data["compare"] = compare(analytic, others, top)
         text = [f"{modes.system.model.name}: analytic against numerical relative "
                 f"sensitivities\n" + table]
+        for m, chosen_steps in steps.items():
+            text.append(f"{m} steps: the default {chosen_steps.min():.0e}, larger (up to "
+                        f"{chosen_steps.max():.0e}) for the values of "
+                        f"{int(np.sum(chosen_steps > chosen_steps.min()))} parameters that "
+                        f"drown in the eigenproblem's round-off at the default step")
+            data[f"{m} steps"] = dict(zip(analytic.names, chosen_steps.tolist(), strict=True))
     if args.step_study:
         study = _study(result, args)
         text.append("\n" + study_table(study))

@@ -2,13 +2,27 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from datetime import date
+from typing import TYPE_CHECKING, Any
 
-from .common import out, save_figure, write_json
+from .common import (
+    margin_percent,
+    mode_list,
+    out,
+    save_figure,
+    signed_percent,
+    unit_option,
+    write_json,
+)
+
+if TYPE_CHECKING:
+    from ..model import Model
+    from ..tuning import Tuning
 
 
-def add_parsers(subparsers) -> None:
+def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "tune", help="change design parameters so that modes clear the separation margin",
         description="Tune design parameters within bounds so that the chosen modes clear the "
@@ -22,8 +36,9 @@ def add_parsers(subparsers) -> None:
                    "(repeat for more; replaces the model file's tuning.vary)")
     p.add_argument("--weight", action="append", metavar="P=W", default=[],
                    help="weight of a parameter's relative change in the objective (default 1)")
-    p.add_argument("--modes", metavar="N,N", help="modes that must clear the margin "
-                   "(default: the model's tuning.modes, else every violating checked mode)")
+    p.add_argument("--modes", type=mode_list, metavar="N,N", help="modes that must clear the "
+                   "margin, e.g. 13, 12,13 or 12-14 (default: the model's tuning.modes, else "
+                   "every violating checked mode)")
     p.add_argument("--margin", metavar="M", help="separation margin, e.g. 10%%")
     p.add_argument("-o", "--output", metavar="TUNED.yaml", help="write the tuned model")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
@@ -38,9 +53,9 @@ def add_parsers(subparsers) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ArgumentError, ModelError
+    from ..model._limits import plain, quantity
     from ..model._parameters import check_start, resolve
     from ..model._types import Variable
-    from ..model._units import parse
 
     def parameter_of(flag: str, item: str, name: str):
         try:
@@ -53,9 +68,16 @@ def _vary(model, items: list[str], weights: list[str]):
         name, sep, text = item.partition("=")
         parameter = parameter_of("--weight", item, name)
         try:
-            weight_of[parameter.path] = float(text)
+            number = float(text)
         except ValueError:
             raise ArgumentError(f"--weight {item}: expected P=NUMBER") from None
+        try:  # finite, within 1e-6..1e6 (a weight of 0 or less is the tuning's own check)
+            weight = plain(number, "weight", path=f"--weight {parameter.path}")
+        except ModelError as exc:
+            raise ArgumentError(f"--weight {item}: {exc.message}") from None
+        if parameter.path in weight_of:
+            raise ArgumentError(f"--weight {item}: '{parameter.path}' is given a weight twice")
+        weight_of[parameter.path] = weight
     vary = {}
     for item in items:
         name, sep, bounds = item.partition("=")
@@ -64,9 +86,12 @@ def _vary(model, items: list[str], weights: list[str]):
             raise ArgumentError(f"--vary {item}: expected PARAMETER=LOW:HIGH or "
                                 f"PARAMETER=LOW:HIGH:STEP, e.g. stage_1.face_width=150mm:320mm")
         parameter = parameter_of("--vary", item, name)
+        if parameter.path in vary:
+            raise ArgumentError(f"--vary {item}: '{parameter.path}' is given twice")
         try:
-            low, high, *step = (parse(x.strip(), parameter.kind, path="--vary")
+            low, high, *step = (quantity(x.strip(), parameter.kind, path="--vary")
                                 for x in parts)
+            _check_bounds(item, low, high, step[0] if step else None)
             check_start(parameter, low, high, path=f"--vary {parameter.path}")
         except ModelError as exc:
             raise ArgumentError(f"--vary {item}: {exc.message}") from None
@@ -78,43 +103,52 @@ def _vary(model, items: list[str], weights: list[str]):
     return vary
 
 
-def _modes(text: str | None):
-    from ..errors import ArgumentError
-
-    if text is None:
-        return None
-    try:
-        return [int(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ArgumentError(f"--modes {text}: expected mode numbers such as 13 or 12,13") from None
+def _value(value: float, parameter) -> str:
+    """A value [SI] in the unit the model file wrote the parameter in."""
+    return parameter.text(value, digits=6)
 
 
-def _value(value: float, kind) -> str:
-    from ..model._units import in_display_unit
+def _check_bounds(item: str, low: float, high: float, step: float | None) -> None:
+    """The checks of a file's tuning.vary for a --vary option: positive, ordered, a step
+    with a multiple inside the bounds."""
+    import math
 
-    number, unit = in_display_unit(value, kind)
-    return f"{number:.5g} {unit}"
+    from ..errors import ModelError
+
+    if not 0 < low < high:
+        raise ModelError("the bounds need 0 < LOW < HIGH")
+    if step is not None:
+        if not step > 0:
+            raise ModelError("the step must be positive")
+        if math.floor(high / step) * step < low - 1e-12 * high:
+            raise ModelError("no multiple of the step lies within the bounds")
 
 
-def _pct(x: float) -> str:
-    return "above the cut-off" if x == float("inf") else f"{100 * x:+.2f}%"
+def _margin(x: float) -> str:
+    """A mode's margin, or the note that it lies above the cut-off (no check)."""
+    return "above the cut-off" if x == float("inf") else signed_percent(x)
 
 
-def tune_text(result, model_name: str) -> str:
-    from ..model._parameters import FIELD_KINDS
+def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> str:
+    from ..model._parameters import FIELD_KINDS, Parameter, parameters
     from ..tuning._tune import MAC_CLEARED
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     lines = [f"{model_name}: tuning {len(result.changes)} parameter(s) to clear mode(s) "
              f"{', '.join(map(str, result.targets)) or 'none'} "
-             f"(margin {100 * result.before.separation_margin:g} %)", "",
+             f"(margin {margin_percent(result.before.separation_margin)})", "",
              f"{'parameter':<40} {'initial':>14} {'tuned':>14} {'change':>8}  bounds"]
     for c in result.changes:
-        kind = FIELD_KINDS[c.field]
+        p = shown.get(c.path)
+        if p is None:
+            kind = FIELD_KINDS[c.field]
+            p = Parameter(c.path, c.initial, kind, kind.display)
         bound = f"  (at its {c.at_bound} bound)" if c.at_bound else ""
-        step = f", step {_value(c.step, kind)}" if c.step else ""
-        lines.append(f"{c.path:<40} {_value(c.initial, kind):>14} {_value(c.tuned, kind):>14} "
-                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, kind)} .. "
-                     f"{_value(c.high, kind)}{step}{bound}")
+        step = f", step {_value(c.step, p)}" if c.step else ""
+        lines.append(f"{c.path:<40} {_value(c.initial, p):>14} {_value(c.tuned, p):>14} "
+                     f"{100 * c.relative:>+7.1f}%  {_value(c.low, p)} .. "
+                     f"{_value(c.high, p)}{step}{bound}")
     lines += ["", "modes before and after (paired by shape, MAC):",
               f"{'mode':>4} {'before [Hz]':>12} {'margin':>8}   {'mode':>4} {'after [Hz]':>11} "
               f"{'margin':>18} {'MAC':>5}  nearest excitation after   result"]
@@ -130,8 +164,8 @@ def tune_text(result, model_name: str) -> str:
                   check.ok else "ok" if ok else "NEW VIOLATION")
         target = "*" if check.mode in result.targets else " "
         lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
-                     f"{_pct(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
-                     f"{_pct(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
+                     f"{_margin(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
+                     f"{_margin(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
                      f"{(after.nearest_excitation if after else '-'):<25} {status}")
     lines.append(f"(* a mode to clear; a mode counts as cleared only where the MAC of its pair "
                  f"is {MAC_CLEARED:g} or more)")
@@ -144,18 +178,22 @@ def tune_text(result, model_name: str) -> str:
                      "largest worst margin).")
         for u in result.uncleared:
             lines.append(f"  mode {u.mode} ({u.frequency_hz:.2f} Hz -> "
-                         f"{u.tuned_frequency_hz:.2f} Hz, margin {_pct(u.margin)}): {u.reason}")
+                         f"{u.tuned_frequency_hz:.2f} Hz, margin {_margin(u.margin)}): {u.reason}")
         if result.new_violations:
             lines.append("  new violations in the tuned model: modes "
                          + ", ".join(map(str, result.new_violations)))
     return "\n".join(lines)
 
 
-def tune_json(result, tuned_file: str | None) -> dict:
-    from .resonance import _check_json
+def tune_json(result: Tuning, tuned_file: str | None,
+              model: Model | None = None) -> dict[str, Any]:
+    from ..model._parameters import parameters
+    from .resonance import check_json
+
+    shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
     def checks(res):
-        return [_check_json(res, k, c) for k, c in enumerate(res.checks)]
+        return [check_json(res, k, c) for k, c in enumerate(res.checks)]
 
     return {
         "feasible": result.feasible,
@@ -164,7 +202,12 @@ def tune_json(result, tuned_file: str | None) -> dict:
         "parameters": {c.path: {"initial": c.initial, "tuned": c.tuned, "low": c.low,
                                 "high": c.high, "unit": c.unit, "step": c.step,
                                 "weight": c.weight, "relative_change": c.relative,
-                                "at_bound": c.at_bound} for c in result.changes},
+                                "at_bound": c.at_bound,
+                                **({"display": {"initial": shown[c.path].text(c.initial),
+                                                "tuned": shown[c.path].text(c.tuned),
+                                                "unit": shown[c.path].display_unit}}
+                                   if c.path in shown else {})}
+                       for c in result.changes},
         "before": checks(result.before),
         "after": checks(result.after),
         "pairs": [{"before": i + 1, "after": int(j) + 1, "mac": float(result.pairing_mac[i])}
@@ -178,33 +221,35 @@ def tune_json(result, tuned_file: str | None) -> dict:
     }
 
 
-def run_tune(args) -> int:
+def run_tune(args: argparse.Namespace) -> int:
     from .. import load
+    from ..model._parameters import expand_groups
     from ..model._units import FRACTION
-    from ..model._writer import write_model
+    from ..model._writer import write_model, written_values
     from ..tuning._tune import tune
-    from .resonance import _option
-
     model = load(args.model)
 
     def progress(line: str) -> None:
         if not args.quiet:
             print(f"tune: {line}", file=sys.stderr, flush=True)
 
-    margin = _option(args.margin, FRACTION, "--margin") if args.margin else None
-    result = tune(model, vary=_vary(model, args.vary, args.weight), modes=_modes(args.modes),
+    margin = unit_option(args.margin, FRACTION, "--margin") if args.margin else None
+    result = tune(model, vary=_vary(model, args.vary, args.weight), modes=args.modes,
                   margin=margin, progress=progress)
     if args.output:
+        # a parameter group is written as its members' values
+        values = expand_groups(model, {c.path: c.tuned for c in result.changes})
+        steps = {c.path: c.step for c in result.changes if c.step and c.path in values}
+        written = written_values(args.model, values, steps)
         header = (f"Tuned by torvib tune on {date.today().isoformat()} from {args.model}"
                   f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"
-                  + "\n".join(f"  {c.path}: {c.initial:.6g} -> {c.tuned:.12g} {c.unit}"
-                              for c in result.changes))
-        write_model(args.model, {c.path: c.tuned for c in result.changes}, args.output,
-                    header=header)
+                  + "\n".join(f"  {path}: {old} -> {new}"
+                              for path, (old, new) in written.items()))
+        write_model(args.model, values, args.output, header=header, steps=steps)
     if args.json:
-        write_json(tune_json(result, args.output), args.json)
+        write_json(tune_json(result, args.output, model), args.json)
     if args.json != "-":
-        out(tune_text(result, model.name), args)
+        out(tune_text(result, model.name, model), args)
     if args.plot:
         from ..plot import tuning_chart
 

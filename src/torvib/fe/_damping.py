@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -43,6 +43,8 @@ def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, n
     for disk in model.disks.values():
         c_coef.append(disk.damping / (1 if disk.at is None else len(disk.at)))
     for spring in model.springs.values():
+        if spring.rigid:  # a constraint: no K or C coefficient
+            continue
         c_coef.append(spring.damping)
         eta.append(spring.hysteretic_loss_factor)
     for mesh in model.gear_meshes.values():
@@ -168,8 +170,8 @@ class TorqueRows:
 
     element: np.ndarray
     spans: tuple[tuple[int, int], ...]
-    elastic: csr_matrix
-    viscous: csr_matrix
+    elastic: Any  # scipy.sparse.csr_matrix (not imported on the dense path)
+    viscous: Any  # scipy.sparse.csr_matrix
     loss_factor: np.ndarray
 
     @property

@@ -30,14 +30,16 @@ class Nodes:
     def n_dof(self) -> int:
         return len(self.labels)
 
-    def resolve(self, ref: str, *, path: str) -> int:
+    def resolve(self, ref: str | None, *, path: str) -> int:
         """DOF index of a node reference (``input.8``, ``input.pinion``, ``motor``).
 
         Raises
         ------
         ModelError
-            The reference names no node of the model.
+            The reference names no node of the model (or is missing: None).
         """
+        if ref is None:
+            raise ModelError("missing node reference", path=path)
         if ref in self.index:
             return self.index[ref]
         if ref in self.stations:
@@ -122,7 +124,7 @@ def layout_key(model: Model) -> tuple:
                tuple((k, _exact(v)) for k, v in s.stations.items()))
               for n, s in model.shafts.items()),
         tuple((n, d.at) for n, d in model.disks.items()),
-        tuple((n, s.between) for n, s in model.springs.items()),
+        tuple((n, s.between, s.rigid) for n, s in model.springs.items()),
         tuple((n, g.pinion.at, g.pinion.ground, g.wheel.at, g.wheel.ground)
               for n, g in model.gear_meshes.items()),
         tuple((n, d.between) for n, d in model.dampers.items()),

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._frozen import FrozenDict, freeze_fields
 
@@ -53,6 +54,9 @@ class Section:
     inner_diameter: float = 0.0
     elements: int = 1
     stress_concentration: float = 1.0
+    #: ``elements: auto``: the count is chosen on loading from the element's known error
+    #: (node references count the section as ``elements`` elements, 1 by default).
+    auto: bool = False
 
 
 @dataclass(frozen=True)
@@ -96,14 +100,19 @@ class Spring:
     catalogues, eta = psi / (2 pi)), not both: hysteretic, k (1 + i eta); ``damping``
     [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
     continuous vibratory torque rating T_KW (None: no check).
+
+    ``rigid=True`` makes it a rigid joint (``stiffness`` None): the two nodes turn as one, by
+    a constraint on the degrees of freedom rather than by a huge stiffness (the remedy for
+    an ill-conditioned model with a near-rigid coupling or a near-massless node).
     """
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | None
     loss_factor: float | None = None
     relative_damping: float | None = None
     damping: float = 0.0
     rated_vibratory_torque: float | None = None
+    rigid: bool = False
 
     @property
     def hysteretic_loss_factor(self) -> float:
@@ -137,6 +146,11 @@ class Gear:
     at: str | None = None
     radius: float | None = None
     ground: bool = False
+    #: ``inertia: auto``: the rim factor of a blank whose inertia follows from the geometry,
+    #: J = rim pi rho b r^4 / 2 (None: the gear's inertia is a disk of the model, if any).
+    rim: float | None = None
+    #: The material whose density the blank has (default: the model's only material).
+    material: str | None = None
 
 
 @dataclass(frozen=True)
@@ -308,7 +322,7 @@ class SpeedTorque:
     def constant(self) -> bool:
         return self.speeds_rpm is None and (self.at_speed_rpm is None or self.exponent == 0)
 
-    def at(self, speed_rpm):
+    def at(self, speed_rpm: ArrayLike) -> np.ndarray:
         """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
         n = np.abs(np.asarray(speed_rpm, dtype=float))
         if self.speeds_rpm is not None:
@@ -360,7 +374,22 @@ class Model:
     dampers: dict[str, Damper] = field(default_factory=FrozenDict)
     damping: Damping = field(default_factory=Damping)
     loads: dict[str, TorqueLoad | TransmissionError] = field(default_factory=FrozenDict)
+    #: Where the model was read from (file and lines), for messages; None when built in
+    #: Python. Not part of the model's value: equality, hash and copies ignore it.
+    origin: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         freeze_fields(self, "materials", "shafts", "disks", "springs", "gear_meshes",
-                      "dampers", "loads")
+                      "dampers", "loads", "written_units", "parameter_groups", "gear_blanks")
+    #: The unit each value was written in (key path -> unit such as ``"mm"``), for display
+    #: only; the values themselves are SI.
+    written_units: dict[str, str] = field(default_factory=FrozenDict, compare=False, repr=False)
+    #: ``discretisation.max_frequency_error``: the relative frequency error allowed from the
+    #: shaft elements (None: not given).
+    max_frequency_error: float | None = None
+    #: ``parameter_groups``: a group's name -> its members' full parameter paths; a group is
+    #: one design variable (``parameter_groups.NAME``) that scales every member alike.
+    parameter_groups: dict[str, tuple[str, ...]] = field(default_factory=FrozenDict)
+    #: Disks that are gear blanks (``inertia: auto``): disk name -> (mesh, "pinion"/"wheel");
+    #: their inertia follows the mesh's geometry whenever it changes.
+    gear_blanks: dict[str, tuple[str, str]] = field(default_factory=FrozenDict)

@@ -16,8 +16,10 @@ import contextlib
 import contextvars
 import math
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from ..errors import ModelError, ModelWarning
 
@@ -61,8 +63,31 @@ _EXPLICIT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_units_e
                                                                 default=False)
 
 
+_WRITTEN: contextvars.ContextVar[dict | None] = contextvars.ContextVar("torvib_units_written",
+                                                                      default=None)
+
+
 @contextlib.contextmanager
-def explicit(flag: bool = True):
+def recording() -> Iterator[dict[str, str]]:
+    """Within the block, :func:`parse` records the unit each value was written in
+    (key path -> unit, e.g. ``"mm"``), yielded as a dict."""
+    written: dict[str, str] = {}
+    token = _WRITTEN.set(written)
+    try:
+        yield written
+    finally:
+        _WRITTEN.reset(token)
+
+
+def convert(value: float, kind: Kind, unit: str) -> float:
+    """An SI value of a kind in another unit of that kind (``0.19`` m -> 190 in mm)."""
+    if not unit or unit == kind.si_unit:
+        return value
+    return float(registry().Quantity(value, kind.si_unit).to(unit).magnitude)
+
+
+@contextlib.contextmanager
+def explicit(flag: bool = True) -> Iterator[None]:
     """Within the block, a plain number for a dimensioned value is an error
     (the model file's ``units: explicit``)."""
     token = _EXPLICIT.set(bool(flag))
@@ -98,14 +123,15 @@ _ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecon
 
 
 @lru_cache(maxsize=1)
-def registry():
+def registry() -> Any:
     """The shared pint registry (created on first use: pint is slow to start)."""
     import pint
 
     try:
         # pint's on-disk cache of its parsed definitions (the user's cache folder, as
         # matplotlib keeps its font cache) saves most of the registry's start-up time.
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True,
+                                      cache_folder=":auto:")
     except (OSError, RuntimeError, ValueError):
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("rev = revolution")
@@ -230,6 +256,9 @@ def parse(value: object, kind: Kind, *, path: str) -> float:
     number, unit = _strict_split(value, kind, path)
     if not unit:
         return parse(number, kind, path=path)
+    written = _WRITTEN.get()
+    if written is not None and kind not in (SPEED, FREQUENCY, FRACTION):
+        written[path] = unit
     factor = COMMON_UNITS.get(kind.name, {}).get(unit)
     if factor is not None:
         si = number * factor

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+from typing import Any
+
 import numpy as np
 
 #: Colours of the excitation kinds and of the verdicts, shared by every figure.
@@ -13,14 +16,14 @@ FAIL = "#d62728"
 PASS = "#1f3b73"
 
 
-def pyplot():
+def pyplot() -> Any:
     """matplotlib.pyplot, imported on first use only."""
     import matplotlib.pyplot as plt
 
     return plt
 
 
-def figure(width_in: float, height_in: float):
+def figure(width_in: float, height_in: float) -> Any:
     """A new figure with constrained layout (titles, labels and legends kept inside)."""
     plt = pyplot()
     return plt.figure(figsize=(width_in, height_in), layout="constrained")
@@ -51,8 +54,8 @@ def _overlap(a, b, pad: float) -> bool:
             and b.y0 < a.y1 + pad)
 
 
-def declutter(fig, texts, *, obstacles=(), direction: str = "up", pad: float = 1.5,
-              max_steps: int = 60) -> bool:
+def declutter(fig: Any, texts: Iterable[Any], *, obstacles: Iterable[Any] = (),
+              direction: str = "up", pad: float = 1.5, max_steps: int = 60) -> bool:
     """Move texts (in display space, along ``direction``) until no two overlap.
 
     Texts are taken in their order; each keeps its place when it is free, else it steps by a
@@ -97,7 +100,7 @@ def declutter(fig, texts, *, obstacles=(), direction: str = "up", pad: float = 1
     return moved
 
 
-def log_ticks(axis) -> None:
+def log_ticks(axis: Any) -> None:
     """Plain-number tick labels at 1, 2, 5 x 10^k on a log axis (no 10^k notation)."""
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
@@ -106,7 +109,7 @@ def log_ticks(axis) -> None:
     axis.set_minor_formatter(NullFormatter())
 
 
-def svg_text(fig, *, salt: str) -> str:
+def svg_text(fig: Any, *, salt: str) -> str:
     """The figure as an SVG element for inline HTML (no XML prologue, ids unique by salt)."""
     import io
 
@@ -120,12 +123,12 @@ def svg_text(fig, *, salt: str) -> str:
     return text[text.index("<svg"):]
 
 
-def close(fig) -> None:
+def close(fig: Any) -> None:
     """Release a figure drawn for a file (pyplot keeps a reference otherwise)."""
     pyplot().close(fig)
 
 
-def settle(fig, groups) -> None:
+def settle(fig: Any, groups: Sequence[tuple[Sequence[Any], str, Sequence[Any]]]) -> None:
     """Lay the figure out, move overlapping texts apart, and freeze the layout.
 
     ``groups`` is a list of ``(texts, direction, obstacle_texts)``: each group's texts are
@@ -148,7 +151,8 @@ def settle(fig, groups) -> None:
     fig.set_layout_engine("none")
 
 
-def leaders(fig, items, *, min_px: float = 2.0) -> None:
+def leaders(fig: Any, items: Iterable[tuple[Any, Any, float]], *,
+            min_px: float = 2.0) -> None:
     """Short leader lines from the right edge of an axes, at each label's true height, to the
     label where decluttering moved it; ``items`` are (text, axes, y in data units)."""
     from matplotlib.lines import Line2D

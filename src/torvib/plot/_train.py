@@ -12,10 +12,14 @@ are stacked over one stretch of the axis.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..model._types import GROUND
+
+if TYPE_CHECKING:
+    from ..fe import System
 
 
 @dataclass(frozen=True)
@@ -118,7 +122,7 @@ def _start(system, part_of) -> int:
     return 0
 
 
-def power_path(system) -> Train:
+def power_path(system: System) -> Train:
     """Lay the parts of a train out along its power path from the driver.
 
     Parameters
@@ -239,7 +243,7 @@ def shape_nodes(train: Train, y: np.ndarray, *, meshes: bool = True) -> list[flo
     return sorted(found)
 
 
-def marks(train: Train, system) -> list[tuple[float, str, str]]:
+def marks(train: Train, system: System) -> list[tuple[float, str, str]]:
     """(axis position [m], name, kind) of every station, disk, spring and mesh."""
     x = train.x_of()
     model = system.model

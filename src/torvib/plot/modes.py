@@ -2,10 +2,19 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import figure, settle, spread
 from ._train import marks, power_path, referred, shape_nodes
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..analysis import Modes
+    from ..fe import Kinematics
 
 PANEL_HEIGHT_IN = 1.45
 """Height of one mode panel [in]."""
@@ -132,8 +141,9 @@ def _label_strip(ax, train, system, width_in: float) -> list:
     return texts
 
 
-def mode_shapes(modes, *, numbers=None, speeds=None, max_panels: int = 12,
-                page: tuple[int, int] | None = None):
+def mode_shapes(modes: Modes, *, numbers: Sequence[int] | None = None,
+                speeds: Kinematics | None = None, max_panels: int = 12,
+                page: tuple[int, int] | None = None) -> Figure:
     """Mode shapes along the power path from the driver, one panel a mode.
 
     Parameters
@@ -231,7 +241,9 @@ def _legend(fig, train) -> None:
                frameon=False)
 
 
-def mode_shape_pages(modes, *, numbers=None, speeds=None, per_page: int = PER_PAGE):
+def mode_shape_pages(modes: Modes, *, numbers: Sequence[int] | None = None,
+                     speeds: Kinematics | None = None,
+                     per_page: int = PER_PAGE) -> tuple[Figure, ...]:
     """Every requested mode shape, ``per_page`` panels a figure.
 
     Parameters are those of :func:`mode_shapes`; ``numbers`` defaults to every flexible

@@ -3,9 +3,17 @@ diagram, and the tuning chart (before and after, side by side)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import FAIL, KIND_COLORS, KIND_LABELS, PASS, figure, leaders, log_ticks, settle
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..analysis import Resonance
+    from ..tuning import Tuning
 
 _MARGIN_ALPHA = 0.10
 _BAND_ALPHA = 0.30
@@ -154,7 +162,8 @@ def _finish_frequency_chart(fig, ax, result, handles, texts, numbers, title) -> 
     leaders(fig, [(t, *t.true_y) for t in names])
 
 
-def frequency_chart(result, *, tuned=None, yscale: str = "auto"):
+def frequency_chart(result: Resonance, *, tuned: Resonance | None = None,
+                    yscale: str = "auto") -> Figure:
     """Eigenfrequencies against the excitations with their margin bands (paper's Fig. 4).
 
     Parameters
@@ -207,7 +216,7 @@ def frequency_chart(result, *, tuned=None, yscale: str = "auto"):
     return fig
 
 
-def tuning_chart(tuning, *, yscale: str = "auto"):
+def tuning_chart(tuning: Tuning, *, yscale: str = "auto") -> Figure:
     """Before and after a tuning, side by side: each original mode (star, left) beside its
     tuned counterpart paired by shape (circle, right), joined by a thin line.
 
@@ -398,7 +407,8 @@ def _crossing_marks(axes, result, x_max):
     return texts
 
 
-def campbell_diagram(result, *, max_speed_rpm: float | None = None, yaxis: str = "auto"):
+def campbell_diagram(result: Resonance, *, max_speed_rpm: float | None = None,
+                     yaxis: str = "auto") -> Figure:
     """Interference (Campbell) diagram: natural frequencies against the excitation lines.
 
     Parameters

@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._common import figure, settle
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..sensitivities import Sensitivity
 
 _RAISE = "#1f77b4"
 _LOWER = "#ff7f0e"
@@ -55,9 +63,10 @@ def _bar_panel(ax, result, number: int, count: int, limit: float | None) -> list
     return texts
 
 
-def sensitivity_bars(result, *, numbers=None, top: int = 10, max_panels: int = 6,
+def sensitivity_bars(result: Sensitivity, *, numbers: Sequence[int] | None = None,
+                     top: int = 10, max_panels: int = 6,
                      shared_scale: bool = False, scale: float | None = None,
-                     page: tuple[int, int] | None = None):
+                     page: tuple[int, int] | None = None) -> Figure:
     """Relative sensitivities S = (p/f) df/dp of each mode, largest |S| first.
 
     Parameters
@@ -118,8 +127,9 @@ def sensitivity_bars(result, *, numbers=None, top: int = 10, max_panels: int = 6
     return fig
 
 
-def sensitivity_pages(result, *, numbers=None, top: int = 10, per_page: int = PER_PAGE,
-                      shared_scale: bool = False):
+def sensitivity_pages(result: Sensitivity, *, numbers: Sequence[int] | None = None,
+                      top: int = 10, per_page: int = PER_PAGE,
+                      shared_scale: bool = False) -> tuple[Figure, ...]:
     """Every requested mode's sensitivity chart, ``per_page`` panels a figure.
 
     ``shared_scale`` shares one S axis over all pages. Returns a tuple of figures whose

@@ -9,10 +9,12 @@ shown as such); the frame is hatched. Every element carries its name.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..fe._assembly import System
-from ..model._types import GROUND
+from ..model._types import GROUND, Model
 from ..plot._common import figure, settle
 from ..plot._train import power_path
 
@@ -86,7 +88,7 @@ def _hatched(ax, x0, y0, w, h, label=None):
                            lw=0.8, zorder=2, label=label))
 
 
-def train_drawing(model_or_system, *, title: str | None = None):
+def train_drawing(model_or_system: Model | System, *, title: str | None = None) -> Any:
     """Draw a model's topology.
 
     Parameters

@@ -14,9 +14,14 @@ import time
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..model._types import Model
 from . import _tables as tables
+
+if TYPE_CHECKING:
+    from ..analysis import Modes, Resonance
+    from ..fe import Kinematics, System
 
 TEMPLATES = Path(__file__).parent / "templates"
 
@@ -80,7 +85,7 @@ class Context:
         self.figures: list[dict] = []
         self.notes: list[str] = []
 
-    def figure(self, fig, caption: str) -> dict:
+    def figure(self, fig: Any, caption: str) -> dict:
         """An inline SVG of a figure (closed afterwards), numbered in report order."""
         from ..plot._common import close, svg_text
 
@@ -92,13 +97,13 @@ class Context:
         return item
 
     @cached_property
-    def system(self):
+    def system(self) -> System:
         from ..fe._assembly import assemble
 
         return assemble(self.model)
 
     @cached_property
-    def resonance(self):
+    def resonance(self) -> Resonance | None:
         from ..analysis._resonance import resonance
 
         if self.model.operation is None:
@@ -106,13 +111,13 @@ class Context:
         return resonance(self.model)
 
     @cached_property
-    def modes(self):
+    def modes(self) -> Modes:
         from ..analysis._modal import modal
 
         return self.resonance.modes if self.resonance is not None else modal(self.system)
 
     @cached_property
-    def speeds(self):
+    def speeds(self) -> Kinematics | None:
         from ..fe._kinematics import kinematics
 
         return None if self.model.operation is None else kinematics(self.system)
@@ -137,7 +142,7 @@ def mass_elastic_section(ctx: Context) -> Section:
 
 
 def speeds_section(ctx: Context) -> Section | None:
-    if ctx.speeds is None:
+    if ctx.speeds is None or ctx.resonance is None:
         ctx.notes.append("no 'operation' section: no speeds, excitations or margins")
         return None
     exc = ctx.resonance.excitations

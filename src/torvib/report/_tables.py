@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..fe._elements import mesh_block, shaft_element
+
+if TYPE_CHECKING:
+    from ..analysis import Excitations, Modes, Resonance
+    from ..fe import Kinematics, System
 
 
 def cell(value: float | None, text: str | None = None, *, digits: int = 4) -> dict:
@@ -34,7 +41,7 @@ def _raw(data: dict | None, *keys):
     return data
 
 
-def mass_elastic(system, speeds, data: dict | None) -> list[dict]:
+def mass_elastic(system: System, speeds: Kinematics | None, data: dict | None) -> list[dict]:
     """One row per element: as written, speed ratio, J and k, and both referred to the
     driver's speed (J_ref = J (n/n_ref)^2, k_ref = k (n/n_ref)^2, API 684)."""
     model = system.model
@@ -99,12 +106,12 @@ def mass_elastic(system, speeds, data: dict | None) -> list[dict]:
     return rows
 
 
-def shares(row, names, count: int = 3) -> str:
+def shares(row: np.ndarray, names: Sequence[str], count: int = 3) -> str:
     order = np.argsort(row)[::-1][:count]
     return ", ".join(f"{names[i]} {100 * row[i]:.0f} %" for i in order if row[i] >= 0.005)
 
 
-def natural_frequencies(modes, numbers) -> list[dict]:
+def natural_frequencies(modes: Modes, numbers: Sequence[int]) -> list[dict]:
     names = modes.element_names
     out = []
     for n in numbers:
@@ -118,7 +125,8 @@ def natural_frequencies(modes, numbers) -> list[dict]:
     return out
 
 
-def speeds_table(system, speeds, exc) -> tuple[list[dict], list[dict]]:
+def speeds_table(system: System, speeds: Kinematics,
+                 exc: Excitations | None) -> tuple[list[dict], list[dict]]:
     """Speeds of every body and frequencies of every mesh, at both ends of the range."""
     low, high = exc.speed_range_rpm if exc is not None else (speeds.driver_rpm,) * 2
     bodies, seen = [], set()
@@ -140,7 +148,7 @@ def speeds_table(system, speeds, exc) -> tuple[list[dict], list[dict]]:
     return bodies, meshes
 
 
-def margin_rows(result) -> list[dict]:
+def margin_rows(result: Resonance) -> list[dict]:
     rows = []
     for c in result.checks:
         band = (f"{c.low_hz:.3f}" if c.low_hz == c.high_hz

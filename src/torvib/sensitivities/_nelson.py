@@ -20,7 +20,8 @@ import numpy as np
 import scipy.linalg
 
 from ..analysis._modal import DENSE_LIMIT, Modes
-from ..errors import ArgumentError
+from ..errors import ArgumentError, ModelError
+from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
 from ._clusters import CLUSTER_TOL, find_clusters
@@ -82,6 +83,7 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
     return splu(a).solve(rhs)
 
 
+@located
 def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
                       cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
     """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.
@@ -95,7 +97,7 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
     parameters
         Full or short parameter paths; default all. Memory is n_dof x P.
     cluster_tol
-        A mode in a cluster (:func:`torvib.sensitivity.find_clusters`) is refused: its
+        A mode in a cluster (:func:`torvib.find_clusters`) is refused: its
         shape is not defined on its own. ``cluster_tol=0`` forces the simple formula for a
         close but distinct pair (dv grows like 1 / gap).
 
@@ -104,6 +106,9 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
     ArgumentError
         Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
     """
+    if modes.system.constrained:
+        raise ModelError("mode-shape sensitivities (Nelson) are not available for a model "
+                         "with rigid joints", path="springs")
     index = int(choose_modes(modes, [number])[0])
     if modes.rigid[index]:
         raise ArgumentError(f"mode {number} is a rigid-body mode: its shape follows the gear "
