@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System
+from ..model._frozen import freeze_arrays
 from ..model._origin import located, warn
 from ..model._records import Tabular
 from ._conditioning import ERROR_LIMIT, Conditioning, conditioning, diagnosis
@@ -89,6 +90,9 @@ class Modes(Tabular):
         if self.conditioning is None:
             return np.zeros(len(self.eigenvalues), dtype=bool)
         return self.conditioning.unresolved
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self, "eigenvalues", "shapes", "rigid")
 
     def __repr__(self) -> str:
         return self.short_repr()

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import overload
 
 from ..errors import ModelError
 from ._nodes import Nodes
-from ._types import Model, Shaft
+from ._types import Model, Shaft, TorqueLoad
 
 
 def _node_map(shaft: Shaft, factors: tuple[int, ...]) -> list[int]:
@@ -33,6 +34,10 @@ def refine(model: Model, factors: dict[str, tuple[int, ...]]) -> Model:
     maps = {name: _node_map(shaft, factors[name]) for name, shaft in model.shafts.items()
             if name in factors}
 
+    @overload
+    def ref(text: str) -> str: ...
+    @overload
+    def ref(text: None) -> None: ...
     def ref(text: str | None) -> str | None:
         if text is None:
             return None
@@ -53,18 +58,25 @@ def refine(model: Model, factors: dict[str, tuple[int, ...]]) -> Model:
         shafts[name] = dataclasses.replace(shaft, sections=sections, stations=stations)
     disks = {n: d if d.at is None else dataclasses.replace(d, at=tuple(ref(r) for r in d.at))
              for n, d in model.disks.items()}
-    springs = {n: dataclasses.replace(s, between=tuple(ref(r) for r in s.between))
+    springs = {n: dataclasses.replace(s, between=(ref(s.between[0]), ref(s.between[1])))
                for n, s in model.springs.items()}
     meshes = {n: dataclasses.replace(m, pinion=dataclasses.replace(m.pinion, at=ref(m.pinion.at)),
                                      wheel=dataclasses.replace(m.wheel, at=ref(m.wheel.at)))
               for n, m in model.gear_meshes.items()}
     operation = model.operation
     if operation is not None:
-        operation = dataclasses.replace(operation, driver=ref(operation.driver))
+        operation = dataclasses.replace(
+            operation, driver=ref(operation.driver),
+            absorbed={ref(k): v for k, v in operation.absorbed.items()})
     orders = {n: dataclasses.replace(o, of=ref(o.of)) for n, o in model.resonance.orders.items()}
+    dampers = {n: dataclasses.replace(d, between=(ref(d.between[0]), ref(d.between[1])))
+               for n, d in model.dampers.items()}
+    loads = {n: dataclasses.replace(x, at=ref(x.at)) if isinstance(x, TorqueLoad) else x
+             for n, x in model.loads.items()}
     return dataclasses.replace(
         model, shafts=shafts, disks=disks, springs=springs, gear_meshes=meshes,
-        operation=operation, resonance=dataclasses.replace(model.resonance, orders=orders))
+        operation=operation, resonance=dataclasses.replace(model.resonance, orders=orders),
+        dampers=dampers, loads=loads)
 
 
 def doubled(model: Model) -> Model:
@@ -75,21 +87,9 @@ def doubled(model: Model) -> Model:
 def speed_ratios(model: Model, nodes: Nodes) -> tuple[list[float], dict[str, float]]:
     """|speed / driver speed| of every DOF (NaN where the driver does not turn it) and of
     every mesh gear (``"mesh.pinion"``), from the teeth alone (theory.md section 4)."""
-    from ._connectivity import _ref, _Union
+    from ._connectivity import _ref, rigid_bodies
 
-    union = _Union(nodes.n_dof)
-    for name, shaft in model.shafts.items():
-        first = nodes.shaft_offsets[name]
-        for k in range(shaft.n_elements):
-            union.join(first + k, first + k + 1)
-    for disk in model.disks.values():
-        dofs = [d for d in (_ref(nodes, r) for r in disk.at or ()) if d is not None]
-        for d in dofs[1:]:
-            union.join(dofs[0], d)
-    for spring in model.springs.values():
-        a, b = (_ref(nodes, r) for r in spring.between)
-        if a is not None and b is not None:
-            union.join(a, b)
+    union, _ = rigid_bodies(model, nodes)
     ratio: dict[int, float] = {}
     driver = _ref(nodes, model.operation.driver) if model.operation is not None else None
     if driver is not None:
@@ -145,11 +145,11 @@ def cutoff_hz(model: Model, nodes: Nodes) -> float:
         if math.isfinite(r):
             top.append(spec.mesh_harmonics * mesh.pinion.teeth * r * n / 60.0)
     for order in spec.orders.values():
-        r = gears.get(order.of)
-        if r is None:
-            r = dof[nodes.resolve(order.of, path="resonance.orders")]
-        if math.isfinite(r):
-            top.append(order.order * r * n / 60.0)
+        ratio = gears.get(order.of)
+        if ratio is None:
+            ratio = dof[nodes.resolve(order.of, path="resonance.orders")]
+        if math.isfinite(ratio):
+            top.append(order.order * ratio * n / 60.0)
     top += [e.frequency_hz * e.harmonics for e in spec.frequencies.values()]
     return (1.0 + spec.separation_margin) * max(top)
 
