@@ -8,6 +8,7 @@ import json
 import re
 
 import pytest
+from markupsafe import escape
 
 import torvib
 from tests.conftest import EXAMPLES, MILL
@@ -20,19 +21,19 @@ ORDER = ["drawing", "mass-elastic", "speeds", "frequencies", "mode-shapes", "int
 
 def test_header_contents_and_self_containment(example_report):
     r = example_report(MILL)
-    html = r.html
+    page = r.html
     assert r.sha256 == hashlib.sha256(MILL.read_bytes()).hexdigest()
-    assert r.sha256 in html and str(MILL) in html and r.version in html
-    assert "2026-01-01T00:00:00+00:00" in html and r.title in html
+    assert r.sha256 in page and str(MILL) in page and r.version in page
+    assert "2026-01-01T00:00:00+00:00" in page and r.title in page
     assert [s for s, _ in r.sections] == ORDER  # the mill violates: sensitivities follow
     for section, title in r.sections:
-        assert f'href="#{section}"' in html and f'id="{section}"' in html and title in html
-    assert "Content-Security-Policy" in html and "default-src 'none'" in html
-    assert "<script" not in html and "<link" not in html and "@import" not in html
-    assert not re.search(r"""(src|href)=["']?(https?:)?//""", html)
-    assert not re.search(r"url\((?!#)", html)  # no CSS or SVG url() but local references
-    assert html.count("<svg") == len(r.figures)
-    assert "@page { size: A4" in html and "break-before: page" in html
+        assert f'href="#{section}"' in page and f'id="{section}"' in page and title in page
+    assert "Content-Security-Policy" in page and "default-src 'none'" in page
+    assert "<script" not in page and "<link" not in page and "@import" not in page
+    assert not re.search(r"""(src|href)=["']?(https?:)?//""", page)
+    assert not re.search(r"url\((?!#)", page)  # no CSS or SVG url() but local references
+    assert page.count("<svg") == len(r.figures)
+    assert "@page { size: A4" in page and "break-before: page" in page
 
 
 def test_mass_elastic_data_referred_to_the_driver(example_report):
@@ -115,11 +116,26 @@ tuning: {vary: {springs.k.stiffness: {low: 200 kN*m/rad, high: 2 MN*m/rad}}}
     assert any("operation" in note for note in r.notes)
 
 
-def test_every_section_is_a_builder_and_later_stages_plug_in():
+def test_every_section_is_a_builder_and_later_stages_plug_in(tmp_path):
     from torvib.report import SECTIONS
 
     names = [f.__name__ for f in SECTIONS]
     assert names[-2:] == ["forced_section", "transient_section"]
+    # a model with loads: the forced-response section, or (while that stage is not part of
+    # torvib) a note that says it is left out; never silence
+    source = tmp_path / "loaded.yaml"
+    source.write_text("""
+name: two inertias with a load
+disks: {a: {inertia: 2 kg*m^2}, b: {inertia: 3 kg*m^2}}
+springs: {k: {between: [a, b], stiffness: 1 MN*m/rad}}
+operation: {driver: a, speed: 600 rpm}
+loads:
+  fixed: {at: b, torque: 290 N*m, frequency: 100 Hz}
+""")
+    r = torvib.html_report(source, max_mode_shapes=1)
+    ids = [s for s, _ in r.sections]
+    assert "forced" in ids or any("forced-response" in note for note in r.notes)
+    assert all(str(escape(note)) in r.html for note in r.notes)  # as Jinja2 escapes it
 
 
 def test_report_command(tmp_path, capsys):
