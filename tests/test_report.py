@@ -16,7 +16,7 @@ from tests.report_tables import Tables, keyed
 from torvib.cli.main import main
 
 ORDER = ["drawing", "mass-elastic", "speeds", "frequencies", "mode-shapes", "interference",
-         "margins", "sensitivities"]
+         "margins", "sensitivities", "forced"]
 
 
 def test_header_contents_and_self_containment(example_report):
@@ -25,7 +25,8 @@ def test_header_contents_and_self_containment(example_report):
     assert r.sha256 == hashlib.sha256(MILL.read_bytes()).hexdigest()
     assert r.sha256 in page and str(MILL) in page and r.version in page
     assert "2026-01-01T00:00:00+00:00" in page and r.title in page
-    assert [s for s, _ in r.sections] == ORDER  # the mill violates: sensitivities follow
+    # the mill violates (sensitivities follow) and has loads (the forced response)
+    assert [s for s, _ in r.sections] == ORDER
     for section, title in r.sections:
         assert f'href="#{section}"' in page and f'id="{section}"' in page and title in page
     assert "Content-Security-Policy" in page and "default-src 'none'" in page
@@ -114,6 +115,19 @@ tuning: {vary: {springs.k.stiffness: {low: 200 kN*m/rad, high: 2 MN*m/rad}}}
     assert [s for s, _ in r.sections] == ["drawing", "mass-elastic", "frequencies",
                                           "mode-shapes"]
     assert any("operation" in note for note in r.notes)
+
+
+def test_forced_response_section_equals_the_stage(example_report):
+    # the mill has loads: the table holds torvib.response's maxima and limits
+    r = example_report(MILL)
+    forced = torvib.response(torvib.load(MILL))
+    rows = {row["attrs"]["data-element"]: keyed(row)
+            for row in Tables(r.html).tables["forced-table"]}
+    assert set(rows) == {e.name for e in forced.elements}
+    for e in forced.elements:
+        assert float(rows[e.name]["torque"][0]) == e.max_torque_amplitude
+        assert float(rows[e.name]["speed"][0]) == e.speed_at_max_rpm
+    assert ("Every check passes." in r.html) is forced.passed
 
 
 def test_every_section_is_a_builder_and_later_stages_plug_in(tmp_path):

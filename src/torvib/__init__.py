@@ -9,16 +9,18 @@ The pipeline, one function a stage::
     check = torvib.resonance(model)                           # -> separation margins
     sens = torvib.sensitivity(modes)                          # -> df/dp, relative
     tuned = torvib.tune(model, vary={...})                    # -> tuned parameters, verdict
+    forced = torvib.response(model)                           # -> vibratory torques, checks
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-then :mod:`torvib.plot`, :mod:`torvib.report` (``torvib.train_drawing``, ``torvib.html_report``)
-and :mod:`torvib.cli`.
+:mod:`torvib.forced`, then :mod:`torvib.plot`, :mod:`torvib.report` (``torvib.train_drawing``,
+``torvib.html_report``) and :mod:`torvib.cli`.
 """
 
 from .analysis import (
     Conditioning,
     Crossing,
+    DampedModes,
     ExcitationLine,
     Excitations,
     FrequencyBands,
@@ -29,6 +31,7 @@ from .analysis import (
     Resonance,
     check,
     crossings,
+    damped_modes,
     excitations,
     fixed_bands,
     frequency_bands,
@@ -59,6 +62,17 @@ from .fe import (
     kinematics,
     static_torques,
     torque_rows,
+)
+from .forced import (
+    Contribution,
+    ElementResponse,
+    FrequencyResponse,
+    HarmonicLoad,
+    LimitCheck,
+    ResonanceCrossing,
+    Response,
+    frf,
+    response,
 )
 from .model import (
     GROUND,
@@ -142,22 +156,28 @@ __all__ = [
     "Change",
     "Cluster",
     "Conditioning",
+    "Contribution",
     "Crossing",
+    "DampedModes",
     "Damper",
     "Damping",
     "DampingMatrices",
     "Disk",
     "Element",
+    "ElementResponse",
     "Excitation",
     "ExcitationLine",
     "Excitations",
     "FrequencyBands",
+    "FrequencyResponse",
     "Gaps",
     "Gear",
     "GearMesh",
+    "HarmonicLoad",
     "Kind",
     "Kinematics",
     "LeftOut",
+    "LimitCheck",
     "Material",
     "ModalDamping",
     "ModeCheck",
@@ -173,7 +193,9 @@ __all__ = [
     "Pattern",
     "Report",
     "Resonance",
+    "ResonanceCrossing",
     "ResonanceSpec",
+    "Response",
     "Section",
     "Sensitivity",
     "Shaft",
@@ -200,6 +222,7 @@ __all__ = [
     "coefficients",
     "complex_step",
     "crossings",
+    "damped_modes",
     "damping_coefficients",
     "damping_matrices",
     "excitations",
@@ -208,6 +231,7 @@ __all__ = [
     "finite_differences",
     "fixed_bands",
     "frequency_bands",
+    "frf",
     "html_report",
     "kinematics",
     "load",
@@ -225,6 +249,7 @@ __all__ = [
     "relative_difference",
     "resolve",
     "resonance",
+    "response",
     "sensitivity",
     "separation_margin",
     "shape_sensitivity",

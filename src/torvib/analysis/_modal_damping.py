@@ -54,6 +54,13 @@ class ModalDamping:
             else self.factor @ (self.weights * (self.factor.T @ x))
 
 
+def _mass_times(system, x: np.ndarray) -> np.ndarray:
+    """M x: dense where the model is small (the dense path needs no sparse matrix)."""
+    if system.n_dof <= 1500:
+        return system.dense()[1] @ x
+    return system.mass @ x
+
+
 def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping:
     """Modal damping on computed modes.
 
@@ -85,7 +92,7 @@ def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping
         zeta = np.broadcast_to(np.asarray(ratios, dtype=float), (n,)).copy()
     zeta[modes.rigid] = 0.0
     damped = np.flatnonzero(zeta > 0)
-    factor = modes.system.mass @ modes.shapes[:, damped]
+    factor = _mass_times(modes.system, modes.shapes[:, damped])
     return ModalDamping(modes=modes, ratios=zeta, numbers=damped + 1,
                         factor=np.asarray(factor), weights=2.0 * zeta[damped] *
                         modes.omega[damped], complete=n == modes.system.n_dof)

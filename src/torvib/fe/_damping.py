@@ -22,10 +22,16 @@ import numpy as np
 
 from ..model._types import Model
 from ._assembly import System
-from ._layout import Structure
+from ._layout import Pattern, Structure
 
 if TYPE_CHECKING:  # scipy.sparse is imported on use: the dense path never needs it
     from scipy.sparse import csr_matrix
+
+
+def _pattern(pattern: Pattern | None) -> Pattern:
+    """A damping or torque pattern of the layout (always built by the layout)."""
+    assert pattern is not None
+    return pattern
 
 
 def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
@@ -94,7 +100,7 @@ class DampingMatrices:
     @cached_property
     def element_viscous(self) -> csr_matrix:
         """The elements' viscous damping matrix [N m s/rad] (without Rayleigh)."""
-        t = self.system.layout.c
+        t = _pattern(self.system.layout.c)
         from scipy.sparse import csr_matrix
 
         return csr_matrix((self.c_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
@@ -120,8 +126,18 @@ class DampingMatrices:
         return csr_matrix((self.h_values, (t.rows, t.cols)), shape=(self.system.n_dof,) * 2)
 
     def dense(self) -> tuple[np.ndarray, np.ndarray]:
-        """(C, H) as dense arrays (for small models)."""
-        return self.viscous.toarray(), self.hysteretic.toarray()
+        """(C, H) as dense arrays (for small models; accumulated from the triplets, no
+        sparse matrix)."""
+        system = self.system
+        n = system.n_dof
+        c: np.ndarray = np.bincount(_pattern(system.layout.c).flat, weights=self.c_values,
+                                    minlength=n * n).reshape(n, n)
+        h: np.ndarray = np.bincount(system.layout.k.flat, weights=self.h_values,
+                                    minlength=n * n).reshape(n, n)
+        if self.rayleigh_mass or self.rayleigh_stiffness:
+            k, m = system.dense()
+            c = c + self.rayleigh_mass * m + self.rayleigh_stiffness * k
+        return c, h
 
 
 def damping_matrices(system: System) -> DampingMatrices:
@@ -132,7 +148,8 @@ def damping_matrices(system: System) -> DampingMatrices:
     """
     model, layout = system.model, system.layout
     c_coef, eta = damping_coefficients(model, layout)
-    c_values = c_coef[layout.c.coefficient] * layout.c.pattern
+    c_pattern = _pattern(layout.c)
+    c_values = c_coef[c_pattern.coefficient] * c_pattern.pattern
     h_values = system.k_values * eta[layout.k.coefficient]
     return DampingMatrices(system=system, c_coefficients=c_coef, loss_factors=eta,
                            c_values=c_values, h_values=h_values,
@@ -191,7 +208,7 @@ def torque_rows(system: System, damping: DampingMatrices | None = None) -> Torqu
     damping = damping_matrices(system) if damping is None else damping
     k_coef = _k_coefficients(system)
     n_rows, n = layout.n_torques, system.n_dof
-    tk, tc = layout.tk, layout.tc
+    tk, tc = _pattern(layout.tk), _pattern(layout.tc)
     from scipy.sparse import csr_matrix
 
     elastic = csr_matrix((k_coef[tk.coefficient] * tk.pattern, (tk.rows, tk.cols)),
@@ -200,6 +217,7 @@ def torque_rows(system: System, damping: DampingMatrices | None = None) -> Torqu
                           (tc.rows, tc.cols)), shape=(n_rows, n))
     eta = np.zeros(n_rows)
     eta[tk.rows] = damping.loss_factors[tk.coefficient]
+    assert layout.torque_element is not None  # built with the layout
     return TorqueRows(element=layout.torque_element, spans=layout.torque_rows,
                       elastic=elastic, viscous=viscous, loss_factor=eta)
 

@@ -4,9 +4,10 @@ matplotlib is imported inside each function (importing torvib never imports it);
 computed here beyond layout, and no function calls ``show()``: each returns its figure(s).
 """
 
+from .forced import frf_plot, response_plot
 from .modes import mode_shape_pages, mode_shapes
 from .resonance import campbell_diagram, frequency_chart, tuning_chart
 from .sensitivity import sensitivity_bars, sensitivity_pages
 
-__all__ = ["campbell_diagram", "frequency_chart", "mode_shape_pages", "mode_shapes",
-           "sensitivity_bars", "sensitivity_pages", "tuning_chart"]
+__all__ = ["campbell_diagram", "frequency_chart", "frf_plot", "mode_shape_pages", "mode_shapes",
+           "response_plot", "sensitivity_bars", "sensitivity_pages", "tuning_chart"]

@@ -276,15 +276,47 @@ def tuning_section(ctx: Context) -> Section | None:
 
 
 def forced_section(ctx: Context) -> Section | None:
-    """Forced response and its checks (the model's ``loads``): the stage's extension point.
-
-    Returns None (and a note) while the forced-response stage is not part of this torvib.
-    """
-    if getattr(ctx.model, "loads", None) in (None, {}, ()):
+    """Forced response and its checks, where the model has ``loads`` (:func:`torvib.response`):
+    the largest vibratory torque, stress and mesh force of every element with its limit."""
+    if not getattr(ctx.model, "loads", None):
         return None
-    ctx.notes.append("the model has 'loads', but this torvib has no forced-response stage: "
-                     "the forced-response section is left out")
-    return None
+    try:
+        from ..forced import response
+    except ImportError:  # a torvib without the forced-response stage
+        ctx.notes.append("the model has 'loads', but this torvib has no forced-response "
+                         "stage: the forced-response section is left out")
+        return None
+    result = response(ctx.model)
+    rows = []
+    order = sorted(result.elements, key=lambda e: -(e.utilisation or 0.0))
+    for e in order:
+        stress = e.max_stress_amplitude
+        rows.append({
+            "name": e.name, "kind": e.kind,
+            "torque": tables.cell(e.max_torque_amplitude, f"{e.max_torque_amplitude:.4g}"),
+            "speed": tables.cell(e.speed_at_max_rpm, f"{e.speed_at_max_rpm:.0f}"),
+            "peak": tables.cell(e.max_torque_peak),
+            "static": tables.cell(e.static_torque),
+            "stress": tables.cell(None if stress is None else stress / 1e6,
+                                  None if stress is None else f"{stress / 1e6:.3g}"),
+            "limit": tables.cell(e.limit, None if e.limit is None else
+                                 f"{e.limit / 1e6:.3g} MPa" if e.kind == "shaft section"
+                                 else f"{e.limit:.4g} N m"),
+            "utilisation": tables.cell(e.utilisation, None if e.utilisation is None
+                                       else f"{100 * e.utilisation:.0f} %")})
+    checks = [{"element": c.element, "criterion": c.criterion,
+               "value": tables.cell(c.value), "limit": tables.cell(c.limit), "ok": c.ok,
+               "speed": f"{c.speed_rpm:.0f}"} for c in result.checks]
+    from ..plot.forced import response_plot
+
+    figures = [ctx.figure(response_plot(result), "Forced response: the elements closest to "
+                          "their limits over the driver's speed, and the contributions to the "
+                          "worst one.")]
+    return Section("forced", "Forced response and checks", "forced.html.j2",
+                   {"rows": rows, "checks": checks, "passed": result.passed,
+                    "damping": result.damping, "undamped": result.undamped,
+                    "solver": result.solver, "figures": figures,
+                    "speeds": (float(result.speeds_rpm[0]), float(result.speeds_rpm[-1]))})
 
 
 def transient_section(ctx: Context) -> Section | None:
