@@ -55,8 +55,11 @@ def test_mode_shape_plot_uses_the_changed_positions(mill_model):
     modes = torvib.modal(torvib.assemble(torvib.with_values(mill_model, {PATH: 5.0})))
     figure = mode_shapes(modes, numbers=[2])
     try:
-        first_line = figure.axes[0].lines[0]  # the input shaft, drawn from x = 0
-        assert_allclose(first_line.get_xdata(), expected_input_positions(5.0), rtol=1e-14)
+        # the input shaft's line (its 15 nodes), drawn along the power path after the motor
+        # and its coupling: its positions from where it starts are the changed ones
+        line = next(x for x in figure.axes[0].lines if len(x.get_xdata()) == 15)
+        x = np.asarray(line.get_xdata())
+        assert_allclose(x - x[0], expected_input_positions(5.0), rtol=1e-14, atol=1e-14)
     finally:
         plt.close(figure)
 

@@ -14,7 +14,8 @@ The pipeline, one function a stage::
 
 The stages live in subpackages, each importing only those below it: :mod:`torvib.model`,
 :mod:`torvib.fe`, :mod:`torvib.analysis`, :mod:`torvib.sensitivities`, :mod:`torvib.tuning`,
-:mod:`torvib.forced`, then :mod:`torvib.plot` and :mod:`torvib.cli`.
+:mod:`torvib.forced`, then :mod:`torvib.plot`, :mod:`torvib.report` (``torvib.train_drawing``,
+``torvib.html_report``) and :mod:`torvib.cli`.
 """
 
 from .analysis import (
@@ -135,9 +136,17 @@ from .sensitivities import (
 from .transients import ElementPeak, Transient, TransientCheck, transient
 from .tuning import Change, Gaps, Tuning, Uncleared, exclusion_gaps, tune
 
+_REPORT_NAMES = ("Report", "html_report", "train_drawing")
+"""Public names of :mod:`torvib.report`, imported on first use (they bring the figures)."""
+
 
 def __getattr__(name: str):
-    """``__version__``, looked up on first use (the lookup scans the installed packages)."""
+    """``__version__``, looked up on first use (the lookup scans the installed packages);
+    the report's names, imported on first use."""
+    if name in _REPORT_NAMES:
+        from . import report
+
+        return getattr(report, name)
     if name != "__version__":
         raise AttributeError(f"module 'torvib' has no attribute {name!r}")
     from importlib.metadata import PackageNotFoundError, version
@@ -195,6 +204,7 @@ __all__ = [
     "Parameter",
     "ParameterDerivatives",
     "Pattern",
+    "Report",
     "ResistingTorque",
     "Resonance",
     "ResonanceCrossing",
@@ -241,6 +251,7 @@ __all__ = [
     "fixed_bands",
     "frequency_bands",
     "frf",
+    "html_report",
     "kinematics",
     "load",
     "loads",
@@ -264,6 +275,7 @@ __all__ = [
     "static_torques",
     "step_study",
     "torque_rows",
+    "train_drawing",
     "transient",
     "tune",
     "validate",

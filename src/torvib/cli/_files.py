@@ -120,6 +120,8 @@ def check_outputs(args: argparse.Namespace) -> None:
     inputs = [getattr(args, "model", None)]
     seen: list[tuple[str, Path]] = []
     for dest, (flag, what, suffixes) in OUTPUT_OPTIONS.items():
+        if dest == "output" and getattr(args, "output_kind", None) is not None:
+            what, suffixes = args.output_kind  # a command whose -o is not a model file
         text = getattr(args, dest, None)
         if not isinstance(text, str | type(None)):
             continue

@@ -19,7 +19,9 @@ import warnings
 
 from ..errors import ArgumentError, ModelError, ModelWarning
 from . import _files, common
+from . import draw as draw_command
 from . import modal as modal_command
+from . import report as report_command
 from . import resonance as resonance_command
 from . import response as response_command
 from . import sensitivity as sensitivity_command
@@ -27,7 +29,7 @@ from . import transient as transient_command
 from . import tune as tune_command
 
 COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
-            response_command, transient_command]
+            response_command, transient_command, draw_command, report_command]
 
 MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""

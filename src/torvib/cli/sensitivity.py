@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .common import mode_list, out, positive_int, save_figure, write_json
+from .common import mode_list, note, out, positive_int, save_pages, write_json
 
 if TYPE_CHECKING:
     from ..analysis import Modes
@@ -81,8 +81,11 @@ def add_parsers(subparsers: Any) -> None:
     p.add_argument("--shapes", action="store_true",
                    help="mode-shape sensitivities (Nelson's method) of the chosen modes")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    p.add_argument("--shared-scale", action="store_true",
+                   help="one sensitivity axis for every mode of the plot")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="bar chart of the relative sensitivities, one panel a mode")
+                   help="bar chart of the relative sensitivities, one panel a mode, every "
+                   "chosen mode (several pages: FILE.png, FILE-2.png, ...)")
     p.set_defaults(run=run_sensitivity)
 
 
@@ -406,9 +409,11 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     if args.json != "-":
         out("\n".join(text), args)
     if args.plot:
-        from ..plot import sensitivity_bars
+        from ..plot import sensitivity_pages
 
-        save_figure(sensitivity_bars(result, top=top), args.plot)
+        names = save_pages(sensitivity_pages(result, top=top, shared_scale=args.shared_scale),
+                           args.plot)
+        note(f"sensitivity chart: {len(names)} page(s): {', '.join(names)}")
     return 0
 
 
