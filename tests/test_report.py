@@ -16,7 +16,7 @@ from tests.report_tables import Tables, keyed
 from torvib.cli.main import main
 
 ORDER = ["drawing", "mass-elastic", "speeds", "frequencies", "mode-shapes", "interference",
-         "margins", "sensitivities", "forced"]
+         "margins", "sensitivities", "forced", "transient"]
 
 
 def test_header_contents_and_self_containment(example_report):
@@ -25,7 +25,7 @@ def test_header_contents_and_self_containment(example_report):
     assert r.sha256 == hashlib.sha256(MILL.read_bytes()).hexdigest()
     assert r.sha256 in page and str(MILL) in page and r.version in page
     assert "2026-01-01T00:00:00+00:00" in page and r.title in page
-    # the mill violates (sensitivities follow) and has loads (the forced response)
+    # the mill violates (sensitivities follow), has loads (the forced response) and a start-up
     assert [s for s, _ in r.sections] == ORDER
     for section, title in r.sections:
         assert f'href="#{section}"' in page and f'id="{section}"' in page and title in page
@@ -128,6 +128,26 @@ def test_forced_response_section_equals_the_stage(example_report):
         assert float(rows[e.name]["torque"][0]) == e.max_torque_amplitude
         assert float(rows[e.name]["speed"][0]) == e.speed_at_max_rpm
     assert ("Every check passes." in r.html) is forced.passed
+
+
+def test_transient_section_equals_the_stage(example_report):
+    # the compressor train has a transient section (a start-up) and two cases: one table per
+    # run, each holding torvib.transient's peaks of that run, exactly
+    path = EXAMPLES / "synchronous-compressor.yaml"
+    r = example_report(path)
+    model = torvib.load(path)
+    cases = (None, *model.transient.cases)
+    tables = Tables(r.html).tables
+    for i, case in enumerate(cases, start=1):
+        run = torvib.transient(model, case=case)
+        rows = {row["attrs"]["data-element"]: keyed(row)
+                for row in tables[f"transient-table-{i}"]}
+        assert set(rows) == {e.name for e in run.elements}
+        for e in run.elements:
+            assert float(rows[e.name]["max"][0]) == e.max_torque
+            assert float(rows[e.name]["t_max"][0]) == e.time_of_max_s
+    assert "transient" in [section_id for section_id, _ in r.sections]
+    assert not any("transient" in note for note in r.notes)
 
 
 def test_every_section_is_a_builder_and_later_stages_plug_in(tmp_path):

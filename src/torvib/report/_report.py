@@ -320,12 +320,47 @@ def forced_section(ctx: Context) -> Section | None:
 
 
 def transient_section(ctx: Context) -> Section | None:
-    """Transients (the model's ``transient`` section): the stage's extension point."""
-    if getattr(ctx.model, "transient", None) in (None, {}, ()):
+    """Transients, where the model has a ``transient`` section (:func:`torvib.transient`): for
+    the section itself and each of its ``cases``, the peak torque of every element with its
+    time and driver speed, reversals, fatigue and the limit checks, and the run's figure."""
+    spec = getattr(ctx.model, "transient", None)
+    if spec is None:
         return None
-    ctx.notes.append("the model has a 'transient' section, but this torvib has no "
-                     "transient stage: the transient section is left out")
-    return None
+    from ..plot.transient import transient_history
+    from ..transients import transient
+
+    runs = []
+    for case in (None, *spec.cases):
+        result = transient(ctx.model, case=case)
+        title = "the section's run" if case is None else f"case '{case}'"
+        order = sorted(result.elements, key=lambda e: -max(abs(e.max_torque),
+                                                              abs(e.min_torque)))
+        rows = [{
+            "name": e.name, "kind": e.kind,
+            "max": tables.cell(e.max_torque, f"{e.max_torque / 1e3:.4g}"),
+            "t_max": tables.cell(e.time_of_max_s, f"{e.time_of_max_s:.3f}"),
+            "n_max": tables.cell(e.speed_at_max_rpm, f"{e.speed_at_max_rpm:.0f}"),
+            "min": tables.cell(e.min_torque, f"{e.min_torque / 1e3:.4g}"),
+            "reversals": tables.cell(float(e.reversals), f"{e.reversals}"),
+            "stress": tables.cell(None if e.max_stress is None else e.max_stress / 1e6,
+                                  None if e.max_stress is None else f"{e.max_stress / 1e6:.3g}"),
+            "damage": tables.cell(e.damage_per_event, None if e.damage_per_event is None
+                                  else f"{e.damage_per_event:.2g}"),
+            "events": tables.cell(e.allowable_events, None if e.allowable_events is None
+                                  else f"{e.allowable_events:.2g}"),
+        } for e in order]
+        checks = [{"element": c.element, "criterion": c.criterion,
+                   "value": tables.cell(c.value), "limit": tables.cell(c.limit), "ok": c.ok}
+                  for c in result.checks]
+        figure = ctx.figure(transient_history(result),
+                            f"Transient, {title}: the driver's speed, and the torques of the "
+                            f"most loaded elements against time and against speed.")
+        runs.append({"title": title, "case": case or "", "rows": rows, "checks": checks,
+                     "passed": all(c.ok for c in result.checks),
+                     "final_time": f"{result.final_time_s:.3f}",
+                     "stopped_by": result.stopped_by, "method": result.method,
+                     "damping": result.damping, "figures": [figure]})
+    return Section("transient", "Transients", "transient.html.j2", {"runs": runs})
 
 
 SECTIONS = [drawing_section, mass_elastic_section, speeds_section, frequencies_section,
