@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -199,6 +200,20 @@ def frf_table(result: FrequencyResponse, *, top: int | None = None) -> str:
     return "\n".join(lines)
 
 
+def _emit(args: argparse.Namespace, data: dict, table: Callable[[], str], figure: str,
+          result: object) -> None:
+    """--json, the table (unless the JSON goes to stdout), then --plot with the plot function
+    ``figure`` of :mod:`torvib.plot` (imported only when a plot is asked for)."""
+    if args.json:
+        write_json(data, args.json)
+    if args.json != "-":
+        out(table(), args)
+    if args.plot:
+        from .. import plot
+
+        save_figure(getattr(plot, figure)(result, top=args.top or 6), args.plot)
+
+
 def run_response(args: argparse.Namespace) -> int:
     from .. import load
     from ..errors import ModelError
@@ -212,24 +227,11 @@ def run_response(args: argparse.Namespace) -> int:
             raise ModelError("--speeds does not apply to --frf (give --frequencies)")
         h = frf(model, args.frf, _range(args.frequencies, "--frequencies",
                                         what="frequencies in Hz"))
-        if args.json:
-            write_json(frf_json(h), args.json)
-        if args.json != "-":
-            out(frf_table(h, top=args.top), args)
-        if args.plot:
-            from ..plot import frf_plot
-
-            save_figure(frf_plot(h, top=args.top or 6), args.plot)
+        _emit(args, frf_json(h), lambda: frf_table(h, top=args.top), "frf_plot", h)
         return 0
     speeds = None if args.speeds is None else _range(args.speeds, "--speeds",
                                                     what="speeds in rpm")
     result = response(model, speeds_rpm=speeds)
-    if args.json:
-        write_json(response_json(result), args.json)
-    if args.json != "-":
-        out(response_table(result, top=args.top), args)
-    if args.plot:
-        from ..plot import response_plot
-
-        save_figure(response_plot(result, top=args.top or 6), args.plot)
+    _emit(args, response_json(result), lambda: response_table(result, top=args.top),
+          "response_plot", result)
     return 1 if args.strict and not result.passed else 0
