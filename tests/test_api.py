@@ -4,10 +4,14 @@ Completeness is checked by the types: every torvib class named in the signature 
 fields of a public name is public itself (a user can import what a result holds).
 """
 
+import ast
 import dataclasses
 import importlib
 import importlib.metadata
+import subprocess
+import sys
 import typing
+from pathlib import Path
 
 import pytest
 
@@ -21,17 +25,52 @@ def isort_key(name: str) -> tuple[int, str]:
     return (0 if name.isupper() else 1 if name[:1].isupper() else 2, name)
 
 
-@pytest.mark.parametrize("module", ["torvib", *(f"torvib.{s}" for s in STAGES),
-                                    "torvib.plot", "torvib.errors"])
+LAZY = ["torvib", *(f"torvib.{s}" for s in [*STAGES, "forced", "transients"])]
+"""Packages whose names load on first use, from the imports of their stub ``__init__.pyi``."""
+
+
+def _stub(module: str) -> tuple[set[str], list[str], set[str]]:
+    """(names the stub imports, its ``__all__`` as written, the submodules it imports)."""
+    path = Path(importlib.import_module(module).__file__).with_suffix(".pyi")
+    imported, modules, written = set(), set(), []
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ImportFrom) and node.module:
+            imported |= {a.asname or a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            modules |= {a.name for a in node.names}
+        elif isinstance(node, ast.Assign) and node.targets[0].id == "__all__":
+            written = ast.literal_eval(node.value)
+    return imported, written, modules
+
+
+@pytest.mark.parametrize("module", [*LAZY, "torvib.plot", "torvib.errors"])
 def test_all_is_sorted_and_exists(module):
     mod = importlib.import_module(module)
     names = list(getattr(mod, "__all__", []))
     if module == "torvib.errors":
         assert not names  # errors.py has no __all__: its three classes are public
         return
+    if module in LAZY:  # the order is the stub's (type checkers read it), the names agree
+        imported, written, modules = _stub(module)
+        assert set(names) == imported | modules | ({"__version__"} & set(written))
+        assert set(written) == imported | ({"__version__"} & set(written))
+        names = written
     assert names == sorted(set(names), key=isort_key)
     for name in names:
         assert hasattr(mod, name), f"{module}.{name}"
+
+
+def test_import_torvib_loads_no_stage():
+    # every public name is looked up on first use: a fresh interpreter shows none loaded
+    code = ("import sys, torvib\n"
+            "print(sorted(m for m in sys.modules if m.startswith('torvib.')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
+    code = "import torvib\nprint(torvib.analysis.modal is torvib.modal, torvib.fe.__name__)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.split() == ["True", "torvib.fe"]
 
 
 @pytest.mark.parametrize("stage", STAGES)
@@ -87,8 +126,9 @@ class _Lenient(dict):
 
 
 def test_every_type_a_public_name_refers_to_is_public():
-    names = _Lenient(vars(torvib))
-    missing, seen, todo = [], set(), [getattr(torvib, n) for n in torvib.__all__]
+    todo = [getattr(torvib, n) for n in torvib.__all__]  # loads each name (lazy)
+    names = _Lenient({n: getattr(torvib, n) for n in torvib.__all__})
+    missing, seen = [], set()
     while todo:
         obj = todo.pop()
         if id(obj) in seen or not (callable(obj) or dataclasses.is_dataclass(obj)):

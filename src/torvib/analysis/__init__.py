@@ -1,48 +1,6 @@
 """Analyses of the assembled system: modes, mode pairing, excitations, resonance, bands."""
 
-from ._bands import FrequencyBands, fixed_bands, frequency_bands
-from ._conditioning import Conditioning
-from ._damped import DampedModes, damped_modes
-from ._excitations import ExcitationLine, Excitations, excitations
-from ._modal import Modes, modal
-from ._modal_damping import ModalDamping, modal_damping
-from ._pairing import mac, pair_modes, paired_mac
-from ._resonance import (
-    Crossing,
-    LeftOut,
-    ModeCheck,
-    Resonance,
-    check,
-    crossings,
-    passes,
-    resonance,
-    separation_margin,
-)
+import lazy_loader as _lazy
 
-__all__ = [
-    "Conditioning",
-    "Crossing",
-    "DampedModes",
-    "ExcitationLine",
-    "Excitations",
-    "FrequencyBands",
-    "LeftOut",
-    "ModalDamping",
-    "ModeCheck",
-    "Modes",
-    "Resonance",
-    "check",
-    "crossings",
-    "damped_modes",
-    "excitations",
-    "fixed_bands",
-    "frequency_bands",
-    "mac",
-    "modal",
-    "modal_damping",
-    "pair_modes",
-    "paired_mac",
-    "passes",
-    "resonance",
-    "separation_margin",
-]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,33 +1,7 @@
 """The finite-element model: element coefficients, layout, assembly of M and K, damping
 matrices C and H, element torques, kinematics, static torques."""
 
-from ._assembly import Element, System, Triplets, assemble, coefficients
-from ._damping import (
-    DampingMatrices,
-    TorqueRows,
-    damping_coefficients,
-    damping_matrices,
-    torque_rows,
-)
-from ._kinematics import Kinematics, kinematics
-from ._layout import Pattern, Structure
-from ._static import StaticTorques, static_torques
+import lazy_loader as _lazy
 
-__all__ = [
-    "DampingMatrices",
-    "Element",
-    "Kinematics",
-    "Pattern",
-    "StaticTorques",
-    "Structure",
-    "System",
-    "TorqueRows",
-    "Triplets",
-    "assemble",
-    "coefficients",
-    "damping_coefficients",
-    "damping_matrices",
-    "kinematics",
-    "static_torques",
-    "torque_rows",
-]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,26 +1,7 @@
 """Damped steady-state forced response: vibratory torque and stress in every element, checks
 against limits, frequency response functions (dynamics.md 2-4)."""
 
-from ._frf import frf
-from ._loads import HarmonicLoad
-from ._response import response
-from ._results import (
-    Contribution,
-    ElementResponse,
-    FrequencyResponse,
-    LimitCheck,
-    ResonanceCrossing,
-    Response,
-)
+import lazy_loader as _lazy
 
-__all__ = [
-    "Contribution",
-    "ElementResponse",
-    "HarmonicLoad",
-    "LimitCheck",
-    "FrequencyResponse",
-    "ResonanceCrossing",
-    "Response",
-    "frf",
-    "response",
-]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

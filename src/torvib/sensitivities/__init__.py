@@ -1,24 +1,6 @@
 """Eigenfrequency sensitivities: element derivatives, analytic, clusters, numerical, Nelson."""
 
-from ._analytic import Sensitivity, StepStudy, relative_difference, sensitivity, step_study
-from ._clusters import Cluster, clusters, find_clusters
-from ._derivatives import ParameterDerivatives, parameter_derivatives
-from ._nelson import ShapeSensitivity, shape_sensitivity
-from ._numerical import complex_step, finite_differences
+import lazy_loader as _lazy
 
-__all__ = [
-    "Cluster",
-    "ParameterDerivatives",
-    "Sensitivity",
-    "ShapeSensitivity",
-    "StepStudy",
-    "clusters",
-    "complex_step",
-    "find_clusters",
-    "finite_differences",
-    "parameter_derivatives",
-    "relative_difference",
-    "sensitivity",
-    "shape_sensitivity",
-    "step_study",
-]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -4,9 +4,7 @@ One function, :func:`transient`, integrates a model's ``transient`` section and 
 frozen :class:`Transient`.
 """
 
-from ._fatigue import allowable_events, cycles, damage, turning_points
-from ._result import ElementPeak, Transient, TransientCheck
-from ._run import transient
+import lazy_loader as _lazy
 
-__all__ = ["ElementPeak", "Transient", "TransientCheck", "allowable_events", "cycles", "damage",
-           "transient", "turning_points"]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

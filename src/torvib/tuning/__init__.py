@@ -1,7 +1,6 @@
 """Tuning design parameters so that eigenfrequencies leave the resonance bands."""
 
-from ._problem import Gaps, exclusion_gaps
-from ._results import Change, Tuning, Uncleared
-from ._tune import tune
+import lazy_loader as _lazy
 
-__all__ = ["Change", "Gaps", "Tuning", "Uncleared", "exclusion_gaps", "tune"]
+# Each name is imported on first use, from the module its stub __init__.pyi names.
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

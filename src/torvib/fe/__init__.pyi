@@ -1,0 +1,33 @@
+"""Type stub of :mod:`torvib.fe`: the names its ``__init__.py`` loads on first use
+(lazy_loader.attach_stub reads the imports below; type checkers read them all)."""
+
+from ._assembly import Element, System, Triplets, assemble, coefficients
+from ._damping import (
+    DampingMatrices,
+    TorqueRows,
+    damping_coefficients,
+    damping_matrices,
+    torque_rows,
+)
+from ._kinematics import Kinematics, kinematics
+from ._layout import Pattern, Structure
+from ._static import StaticTorques, static_torques
+
+__all__ = [
+    "DampingMatrices",
+    "Element",
+    "Kinematics",
+    "Pattern",
+    "StaticTorques",
+    "Structure",
+    "System",
+    "TorqueRows",
+    "Triplets",
+    "assemble",
+    "coefficients",
+    "damping_coefficients",
+    "damping_matrices",
+    "kinematics",
+    "static_torques",
+    "torque_rows",
+]
