@@ -27,3 +27,17 @@ def test_number_formats_say_what_they_are():
     assert percent(0.449) == "45%"  # an energy share
     assert margin_percent(0.1) == "10 %"  # a separation margin as the model file writes it
     assert signed_percent(-0.0153) == "-1.53%"  # a mode's signed margin
+
+
+@pytest.mark.parametrize("argv", [
+    ["modal", "m.yaml", "--modes", "5", "--json", "-"], ["check", "m.yaml"],
+    ["resonance", "m.yaml"], ["sensitivity", "m.yaml", "--method", "central", "--top", "3"],
+    ["tune", "m.yaml", "--modes", "2-3"], ["response", "m.yaml"], ["transient", "m.yaml"],
+    ["draw", "m.yaml", "-o", "x.png"], ["report", "m.yaml", "-o", "x.html"]])
+def test_a_parser_built_for_one_command_reads_it_as_the_full_parser_does(argv):
+    # the CLI builds only the named sub-command's arguments (start-up time); the invariant:
+    # the same namespace as the parser of every command
+    full, alone = build_parser().parse_args(argv), build_parser(argv).parse_args(argv)
+    assert vars(alone) == vars(full)
+    one = build_parser(argv)._subparsers._group_actions[0].choices  # noqa: SLF001
+    assert argv[0] in one and len(one) <= 2

@@ -31,6 +31,12 @@ from . import tune as tune_command
 COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
             response_command, transient_command, draw_command, report_command]
 
+OWNER = {"modal": modal_command, "check": modal_command, "resonance": resonance_command,
+         "sensitivity": sensitivity_command, "tune": tune_command,
+         "response": response_command, "transient": transient_command,
+         "draw": draw_command, "report": report_command}
+"""The module that defines each sub-command's arguments."""
+
 MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""
 
@@ -57,7 +63,10 @@ class _Version(argparse.Action):
         parser.exit()
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of the ``torvib`` command: every sub-command, or, where ``argv`` names one,
+    that sub-command alone (building the others' arguments would cost start-up time, and
+    some of their defaults come from library modules the command never needs)."""
     parser = _Parser(
         prog="torvib",
         description="Torsional vibration of geared drivetrains: modal analysis, resonance, "
@@ -65,7 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for command in COMMANDS:
+    name = next((a for a in argv or [] if not a.startswith("-")), None)
+    for command in [OWNER[name]] if name in OWNER else COMMANDS:
         command.add_parsers(subparsers)
     for sub in subparsers.choices.values():
         _add_force(sub)
@@ -170,7 +180,8 @@ def run(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status (also used by the console script)."""
     try:
-        parser = build_parser()
+        argv = sys.argv[1:] if argv is None else argv
+        parser = build_parser(argv)
         args = parser.parse_args(argv)  # a usage error: one line, SystemExit(2)
         return run(args)
     except KeyboardInterrupt:
