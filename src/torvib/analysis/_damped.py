@@ -1,17 +1,26 @@
 """Damped modes: the complex eigenproblem (lambda^2 M + lambda C + K + i H) x = 0.
 
 C holds every viscous damping (dampers, disks to the frame, springs' viscous part, Rayleigh
-and modal damping), H the hysteretic one. The quadratic problem is solved in state space,
-z = (x, lambda x):
+and modal damping), H the hysteretic one. The problem is solved in the coordinates of the
+undamped modes, x = Phi q with Phi^T M Phi = I and Phi^T K Phi = Omega^2:
 
-    [[0, I], [-(K + i H), -C]] z = lambda [[I, 0], [0, M]] z
+    (lambda^2 I + lambda Phi^T C Phi + Omega^2 + i Phi^T H Phi) q = 0
 
-which is exact for non-proportional damping. Each root with a positive imaginary part is a
-damped mode: damping ratio zeta = -Re(lambda) / |lambda|, damped natural frequency
-Im(lambda) / (2 pi). The roots are paired with the undamped modes by the mass-weighted MAC of
-their shapes (largest first). Models up to :data:`STATE_SPACE_LIMIT` DOF are solved in
-full; larger ones on the computed undamped modes (a Ritz projection: exact only where the
-damping couples no mode outside them).
+and, in state space, z = (q, lambda q), as the standard eigenproblem
+
+    [[0, I], [-(Omega^2 + i Phi^T H Phi), -Phi^T C Phi]] z = lambda z.
+
+Over the complete basis of a model (every mode computed, or computed here for a model up to
+:data:`STATE_SPACE_LIMIT` DOF) this is a change of coordinates: exact for non-proportional
+damping, and cheaper than the generalised problem in the physical DOFs. Where Phi^T C Phi and
+Phi^T H Phi are diagonal (classical damping: modal, Rayleigh, one loss factor everywhere) the
+modes decouple and each root comes from its own quadratic. Larger models are solved on the
+computed undamped modes (a Ritz projection: exact only where the damping couples no mode
+outside them).
+
+Each root with a positive imaginary part is a damped mode: damping ratio
+zeta = -Re(lambda) / |lambda|, damped natural frequency Im(lambda) / (2 pi). The roots are
+paired with the undamped modes by the mass-weighted MAC of their shapes (largest first).
 """
 
 from __future__ import annotations
@@ -23,6 +32,7 @@ import scipy.linalg
 
 from ..fe._damping import DampingMatrices, damping_matrices
 from ._modal import Modes
+from ._modal import modal as solve_modes
 from ._modal_damping import ModalDamping, _mass_times, modal_damping
 
 STATE_SPACE_LIMIT = 600
@@ -45,11 +55,13 @@ class DampedModes:
     damped_frequency_hz : numpy.ndarray
         Im(lambda) / (2 pi) [Hz].
     shapes : numpy.ndarray
-        Complex mode shapes ``n_dof x n_modes`` (zeros where there is no partner).
+        Complex mode shapes ``n_dof x n_modes``, each scaled to x^H M x = 1 with its largest
+        entry real and positive (zeros where there is no partner).
     pairing : numpy.ndarray
         MAC of each pair (0 where there is none).
     method : str
-        ``"state space"`` (exact) or ``"state space on the computed modes"`` (projected).
+        ``"state space"`` (exact: on the complete basis of undamped modes) or ``"state space
+        on the computed modes"`` (projected).
     """
 
     modes: Modes
@@ -80,20 +92,57 @@ def _assign(score: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows, dtype=np.intp), np.array(cols, dtype=np.intp)
 
 
-def _total_damping(modes: Modes, matrices: DampingMatrices, modal: ModalDamping | None):
-    c, h = matrices.dense()
+CLASSICAL_TOL = 1e-10
+"""Largest coupling term of Phi^T C Phi and Phi^T H Phi, relative to their largest diagonal
+term, that still counts as classical damping (the modes then decouple; the roots are the
+coupled problem's to about that relative size)."""
+
+
+def _projected(basis: np.ndarray, system, matrices: DampingMatrices,
+               modal: ModalDamping | None) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi^T C Phi, Phi^T H Phi) of a basis of mass-normalised modes."""
+    if system.n_dof <= 1500:  # a small model keeps to dense products (no scipy.sparse)
+        c, h = matrices.dense()
+        c_q, h_q = basis.T @ (c @ basis), basis.T @ (h @ basis)
+    else:
+        c_q = basis.T @ (matrices.viscous @ basis)
+        h_q = basis.T @ (matrices.hysteretic @ basis)
     if modal is not None:
-        c = c + modal.matrix()
-    return c, h
+        c_q = c_q + basis.T @ modal.apply(basis)
+    # symmetric up to round-off; keeping them so keeps the classical test honest
+    return (c_q + c_q.T) / 2, (h_q + h_q.T) / 2
 
 
-def _roots(k, m, c):
-    n = k.shape[0]
-    eye, zero = np.eye(n), np.zeros((n, n))
-    a = np.block([[zero, eye], [-k, -c]])
-    b = np.block([[eye, zero], [zero, m]])
-    values, vectors = scipy.linalg.eig(a.astype(complex), b.astype(complex),
-                                       check_finite=False)
+def _decoupled(c: np.ndarray, h: np.ndarray) -> bool:
+    """Whether both matrices are diagonal to :data:`CLASSICAL_TOL`."""
+    for a in (c, h):
+        scale = float(np.max(np.abs(np.diag(a)), initial=0.0))
+        off = a - np.diag(np.diag(a))
+        if np.any(off) and float(np.max(np.abs(off))) > CLASSICAL_TOL * scale:
+            return False
+    return True
+
+
+def _roots(omega2: np.ndarray, c: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Roots lambda and modal vectors q (``n x 2n``) of (lambda^2 + lambda c + omega2 + i h) q
+    = 0, c and h given in modal coordinates."""
+    n = len(omega2)
+    hysteretic = bool(np.any(h))
+    if _decoupled(c, h):
+        # lambda^2 + c_r lambda + (omega_r^2 + i h_r) = 0, one mode at a time; the larger
+        # root by the principal square root, the other from the product (no cancellation)
+        c_r, k_r = np.diag(c), omega2 + 1j * np.diag(h)
+        first = (-c_r - np.sqrt(c_r.astype(complex) ** 2 - 4 * k_r)) / 2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            second = np.where(first != 0, k_r / first, -c_r - first)
+        values = np.concatenate([first, second])
+        vectors = np.hstack([np.eye(n), np.eye(n)]).astype(complex)
+        return values, vectors
+    a = np.zeros((2 * n, 2 * n), dtype=complex if hysteretic else float)
+    a[:n, n:] = np.eye(n)
+    a[n:, :n] = -(np.diag(omega2) + 1j * h if hysteretic else np.diag(omega2))
+    a[n:, n:] = -c
+    values, vectors = scipy.linalg.eig(a, overwrite_a=True, check_finite=False)
     return values, vectors[:n]
 
 
@@ -116,23 +165,22 @@ def damped_modes(modes: Modes, *, matrices: DampingMatrices | None = None,
     if modal is None and system.model.damping.has_modal:
         modal = modal_damping(modes)
     n, count = system.n_dof, len(modes.eigenvalues)
-    if n <= STATE_SPACE_LIMIT:
-        k, m = system.dense()
-        c, h = _total_damping(modes, matrices, modal)
-        values, shapes = _roots(k + 1j * h, m, c)
-        method = "state space"
-    else:
-        phi = modes.shapes
-        c = phi.T @ (matrices.viscous @ phi)
-        if modal is not None:
-            c = c + phi.T @ modal.apply(phi)
-        h = phi.T @ (matrices.hysteretic @ phi)
-        values, reduced = _roots(np.diag(modes.eigenvalues) + 1j * h, np.eye(count), c)
-        shapes = phi @ reduced
-        method = "state space on the computed modes"
+    basis = modes
+    if count < system.n_free and system.n_free <= STATE_SPACE_LIMIT:
+        basis = solve_modes(system, solver="dense")  # complete: an exact change of DOFs
+    complete = len(basis.eigenvalues) == system.n_free
+    c, h = _projected(basis.shapes, system, matrices, modal)
+    values, reduced = _roots(basis.eigenvalues, c, h)
+    method = "state space" if complete else "state space on the computed modes"
     scale = np.sqrt(max(float(np.max(modes.eigenvalues)), 1.0))
     oscillating = np.flatnonzero(np.isfinite(values) & (values.imag > 1e-9 * scale))
-    values, shapes = values[oscillating], shapes[:, oscillating]
+    values, reduced = values[oscillating], reduced[:, oscillating]
+    # x^H M x = q^H q = 1 on the M-orthonormal basis; the largest entry real and positive
+    reduced = reduced / np.linalg.norm(reduced, axis=0)
+    shapes = basis.shapes @ reduced
+    if shapes.size:
+        peaks = shapes[np.argmax(np.abs(shapes), axis=0), np.arange(shapes.shape[1])]
+        shapes = shapes * (np.abs(peaks) / peaks)
     flexible = np.flatnonzero(~modes.rigid)
     out_values = np.full(count, np.nan + 0j)
     out_shapes = np.zeros((n, count), dtype=complex)
