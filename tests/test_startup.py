@@ -57,6 +57,15 @@ def _cli(*args: str) -> str:
 def test_import_torvib_is_light():
     loaded = _modules_after("import torvib")
     assert sorted(loaded & set(NEVER + DENSE_PATH_SPARES + ("pint", "yaml"))) == []
+    # every name loads on first use: no stage, not even numpy or scipy
+    assert sorted(m for m in loaded if m.startswith(("torvib.", "numpy", "scipy"))) == []
+
+
+def test_modal_loads_only_the_stages_it_runs():
+    loaded = _modules_after(_cli("modal", str(MILL)))
+    stages = {m.split(".")[1] for m in loaded if m.startswith("torvib.")}
+    assert stages == {"cli", "errors", "model", "fe", "analysis"}
+    assert "torvib.analysis._resonance" not in loaded  # nor the analyses it does not run
 
 
 def test_modal_on_the_example_takes_the_dense_path_only():
@@ -78,6 +87,9 @@ def test_check_and_version_stay_light():
     assert sorted(loaded & set(NEVER + ("scipy.sparse",))) == []
     version = subprocess.run([sys.executable, "-m", "torvib", "--version"],
                              capture_output=True, text=True, check=True)
+    loaded = _modules_after("from torvib.cli import main\ntry:\n    main(['--version'])\n"
+                            "except SystemExit:\n    pass")
+    assert "torvib.cli.sensitivity" in loaded and "scipy" not in loaded  # every parser built
     import torvib
 
     assert version.stdout.strip() == f"torvib {torvib.__version__}"

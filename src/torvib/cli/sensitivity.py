@@ -44,8 +44,7 @@ def _number(text: str, *, allow_zero: bool, below: float | None = None) -> float
 
 
 def add_parsers(subparsers: Any) -> None:
-    from ..sensitivities._analytic import METHODS
-    from ..sensitivities._clusters import CLUSTER_TOL
+    from ..sensitivities._options import CLUSTER_TOL, METHODS
 
     p = subparsers.add_parser(
         "sensitivity", help="sensitivities of the eigenfrequencies to the design parameters",
@@ -223,7 +222,8 @@ def scaled_steps(modes: Modes, analytic: Sensitivity, method: str,
     """
     from types import SimpleNamespace
 
-    from ..sensitivities._analytic import DEFAULT_STEP, SENSITIVITY_FLOOR, sensitivity
+    from ..sensitivities._analytic import SENSITIVITY_FLOOR, sensitivity
+    from ..sensitivities._options import DEFAULT_STEP
 
     default = DEFAULT_STEP[method]
     noise = _noise(modes, analytic)[:, None]

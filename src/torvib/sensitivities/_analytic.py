@@ -40,24 +40,13 @@ from ..model._records import Tabular
 from ..model._types import Model
 from . import _numerical as numerical
 from ._clusters import (
-    CLUSTER_TOL,
     Cluster,
     cluster_pairs,
     eigenspace_derivatives,
     find_clusters,
 )
 from ._derivatives import frequency_derivatives, parameter_derivatives
-
-METHODS = ("analytic", "forward", "central", "complex-step")
-
-DEFAULT_STEP = {"forward": 1e-6, "central": 1e-4, "complex-step": 1e-20}
-"""Relative parameter step of each numerical method (Delta p = step |p|, or step where p=0).
-
-The eigenvalues carry a relative round-off error e of about 1e-12 (eps times the spread of
-the model's eigenvalues), so the total error of a difference is smallest near e^(1/2) for
-forward and e^(1/3) for central differences (truncation O(step), O(step^2)); the complex
-step subtracts nothing and takes any tiny step.
-"""
+from ._options import CLUSTER_TOL, DEFAULT_STEP, METHODS
 
 
 @dataclass(frozen=True, eq=False)

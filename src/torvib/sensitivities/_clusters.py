@@ -14,9 +14,7 @@ import numpy as np
 
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
-
-CLUSTER_TOL = 1e-3
-"""Default relative frequency gap below which neighbouring modes form a cluster."""
+from ._options import CLUSTER_TOL
 
 
 @dataclass(frozen=True, eq=False)

@@ -24,8 +24,9 @@ from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
 from ._analytic import choose_modes, choose_parameters
-from ._clusters import CLUSTER_TOL, find_clusters
+from ._clusters import find_clusters
 from ._derivatives import parameter_derivatives
+from ._options import CLUSTER_TOL
 
 
 @dataclass(frozen=True, eq=False)
