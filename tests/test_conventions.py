@@ -110,3 +110,15 @@ def test_pinion_on_the_ground_follows_the_driven_ring():
     assert_allclose(speeds.gear_speed_rpm("inner.wheel"), 1200.0, rtol=1e-15)
     assert_allclose(speeds.gear_speed_rpm("inner.pinion"), 4800.0, rtol=1e-15)
     assert_allclose(speeds.mesh_frequency_hz()["inner"], 1600.0, rtol=1e-15)
+
+
+def test_energy_shares_rank_largest_first_and_twins_by_name():
+    # the modal table's order: largest share first; shares equal to 1e-9 of the largest (twin
+    # branches, equal but for round-off) by name, so that every run lists them alike
+    from torvib.analysis._modal import ranked_by_share
+
+    names = ["girth_b", "pinion", "girth_a", "motor", "zero"]
+    shares = [0.3 + 1e-13, 0.1, 0.3, 0.3 - 2e-3, 0.0]
+    assert ranked_by_share(shares, names) == [2, 0, 3, 1, 4]
+    assert ranked_by_share([0.0, 0.0], ["b", "a"]) == [1, 0]  # all zero: by name
+    assert ranked_by_share([], []) == []

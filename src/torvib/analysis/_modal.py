@@ -166,7 +166,9 @@ def ranked_by_share(shares: ArrayLike, names: Sequence[str]) -> list[int]:
     shares = np.asarray(shares, dtype=float)
     scale = float(np.max(np.abs(shares))) if shares.size else 0.0
     key = np.round(shares / scale, 9) if scale > 0 else shares
-    return sorted(range(len(shares)), key=lambda i: (-key[i], names[i]))
+    by_name = np.empty(len(shares), dtype=np.intp)  # each name's place in name order
+    by_name[np.argsort(np.asarray(names, dtype=str), kind="stable")] = np.arange(len(shares))
+    return np.lexsort((by_name, -key)).tolist()
 
 
 def _rigid_basis(system: System, mass=None) -> np.ndarray:

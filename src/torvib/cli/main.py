@@ -13,28 +13,21 @@ Every output file is checked before the command's work starts (:mod:`torvib.cli.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import warnings
 
 from ..errors import ArgumentError, ModelError, ModelWarning
 from . import _files, common
-from . import draw as draw_command
-from . import modal as modal_command
-from . import report as report_command
-from . import resonance as resonance_command
-from . import response as response_command
-from . import sensitivity as sensitivity_command
-from . import transient as transient_command
-from . import tune as tune_command
 
-COMMANDS = [modal_command, resonance_command, sensitivity_command, tune_command,
-            response_command, transient_command, draw_command, report_command]
+COMMANDS = ["modal", "resonance", "sensitivity", "tune", "response", "transient", "draw",
+            "report"]
+"""The modules of :mod:`torvib.cli` that define the sub-commands, in the order of --help."""
 
-OWNER = {"modal": modal_command, "check": modal_command, "resonance": resonance_command,
-         "sensitivity": sensitivity_command, "tune": tune_command,
-         "response": response_command, "transient": transient_command,
-         "draw": draw_command, "report": report_command}
+OWNER = {"modal": "modal", "check": "modal", "resonance": "resonance",
+         "sensitivity": "sensitivity", "tune": "tune", "response": "response",
+         "transient": "transient", "draw": "draw", "report": "report"}
 """The module that defines each sub-command's arguments."""
 
 MAX_MESSAGE = 2000
@@ -75,8 +68,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     name = next((a for a in argv or [] if not a.startswith("-")), None)
-    for command in [OWNER[name]] if name in OWNER else COMMANDS:
-        command.add_parsers(subparsers)
+    for module in [OWNER[name]] if name in OWNER else COMMANDS:
+        importlib.import_module(f"{__package__}.{module}").add_parsers(subparsers)
     for sub in subparsers.choices.values():
         _add_force(sub)
     return parser
