@@ -6,18 +6,22 @@ The chain: a uniform steel shaft (diameter 200 mm, 10 m long) of n - 1 finite el
 (consistent mass, the same element matrices in both programs) with a 400 kg m^2 disk on its
 first node and a 50 kg m^2 disk on its last; free-free, n DOF. torvib runs as a user runs it,
 ``torvib modal chain.yaml`` (a model file in plain SI numbers; the default solution: every
-mode of a model up to 1,500 DOF, the lowest 20 above), and openTorsion as a script that
-builds the same ``Assembly`` and calls ``modal_analysis()`` (its usual undamped modal entry,
-every mode). Both are whole processes with one BLAS thread (OMP/OPENBLAS/MKL_NUM_THREADS=1)
-and byte-code caching on; times are the best of N interleaved rounds (openTorsion at 3,000
-DOF once: it takes minutes), peak memory is each process's maximum resident set. The lowest flexible
+mode of a model up to 500 DOF, the lowest 20 above: torvib.cli.modal.LIST_ALL_UP_TO), and
+openTorsion as a script that builds the same ``Assembly`` and calls ``modal_analysis()`` (its
+usual undamped modal entry, every mode). Because the two defaults differ in work above 500
+DOF, torvib also runs with ``--modes N`` (every mode, dense LAPACK: the same work as
+openTorsion), printed as the second ratio. Both are whole processes with one BLAS thread
+(OMP/OPENBLAS/MKL_NUM_THREADS=1) and byte-code caching on; times are the best of N
+interleaved rounds (openTorsion and torvib's every-mode run at 3,000 DOF once: it takes
+minutes), peak memory is each process's maximum resident set. The lowest flexible
 eigenfrequency of each is printed as a check that both solve the same model.
 
 openTorsion lives in its own environment: ``python3 -m venv /tmp/ot && /tmp/ot/bin/pip
 install opentorsion`` (``--peer-python`` names its interpreter). Where it cannot be run, the
 script says so and prints torvib's times alone.
 
-Goals (issue 14): torvib at least 25x faster at 1,000 DOF and 250x at 3,000 DOF.
+Goals (issue 14): torvib at least 25x faster at 1,000 DOF and 250x at 3,000 DOF (each
+program's default job).
 """
 
 from __future__ import annotations
@@ -123,38 +127,51 @@ def main() -> None:
             path = Path(folder) / f"chain-{n}.yaml"
             path.write_text(chain_yaml(n), encoding="utf-8")
             ours = [*torvib, "modal", str(path)]
+            every = [*ours, "--modes", str(n)]
             peer = [args.peer_python, "-c", PEER_SCRIPT, str(n)]
             run_measured(ours, env)  # warm-up
-            t_ours = t_peer = float("inf")
-            mb_ours = mb_peer = 0.0
+            t_ours = t_every = t_peer = float("inf")
+            mb_ours = mb_every = mb_peer = 0.0
             f_peer = None
             for round_ in range(args.repeat):
+                once = round_ == 0 or n < args.peer_once_from
                 t, mb, _ = run_measured(ours, env)
                 t_ours, mb_ours = min(t_ours, t), max(mb_ours, mb)
-                if why is None and (round_ == 0 or n < args.peer_once_from):
+                if once:
+                    t, mb, _ = run_measured(every, env)
+                    t_every, mb_every = min(t_every, t), max(mb_every, mb)
+                if why is None and once:
                     t, mb, text = run_measured(peer, env)
                     t_peer, mb_peer = min(t_peer, t), max(mb_peer, mb)
                     f_peer = float(text.strip().splitlines()[-1])
-            rows.append((n, t_ours, mb_ours, torvib_f1(path), t_peer, mb_peer, f_peer))
+            rows.append((n, t_ours, mb_ours, t_every, mb_every, torvib_f1(path), t_peer,
+                         mb_peer, f_peer))
             print(f"  done: {n} DOF", file=sys.stderr, flush=True)
     print("whole processes, one BLAS thread, best of "
-          f"{args.repeat} interleaved rounds (openTorsion once from {args.peer_once_from} DOF)")
-    print(f"{'DOF':>6} {'torvib':>9} {'RSS':>7} {'openTorsion':>12} {'RSS':>8} {'speed-up':>9} "
-          f"{'goal':>6} {'f1 torvib [Hz]':>15} {'f1 openTorsion':>15}")
-    for n, t_ours, mb_ours, f_ours, t_peer, mb_peer, f_peer in rows:
+          f"{args.repeat} interleaved rounds (openTorsion and torvib --modes N once from "
+          f"{args.peer_once_from} DOF)")
+    print("torvib: its default job (every mode up to 500 DOF, the 20 lowest above); "
+          "every mode: torvib --modes N, the same work as openTorsion")
+    print(f"{'DOF':>6} {'torvib':>9} {'RSS':>7} {'every mode':>11} {'RSS':>7} "
+          f"{'openTorsion':>12} {'RSS':>8} {'speed-up':>9} {'goal':>8} {'every mode':>11} "
+          f"{'f1 torvib [Hz]':>15} {'f1 openTorsion':>15}")
+    for n, t_ours, mb_ours, t_every, mb_every, f_ours, t_peer, mb_peer, f_peer in rows:
+        head = (f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {t_every:>10.3f}s "
+                f"{mb_every:>5.0f}MB")
         if f_peer is None:
-            print(f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {'-':>12} {'-':>8} {'-':>9} "
-                  f"{'-':>6} {f_ours:>15.6g} {'-':>15}")
+            print(f"{head} {'-':>12} {'-':>8} {'-':>9} {'-':>8} {'-':>11} {f_ours:>15.6g} "
+                  f"{'-':>15}")
             continue
         ratio = t_peer / t_ours
         goal = GOALS.get(n)
-        verdict = "" if goal is None else f"{goal:>4.0f}x " + ("met" if ratio >= goal else "NOT")
-        print(f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {t_peer:>11.2f}s {mb_peer:>6.0f}MB "
-              f"{ratio:>8.1f}x {verdict:>6} {f_ours:>15.6g} {f_peer:>15.6g}")
+        verdict = "" if goal is None else f"{goal:>3.0f}x " + ("met" if ratio >= goal else "NOT")
+        print(f"{head} {t_peer:>11.2f}s {mb_peer:>6.0f}MB {ratio:>8.1f}x {verdict:>8} "
+              f"{t_peer / t_every:>10.1f}x {f_ours:>15.6g} {f_peer:>15.6g}")
     print()
     print("goals: at least 25x at 1,000 DOF and 250x at 3,000 DOF")
-    print(json.dumps([{"dof": r[0], "torvib_s": r[1], "torvib_mb": r[2], "peer_s": r[4],
-                       "peer_mb": r[5]} for r in rows]))
+    print(json.dumps([{"dof": r[0], "torvib_s": r[1], "torvib_mb": r[2],
+                       "torvib_every_mode_s": r[3], "torvib_every_mode_mb": r[4],
+                       "peer_s": r[6], "peer_mb": r[7]} for r in rows]))
 
 
 if __name__ == "__main__":

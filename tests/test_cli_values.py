@@ -66,6 +66,42 @@ def test_modes_beyond_the_model_get_a_note(capsys, tmp_path):
     assert len(json.loads(target.read_text())["modes"]) == n
 
 
+def _chain_file(tmp_path, n_dof: int):
+    path = tmp_path / f"chain{n_dof}.yaml"
+    path.write_text(f"""name: chain
+materials: {{steel: {{shear_modulus: 80.8e9, density: 7850}}}}
+shafts: {{s: {{material: steel, sections: [{{length: 10, outer_diameter: 0.2,
+                                           elements: {n_dof - 1}}}]}}}}
+disks: {{motor: {{at: s.0, inertia: 400}}, load: {{at: s.{n_dof - 1}, inertia: 50}}}}
+""")
+    return path
+
+
+def test_a_large_model_gets_its_lowest_modes_and_a_note(capsys, tmp_path):
+    from torvib.analysis._modal import SPARSE_DEFAULT_MODES
+    from torvib.cli.modal import LIST_ALL_UP_TO
+
+    big, small = _chain_file(tmp_path, LIST_ALL_UP_TO + 1), _chain_file(tmp_path, LIST_ALL_UP_TO)
+    target = tmp_path / "m.json"
+    assert main(["modal", str(big), "--json", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert (f"note: the {SPARSE_DEFAULT_MODES} lowest of {LIST_ALL_UP_TO + 1} modes" in err
+            and "--modes N for more" in err)
+    big_modes = json.loads(target.read_text())["modes"]
+    assert len(big_modes) == SPARSE_DEFAULT_MODES
+    # the same lowest frequencies as the dense solution of every mode (an independent solver)
+    assert main(["modal", str(big), "--modes", str(LIST_ALL_UP_TO + 1), "--json", str(target),
+                 "--force"]) == 0
+    assert "note" not in capsys.readouterr().err
+    every = json.loads(target.read_text())["modes"]
+    assert len(every) == LIST_ALL_UP_TO + 1
+    for ours, dense in zip(big_modes[1:], every[1:SPARSE_DEFAULT_MODES], strict=True):
+        assert ours["frequency_hz"] == pytest.approx(dense["frequency_hz"], rel=1e-9)
+    assert main(["modal", str(small), "--json", str(target), "--force"]) == 0
+    assert "note" not in capsys.readouterr().err
+    assert len(json.loads(target.read_text())["modes"]) == LIST_ALL_UP_TO
+
+
 def test_compare_steps_suit_an_ill_conditioned_parameter(tmp_path, capsys):
     # The compressor with a near-rigid disc coupling (1.6e12 N m/rad instead of 1.6e6): at
     # the default central step 1e-4 some values drown in round-off; --compare takes those

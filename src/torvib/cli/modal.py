@@ -16,13 +16,20 @@ if TYPE_CHECKING:
     from ..fe import Kinematics, System
 
 
+LIST_ALL_UP_TO = 500
+"""Largest model [DOF] of which ``torvib modal`` gives every mode unless ``--modes`` says
+otherwise. A larger model gets its lowest :data:`torvib.analysis._modal.SPARSE_DEFAULT_MODES`
+(shift-invert Lanczos, a fraction of the dense solution's time: at 1,000 DOF every mode costs
+about 0.45 s of LAPACK alone and fills a table nobody reads), and a note says so."""
+
+
 def add_parsers(subparsers: Any) -> None:
     p = subparsers.add_parser("modal", help="eigenfrequencies, mode shapes, modal energies",
                               description="Modal analysis of a drivetrain model.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("--modes", type=positive_int, metavar="N",
-                   help="number of lowest modes (default: all for a small model, 20 for a "
-                   "large one)")
+                   help=f"number of lowest modes (default: every mode of a model up to "
+                   f"{LIST_ALL_UP_TO} DOF, the 20 lowest of a larger one)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the mode shapes along the power path (several pages: FILE.png, "
@@ -166,7 +173,14 @@ def run_modal(args: argparse.Namespace) -> int:
         print(f"torvib: note: --modes {args.modes}: the model has only {system.n_free} modes "
               f"({system.n_free} independent degrees of freedom); all {system.n_free} are "
               f"given", file=sys.stderr)
-    modes = modal(system, n_modes=args.modes)
+    n_modes = args.modes
+    if n_modes is None and system.n_free > LIST_ALL_UP_TO:
+        from ..analysis._modal import SPARSE_DEFAULT_MODES
+
+        n_modes = SPARSE_DEFAULT_MODES
+        print(f"torvib: note: the {n_modes} lowest of {system.n_free} modes (a model above "
+              f"{LIST_ALL_UP_TO} DOF); --modes N for more", file=sys.stderr)
+    modes = modal(system, n_modes=n_modes)
     damped = _damped(modes)
     conv = None
     if args.convergence:

@@ -8,7 +8,6 @@ from __future__ import annotations
 import functools
 import json
 import re
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -148,13 +147,22 @@ def read(path: str | Path) -> dict:
     return parse_text(text, path.suffix.lower(), source=str(path))
 
 
+def _read_toml(text: str) -> dict:
+    import tomllib  # with the first TOML file
+
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"malformed TOML: {short_text(str(exc), 200)}") from None
+
+
 def parse_text(text: str, suffix: str, *, source: str) -> dict:
     """As :func:`read`, from text whose format the file suffix names (``.yaml``...)."""
     try:
         if suffix in (".yaml", ".yml"):
             data = _read_yaml(text)
         elif suffix == ".toml":
-            data = tomllib.loads(text)
+            data = _read_toml(text)
         elif suffix == ".json":
             data = _read_json(text) if text.strip() else None
         else:
@@ -163,8 +171,6 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
             )
     except ModelError as exc:
         raise exc.located(source=source, line=None) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"malformed TOML: {short_text(str(exc), 200)}", source=source) from None
     except json.JSONDecodeError as exc:
         raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
     except RecursionError:

@@ -16,7 +16,6 @@ from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _limits as limits
-from . import _transient as transient
 from . import _units as units
 from ._types import (
     Damper,
@@ -159,7 +158,7 @@ def _material(data, path: Path) -> Material:
         density=_value(data, "density", units.DENSITY, path),
         loss_factor=_value(data, "loss_factor", units.FRACTION, path, 0.0),
         allowable_shear_stress=_value(data, "allowable_shear_stress", units.STRESS, path),
-        fatigue=transient.fatigue(data["fatigue"], (*path, "fatigue"))
+        fatigue=_fatigue(data["fatigue"], (*path, "fatigue"))
         if data.get("fatigue") is not None else None,
     )
 
@@ -679,6 +678,19 @@ def explicit_units(data: object) -> bool:
     return value == "explicit"
 
 
+def _fatigue(data, path):
+    # the transient stage's classes load with the first model that has such a section
+    from . import _transient
+
+    return _transient.fatigue(data, path)
+
+
+def _transient(data):
+    from . import _transient
+
+    return _transient.transient(data)
+
+
 def model_from_dict(data: dict) -> Model:
     """Build a model from plain data laid out as a model file (see ``docs/model-file.md``).
 
@@ -737,7 +749,7 @@ def _model(data: dict) -> Model:
         if data.get("damping") is not None else Damping(),
         loads=_named(data, "loads", (), _load),
         parameter_groups=_groups(data),
-        transient=transient.transient(data["transient"])
+        transient=_transient(data["transient"])
         if data.get("transient") is not None else None,
     )
     return model

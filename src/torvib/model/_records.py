@@ -8,7 +8,6 @@ same as a pandas DataFrame (``pip install 'torvib[pandas]'``), and Jupyter shows
 
 from __future__ import annotations
 
-import html
 from typing import Any
 
 HTML_ROWS = 30
@@ -38,6 +37,8 @@ class Tabular:
         return pandas.DataFrame.from_records(self.records())
 
     def _repr_html_(self) -> str:
+        import html  # for notebooks only
+
         rows = self.records()
         head = list(rows[0]) if rows else []
 

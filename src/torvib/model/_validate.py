@@ -17,7 +17,6 @@ from ._limits import (
     short,
 )
 from ._nodes import Nodes, layout_key, number_nodes
-from ._transient import check_fatigue, check_transient
 from ._types import GROUND, Model, SpeedRange, TorqueLoad, Variable
 
 if TYPE_CHECKING:
@@ -577,10 +576,15 @@ def validate(model: Model) -> Nodes:
 
 
 def _transient(model: Model, nodes: Nodes) -> None:
+    # the transient stage's checks load with the first model that has such a section
     for name, material in model.materials.items():
         if material.fatigue is not None:
+            from ._transient import check_fatigue
+
             check_fatigue(material.fatigue, f"materials.{name}.fatigue")
     for name, spring in model.springs.items():
         _positive(spring.rated_torque, f"springs.{name}.rated_torque", "rated torque")
     if model.transient is not None:
+        from ._transient import check_transient
+
         check_transient(model.transient, model, lambda ref, path: nodes.resolve(ref, path=path))
