@@ -47,7 +47,8 @@ def _imports(path: Path) -> list[tuple[int, tuple[str, ...]]]:
 
 def _violations() -> list[str]:
     bad = []
-    for path in sorted(PACKAGE.rglob("*.py")):
+    # the stubs too: a package's __init__.pyi names what its __init__.py loads on first use
+    for path in sorted([*PACKAGE.rglob("*.py"), *PACKAGE.rglob("*.pyi")]):
         own = _stage(path.relative_to(PACKAGE).with_suffix("").parts)
         if own is None:  # torvib/__init__.py and __main__.py sit on top of everything
             continue
