@@ -117,8 +117,14 @@ def test_geared_pair_matches_its_reflected_equivalent():
     reference = np.sqrt(np.maximum(scipy.linalg.eigh(k, m, eigvals_only=True), 0)) / (2 * np.pi)
     modes = torvib.modal(torvib.assemble(geared_train(mesh_stiffness=1e16)))
     assert modes.rigid.tolist() == [True, False, False, False]
-    # The fourth mode is the mesh mode, far up; the others converge as k / k_mesh -> 0.
-    assert_allclose(modes.frequencies_hz[1:3], reference[1:3], rtol=1e-7)
+    # The fourth mode is the mesh mode, far up; the others converge as k / k_mesh -> 0 (here
+    # an error of about 1.4e-9). With a mesh 1e10 times stiffer than the springs, round-off
+    # takes over: any dense solver gives lambda to about eps * lambda_max, which torvib reports
+    # as the conditioning estimate (7e-7 here; reordering the DOFs moves the result by up to
+    # 3.4e-7 with scipy's sygvd and 4.6e-7 with Cholesky + syevd): the result lies within it.
+    assert modes.conditioning.error < 1e-6
+    assert_allclose(modes.frequencies_hz[1:3], reference[1:3],
+                    rtol=2e-9 + modes.conditioning.error)
     assert modes.frequencies_hz[3] > 100 * reference[2]
 
 

@@ -69,8 +69,9 @@ def test_modal_loads_only_the_stages_it_runs():
 
 
 def test_modal_on_the_example_takes_the_dense_path_only():
-    loaded = _modules_after(_cli("modal", str(MILL)))
-    assert "scipy.linalg" in loaded  # it did solve
+    loaded = _modules_after(_cli("modal", str(MILL)))  # (the CLI's status 0 is asserted)
+    # a small model is solved through NumPy's LAPACK: no SciPy at all
+    assert sorted(m for m in loaded if m.startswith("scipy")) == []
     # the example's unit strings are all common spellings (model/_units.COMMON_UNITS)
     assert sorted(loaded & set(NEVER + DENSE_PATH_SPARES + ("pint",))) == []
 
@@ -93,6 +94,27 @@ def test_check_and_version_stay_light():
     import torvib
 
     assert version.stdout.strip() == f"torvib {torvib.__version__}"
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.*")), ids=lambda p: p.name)
+def test_the_small_model_solver_agrees_with_scipy(path):
+    """Cholesky + syevd through NumPy against scipy.linalg.eigh (sygvd), an independent
+    driver: the eigenvalues to round-off of lambda_max, the vectors M-orthonormal."""
+    import scipy.linalg
+
+    import torvib
+    from torvib.analysis._modal import _eigh_small
+
+    system = torvib.assemble(torvib.load(path))
+    k, m = system.dense()
+    if system.constrained:
+        k, m = system.reduce(k), system.reduce(m)
+    ours, vectors = _eigh_small(k, m)
+    theirs = scipy.linalg.eigh(k, m, eigvals_only=True)
+    assert np.max(np.abs(ours - theirs)) <= 1e-13 * np.max(np.abs(theirs))
+    gram = vectors.T @ m @ vectors
+    assert np.max(np.abs(gram - np.eye(len(ours)))) < 1e-13
+    assert np.max(np.abs(k @ vectors - m @ vectors * ours)) <= 1e-12 * np.max(np.abs(ours))
 
 
 def test_bodies_union_find_matches_csgraph():

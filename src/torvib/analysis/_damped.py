@@ -28,7 +28,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from ..fe._damping import DampingMatrices, damping_matrices
 from ._modal import Modes
@@ -142,8 +141,9 @@ def _roots(omega2: np.ndarray, c: np.ndarray, h: np.ndarray) -> tuple[np.ndarray
     a[:n, n:] = np.eye(n)
     a[n:, :n] = -(np.diag(omega2) + 1j * h if hysteretic else np.diag(omega2))
     a[n:, n:] = -c
-    values, vectors = scipy.linalg.eig(a, overwrite_a=True, check_finite=False)
-    return values, vectors[:n]
+    # the standard problem: LAPACK's geev, through NumPy (no SciPy import for a small model)
+    values, vectors = np.linalg.eig(a)
+    return values.astype(complex), vectors[:n].astype(complex)
 
 
 def damped_modes(modes: Modes, *, matrices: DampingMatrices | None = None,

@@ -1,6 +1,7 @@
 """Undamped modal analysis (theory.md section 5): (K - lambda M) v = 0.
 
-Small models are solved densely (``scipy.linalg.eigh``, all modes); large ones by sparse
+Small models are solved densely (all modes: LAPACK's Cholesky reduction and divide and conquer,
+through NumPy up to :data:`SPARSE_FROM` DOF and ``scipy.linalg.eigh`` above); large ones by sparse
 shift-invert Lanczos (``scipy.sparse.linalg.eigsh``) for the lowest modes. Rigid-body modes
 (one per part not tied to the frame, lambda = 0) come from the model's topology, not from
 the round-off of a zero eigenvalue, so their count is exact and K may be singular.
@@ -13,7 +14,6 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
@@ -185,10 +185,29 @@ def _dense(system: System, n_modes: int):
     k, m = system.dense()
     if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
         k, m = system.reduce(k), system.reduce(m)
+    if n_modes == system.n_free and n_modes <= SPARSE_FROM:
+        return _eigh_small(k, m)
+    import scipy.linalg
+
     if n_modes == system.n_free:
         return scipy.linalg.eigh(k, m, driver="gvd", check_finite=False)
     return scipy.linalg.eigh(k, m, subset_by_index=(0, n_modes - 1), driver="gvx",
                              check_finite=False)
+
+
+def _eigh_small(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """K v = lambda M v by the steps of LAPACK's sygvd, through NumPy: M = L L^T, the
+    standard problem of L^-1 K L^-T by divide and conquer (syevd), v = L^-T y.
+
+    A small model then needs no SciPy, whose import costs more than the whole analysis; the
+    triangular solves go through LU (NumPy has no trsm), which for a few hundred DOF costs
+    less than that import. M must be positive definite, as for sygvd (LinAlgError if not).
+    """
+    lower = np.linalg.cholesky(m)
+    # L^-1 K, transposed (K symmetric): K L^-T; once more: L^-1 K L^-T
+    a = np.linalg.solve(lower, np.linalg.solve(lower, k).T)
+    values, y = np.linalg.eigh((a + a.T) / 2)
+    return values, np.linalg.solve(lower.T, y)
 
 
 def _sparse(system: System, n_modes: int):
