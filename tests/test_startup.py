@@ -86,6 +86,7 @@ def test_modal_on_a_plain_number_model_never_imports_pint(tmp_path):
 def test_check_and_version_stay_light():
     loaded = _modules_after(_cli("check", str(MILL)))
     assert sorted(loaded & set(NEVER + ("scipy.sparse",))) == []
+    assert "scipy" not in loaded  # its few checked modes come from the small-model solver
     version = subprocess.run([sys.executable, "-m", "torvib", "--version"],
                              capture_output=True, text=True, check=True)
     loaded = _modules_after("from torvib.cli import main\ntry:\n    main(['--version'])\n"

@@ -185,8 +185,9 @@ def _dense(system: System, n_modes: int):
     k, m = system.dense()
     if system.constrained:  # rigid joints: K_r = T^T K T, M_r = T^T M T
         k, m = system.reduce(k), system.reduce(m)
-    if n_modes == system.n_free and n_modes <= SPARSE_FROM:
-        return _eigh_small(k, m)
+    if system.n_free <= SPARSE_FROM:  # every mode, the lowest kept: cheaper than SciPy's import
+        values, vectors = _eigh_small(k, m)
+        return values[:n_modes], vectors[:, :n_modes]
     import scipy.linalg
 
     if n_modes == system.n_free:
