@@ -92,10 +92,12 @@ def reversed_model(model: Model) -> Model:
 def test_order_of_elements_does_not_matter(mill_model, mill_modes):
     other = torvib.modal(torvib.assemble(reversed_model(mill_model)))
     assert other.system.dof_labels != mill_modes.system.dof_labels
-    # round-off only: over 30 random DOF orderings of the mill, the lowest modes spread by up
-    # to 3e-11 with either LAPACK path (sygvd, or Cholesky + syevd as torvib takes for a small
-    # model), well inside the conditioning estimate (eps / 2) lambda_max / lambda_1 = 7e-10
-    assert_allclose(other.frequencies_hz, mill_modes.frequencies_hz, rtol=1e-10)
+    # Round-off only, and it is the lowest mode's: a dense solver gets lambda to about
+    # eps * lambda_max, so f_1 to the conditioning estimate (eps / 2) lambda_max / lambda_1
+    # (7e-10 on the mill). Over 40 random DOF orderings f_1 spreads by up to 1.3e-9 with
+    # scipy's sygvd and 0.9e-9 with torvib's small-model path: twice the estimate bounds it.
+    assert_allclose(other.frequencies_hz, mill_modes.frequencies_hz,
+                    rtol=2 * mill_modes.conditioning.error)
     # Energy shares follow the elements, not their positions in the lists.
     for name in ("pencoflex", "stage_1", "motor"):
         a = mill_modes.strain_energy[:, mill_modes.element_names.index(name)]

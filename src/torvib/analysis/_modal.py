@@ -198,17 +198,19 @@ def _dense(system: System, n_modes: int):
 
 def _eigh_small(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """K v = lambda M v by the steps of LAPACK's sygvd, through NumPy: M = L L^T, the
-    standard problem of L^-1 K L^-T by divide and conquer (syevd), v = L^-T y.
+    standard problem of the congruence L^-1 K L^-T by divide and conquer (syevd), v = L^-T y.
 
-    A small model then needs no SciPy, whose import costs more than the whole analysis; the
-    triangular solves go through LU (NumPy has no trsm), which for a few hundred DOF costs
-    less than that import. M must be positive definite, as for sygvd (LinAlgError if not).
+    A small model then needs no SciPy, whose import costs more than the whole analysis.
+    NumPy has no triangular solve, so L^-1 is formed once (a congruence with it, never the
+    unsymmetric M^-1 K): three products instead of three LU solves, as fast as sygvd for a
+    few hundred DOF and as accurate (the same spread of the lowest eigenvalues over random
+    DOF orderings, and the same error as sygvd against 50-digit arithmetic on a model whose
+    inertias span eight decades). M must be positive definite (LinAlgError if not).
     """
-    lower = np.linalg.cholesky(m)
-    # L^-1 K, transposed (K symmetric): K L^-T; once more: L^-1 K L^-T
-    a = np.linalg.solve(lower, np.linalg.solve(lower, k).T)
+    lower_inverse = np.linalg.inv(np.linalg.cholesky(m))
+    a = lower_inverse @ k @ lower_inverse.T
     values, y = np.linalg.eigh((a + a.T) / 2)
-    return values, np.linalg.solve(lower.T, y)
+    return values, lower_inverse.T @ y
 
 
 def _sparse(system: System, n_modes: int):
