@@ -32,7 +32,7 @@ import numpy as np
 from ..fe._damping import DampingMatrices, damping_matrices
 from ._modal import Modes
 from ._modal import modal as solve_modes
-from ._modal_damping import ModalDamping, _mass_times, modal_damping
+from ._modal_damping import ModalDamping, _mass_times, dense_products, modal_damping
 
 STATE_SPACE_LIMIT = 600
 """Largest model [DOF] whose damped modes come from the full state-space problem."""
@@ -100,7 +100,7 @@ coupled problem's to about that relative size)."""
 def _projected(basis: np.ndarray, system, matrices: DampingMatrices,
                modal: ModalDamping | None) -> tuple[np.ndarray, np.ndarray]:
     """(Phi^T C Phi, Phi^T H Phi) of a basis of mass-normalised modes."""
-    if system.n_dof <= 1500:  # a small model keeps to dense products (no scipy.sparse)
+    if dense_products(system):
         c, h = matrices.dense()
         c_q, h_q = basis.T @ (c @ basis), basis.T @ (h @ basis)
     else:

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError
-from ._modal import Modes
+from ._modal import DENSE_LIMIT, Modes
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,9 +54,15 @@ class ModalDamping:
             else self.factor @ (self.weights * (self.factor.T @ x))
 
 
+def dense_products(system) -> bool:
+    """Whether products with the system's matrices go dense: up to :data:`DENSE_LIMIT` DOF,
+    where the modes are solved densely too (no sparse matrix is built)."""
+    return system.n_dof <= DENSE_LIMIT
+
+
 def _mass_times(system, x: np.ndarray) -> np.ndarray:
     """M x: dense where the model is small (the dense path needs no sparse matrix)."""
-    if system.n_dof <= 1500:
+    if dense_products(system):
         return system.dense()[1] @ x
     return system.mass @ x
 

@@ -21,14 +21,13 @@ import warnings
 from ..errors import ArgumentError, ModelError, ModelWarning
 from . import _files, common
 
-COMMANDS = ["modal", "resonance", "sensitivity", "tune", "response", "transient", "draw",
-            "report"]
-"""The modules of :mod:`torvib.cli` that define the sub-commands, in the order of --help."""
-
 OWNER = {"modal": "modal", "check": "modal", "resonance": "resonance",
          "sensitivity": "sensitivity", "tune": "tune", "response": "response",
          "transient": "transient", "draw": "draw", "report": "report"}
-"""The module that defines each sub-command's arguments."""
+"""The module of :mod:`torvib.cli` that defines each sub-command, in the order of --help."""
+
+COMMANDS = list(dict.fromkeys(OWNER.values()))
+"""The modules that define the sub-commands, each once."""
 
 MAX_MESSAGE = 2000
 """Longest message printed [characters]; the middle of a longer one is cut out."""
