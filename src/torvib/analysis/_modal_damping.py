@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ModelError
+from ..fe._assembly import System
 from ._modal import DENSE_LIMIT, Modes
 
 
@@ -54,7 +55,7 @@ class ModalDamping:
             else self.factor @ (self.weights * (self.factor.T @ x))
 
 
-def dense_products(system) -> bool:
+def dense_products(system: System) -> bool:
     """Whether products with the system's matrices go dense: up to :data:`DENSE_LIMIT` DOF,
     where the modes are solved densely too (no sparse matrix is built)."""
     return system.n_dof <= DENSE_LIMIT
