@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from collections.abc import Sequence
@@ -104,6 +103,8 @@ def write_json(data: dict, target: str) -> None:
     """
     if "warnings" not in data:
         data = {**data, "warnings": model_warnings()}
+    import json  # here, not at the top: only a command writing JSON pays its import
+
     text = json.dumps(finite_json(data), indent=2, allow_nan=False) + "\n"
     output = approved(target)
     if output.path is None:

@@ -6,7 +6,6 @@ Only the syntax is handled here; :mod:`torvib.model._parse` turns the data into 
 from __future__ import annotations
 
 import functools
-import json
 import re
 from pathlib import Path
 from typing import Any
@@ -85,6 +84,7 @@ def _read_json(text: str):
     """JSON with the line of every key and item (Python's own scanner, its object and
     array parsers wrapped to record where each value starts), duplicate keys refused."""
     import bisect
+    import json  # with the first JSON file: every other command's start-up is spared it
     from json import decoder as _decoder
     from json import scanner as _scanner
 
@@ -129,7 +129,10 @@ def _read_json(text: str):
     parser.parse_object = parse_object
     parser.parse_array = parse_array
     parser.scan_once = scanner.py_make_scanner(parser)
-    return parser.decode(text)
+    try:
+        return parser.decode(text)
+    except json.JSONDecodeError as exc:
+        raise ModelError(f"malformed JSON: {exc.msg}", line=exc.lineno) from None
 
 
 def read(path: str | Path) -> dict:
@@ -171,8 +174,6 @@ def parse_text(text: str, suffix: str, *, source: str) -> dict:
             )
     except ModelError as exc:
         raise exc.located(source=source, line=None) from None
-    except json.JSONDecodeError as exc:
-        raise ModelError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) from None
     except RecursionError:
         # the parsers recurse per level; a file this deep is no model (limit: MAX_DEPTH)
         raise ModelError(f"the file nests far deeper than {MAX_DEPTH} levels",

@@ -6,7 +6,6 @@ order the shafts are listed, then one node per rigid body (a disk without ``at``
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
 
 from ..errors import ModelError
@@ -46,6 +45,8 @@ class Nodes:
             return self.stations[ref]
         if ref == GROUND:
             raise ModelError("'ground' is not a node here", path=path)
+        import difflib  # only for a reference that resolves to nothing: an error follows
+
         if ref.strip().lower() in ("frame", "earth") or difflib.get_close_matches(
                 ref.strip().lower(), [GROUND], cutoff=0.7):
             raise ModelError(f"'{ref}' is no node; the rigid frame is written 'ground' "

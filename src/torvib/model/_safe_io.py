@@ -12,7 +12,6 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
@@ -129,6 +128,8 @@ def write_atomic(path: str | Path, write: str | Callable[[IO[Any]], object], *,
 
         def write(stream):
             stream.write(text)
+
+    import tempfile  # 6 ms with shutil and random: paid by a command that writes a file
 
     folder = path.parent if str(path.parent) else Path(".")
     try:
