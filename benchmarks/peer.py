@@ -16,6 +16,11 @@ interleaved rounds (openTorsion and torvib's every-mode run at 3,000 DOF once: i
 minutes), peak memory is each process's maximum resident set. The lowest flexible
 eigenfrequency of each is printed as a check that both solve the same model.
 
+Beside the race, the import floor: a process that imports only the third-party modules
+(NumPy, SciPy's parts, PyYAML) that torvib's run imported, found by running it. What torvib
+spends beyond it is its own; openTorsion's time over the floor is the ceiling, the speed-up
+a torvib costing nothing beyond its dependencies' import would reach.
+
 openTorsion lives in its own environment: ``python3 -m venv /tmp/ot && /tmp/ot/bin/pip
 install opentorsion`` (``--peer-python`` names its interpreter). Where it cannot be run, the
 script says so and prints torvib's times alone.
@@ -97,6 +102,31 @@ def torvib_f1(path: Path) -> float:
     return float(modes.frequencies_hz[~modes.rigid][0])
 
 
+# The third-party modules whose import bounds torvib's time from below: a process that
+# imports those of them that torvib's run imported, and nothing else, is its floor.
+FLOOR_CANDIDATES = ("numpy", "scipy.linalg", "scipy.sparse", "scipy.sparse.linalg", "yaml")
+IMPORTED_BY_RUN = """\
+import contextlib, io, sys
+from torvib.cli.main import main
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    try:
+        main(["modal", sys.argv[1]])
+    except SystemExit:
+        pass
+print(" ".join(m for m in sys.argv[2:] if m in sys.modules))
+"""
+
+
+def floor_command(path: Path, env: dict) -> tuple[list[str], str]:
+    """The import floor of ``torvib modal path``: a process importing what the run imported
+    of :data:`FLOOR_CANDIDATES` (found by running it), and those modules' names."""
+    done = subprocess.run([sys.executable, "-c", IMPORTED_BY_RUN, str(path),
+                           *FLOOR_CANDIDATES], capture_output=True, text=True, env=env,
+                          check=True)
+    names = done.stdout.split()
+    return [sys.executable, "-c", f"import {', '.join(names)}"], ", ".join(names)
+
+
 def peer_available(python: str, env: dict) -> str | None:
     """None if ``python`` imports opentorsion, else why not."""
     try:
@@ -129,14 +159,16 @@ def main() -> None:
             ours = [*torvib, "modal", str(path)]
             every = [*ours, "--modes", str(n)]
             peer = [args.peer_python, "-c", PEER_SCRIPT, str(n)]
+            floor, floor_names = floor_command(path, env)
             run_measured(ours, env)  # warm-up
-            t_ours = t_every = t_peer = float("inf")
+            t_ours = t_every = t_peer = t_floor = float("inf")
             mb_ours = mb_every = mb_peer = 0.0
             f_peer = None
             for round_ in range(args.repeat):
                 once = round_ == 0 or n < args.peer_once_from
                 t, mb, _ = run_measured(ours, env)
                 t_ours, mb_ours = min(t_ours, t), max(mb_ours, mb)
+                t_floor = min(t_floor, run_measured(floor, env)[0])
                 if once:
                     t, mb, _ = run_measured(every, env)
                     t_every, mb_every = min(t_every, t), max(mb_every, mb)
@@ -145,7 +177,7 @@ def main() -> None:
                     t_peer, mb_peer = min(t_peer, t), max(mb_peer, mb)
                     f_peer = float(text.strip().splitlines()[-1])
             rows.append((n, t_ours, mb_ours, t_every, mb_every, torvib_f1(path), t_peer,
-                         mb_peer, f_peer))
+                         mb_peer, f_peer, t_floor, floor_names))
             print(f"  done: {n} DOF", file=sys.stderr, flush=True)
     print("whole processes, one BLAS thread, best of "
           f"{args.repeat} interleaved rounds (openTorsion and torvib --modes N once from "
@@ -155,7 +187,7 @@ def main() -> None:
     print(f"{'DOF':>6} {'torvib':>9} {'RSS':>7} {'every mode':>11} {'RSS':>7} "
           f"{'openTorsion':>12} {'RSS':>8} {'speed-up':>9} {'goal':>8} {'every mode':>11} "
           f"{'f1 torvib [Hz]':>15} {'f1 openTorsion':>15}")
-    for n, t_ours, mb_ours, t_every, mb_every, f_ours, t_peer, mb_peer, f_peer in rows:
+    for n, t_ours, mb_ours, t_every, mb_every, f_ours, t_peer, mb_peer, f_peer, *_ in rows:
         head = (f"{n:>6} {t_ours:>8.3f}s {mb_ours:>5.0f}MB {t_every:>10.3f}s "
                 f"{mb_every:>5.0f}MB")
         if f_peer is None:
@@ -168,10 +200,17 @@ def main() -> None:
         print(f"{head} {t_peer:>11.2f}s {mb_peer:>6.0f}MB {ratio:>8.1f}x {verdict:>8} "
               f"{t_peer / t_every:>10.1f}x {f_ours:>15.6g} {f_peer:>15.6g}")
     print()
+    print("import floor: a process importing only the third-party modules torvib's run "
+          "imported; ceiling: the speed-up a torvib that cost nothing beyond them would reach")
+    print(f"{'DOF':>6} {'floor':>8} {'torvib beyond it':>17} {'ceiling':>8}  imports")
+    for n, t_ours, *_, t_peer, _mb, f_peer, t_floor, names in rows:
+        ceiling = f"{t_peer / t_floor:>7.1f}x" if f_peer is not None else f"{'-':>8}"
+        print(f"{n:>6} {t_floor:>7.3f}s {1e3 * (t_ours - t_floor):>14.0f} ms {ceiling}  {names}")
+    print()
     print("goals: at least 25x at 1,000 DOF and 250x at 3,000 DOF")
     print(json.dumps([{"dof": r[0], "torvib_s": r[1], "torvib_mb": r[2],
                        "torvib_every_mode_s": r[3], "torvib_every_mode_mb": r[4],
-                       "peer_s": r[6], "peer_mb": r[7]} for r in rows]))
+                       "peer_s": r[6], "peer_mb": r[7], "floor_s": r[9]} for r in rows]))
 
 
 if __name__ == "__main__":
