@@ -210,7 +210,9 @@ def main() -> None:
     print("goals: at least 25x at 1,000 DOF and 250x at 3,000 DOF")
     print(json.dumps([{"dof": r[0], "torvib_s": r[1], "torvib_mb": r[2],
                        "torvib_every_mode_s": r[3], "torvib_every_mode_mb": r[4],
-                       "peer_s": r[6], "peer_mb": r[7], "floor_s": r[9]} for r in rows]))
+                       "peer_s": r[6] if r[8] is not None else None,
+                       "peer_mb": r[7] if r[8] is not None else None, "floor_s": r[9]}
+                      for r in rows]))
 
 
 if __name__ == "__main__":
