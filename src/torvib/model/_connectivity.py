@@ -46,9 +46,10 @@ def rigid_bodies(model: Model, nodes: Nodes) -> tuple[_Union, set[int]]:
     union = _Union(nodes.n_dof)
     grounded: set[int] = set()
     for name, shaft in model.shafts.items():
-        first = nodes.shaft_offsets[name]
-        for k in range(shaft.n_elements):
-            union.join(first + k, first + k + 1)
+        # A shaft's elements join its nodes first..first+N in a chain; the shafts come
+        # first and own disjoint DOFs, so this is what N joins would make, at list speed.
+        first, n = nodes.shaft_offsets[name], shaft.n_elements
+        union.parent[first + 1:first + n + 1] = [first] * n
     for disk in model.disks.values():
         dofs = [d for d in (_ref(nodes, r) for r in disk.at or ()) if d is not None]
         for d in dofs[1:]:
