@@ -321,6 +321,16 @@ def test_no_loads_is_an_error():
         torvib.response(model)
 
 
+def test_an_error_of_the_run_names_the_models_file(tmp_path):
+    # found by the analysis, not on loading: still located in the file it came from
+    path = tmp_path / "unloaded.yaml"
+    path.write_text("name: x\ndisks: {a: {inertia: 10}}\nsprings: {k: {between: [a, "
+                    "ground], stiffness: 1e6}}\n")
+    with pytest.raises(ModelError, match="no loads") as info:
+        torvib.response(torvib.load(path))
+    assert info.value.source == str(path)
+
+
 def test_damped_modes_of_modal_damping():
     # modal damping alone: lambda = -zeta omega + i omega sqrt(1 - zeta^2) exactly
     model = _damped_model()

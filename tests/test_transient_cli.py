@@ -2,6 +2,7 @@
 
 import csv
 import json
+import math
 
 import pytest
 
@@ -90,6 +91,12 @@ BAD = [
      "must be positive"),
     ("running without speed", "  driver: motor\n  speed: 1800 rpm\n", "  driver: motor\n",
      "operation.speed", "missing key 'speed'"),
+    # 1e300 s at the default output step: refused before any array is made (it was a
+    # traceback from numpy.arange); with an output step, refused on loading
+    ("endless duration", "duration: 10 s", "duration: 1e300 s", "transient.duration",
+     "output samples, more than torvib keeps (1,000,000)"),
+    ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
+     "transient.duration", "would keep 1e+07 output samples"),
 ]
 
 
@@ -101,6 +108,23 @@ def test_bad_input(tmp_path, capsys, case):
     err = capsys.readouterr().err
     assert f"key '{path}'" in err and message in err and str(model) in err
     assert "Traceback" not in err
+
+
+def test_sample_limit_at_its_edge_and_an_infinite_duration_override():
+    # the limit counts duration / output step: 500,000 s at 0.5 s is exactly 1e6 samples
+    # (kept, binary-exact), one step more is beyond; an infinite duration= is no duration
+    from torvib.model._limits import MAX_TRANSIENT_SAMPLES
+    from torvib.model._transient import check_samples
+
+    check_samples(MAX_TRANSIENT_SAMPLES * 0.5, 0.5, path="transient.duration")
+    with pytest.raises(torvib.ModelError, match="output samples") as info:
+        check_samples((MAX_TRANSIENT_SAMPLES + 1) * 0.5, 0.5, path="transient.duration")
+    assert info.value.path == "transient.duration"
+    with pytest.raises(torvib.ModelError, match="positive and finite"):
+        torvib.transient(torvib.load(COMPRESSOR), duration=math.inf)
+    # a duration given to the call is the call's error, not a line of the model's file
+    with pytest.raises(torvib.ArgumentError, match="duration 1e\\+300 s: a run of"):
+        torvib.transient(torvib.load(COMPRESSOR), duration=1e300)
 
 
 def test_running_start_without_operation_speed():
@@ -141,4 +165,6 @@ def test_a_running_start_of_a_train_tied_to_the_frame(tmp_path, capsys):
     path.write_text(text.replace(old, "  start: running\n  duration: 6 s").replace(
         "charge: {at: mill,", "charge: {at: pinion_a,"))
     assert main(["transient", str(path)]) == 2
-    assert "tied to the frame" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "tied to the frame" in err
+    assert f"{path}:" in err  # found by the run, located in the file all the same

@@ -9,11 +9,13 @@ import numpy as np
 
 from ..errors import ModelError
 from ..fe._assembly import System
+from ..model._origin import located
 from ..model._types import Model
 from ._response import Engine, _system
 from ._results import FrequencyResponse
 
 
+@located
 def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
         method: str = "auto", n_modes: int | None = None) -> FrequencyResponse:
     """Receptance x / T [rad/(N m)] of every DOF and element torque per unit torque, for a

@@ -30,6 +30,7 @@ from ..fe._damping import damping_matrices, torque_rows
 from ..fe._kinematics import kinematics
 from ..fe._static import static_torques
 from ..model._geometry import gear_radii
+from ..model._origin import located
 from ..model._types import Model, SpeedRange
 from ._combine import frequency_groups, multiples, waveform_peak
 from ._loads import excitations
@@ -349,6 +350,7 @@ def _refine(engine: Engine, union: np.ndarray, values: np.ndarray):
     return best, at
 
 
+@located
 def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method: str = "auto",
              n_modes: int | None = None, refine: bool = True,
              synthesis: bool = True) -> Response:

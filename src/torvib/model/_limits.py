@@ -63,6 +63,11 @@ MAX_RUNNING_ORDERS = 100
 MAX_EXCITATION_LINES = 5_000
 """Most excitation lines of a resonance check (meshes x harmonics + bodies x orders + ...)."""
 
+MAX_TRANSIENT_SAMPLES = 1_000_000
+"""Most output samples of a transient run (duration / output step). The element torques are
+kept at every sample, so a million samples of a 100-element train hold 0.8 GB; at the
+default step of a 50 Hz train (0.5 ms) it allows 500 s, a long start-up several times over."""
+
 HARD_RANGES: dict[str, tuple[float, float]] = {
     # kind name -> (smallest, largest) nonzero magnitude in SI (rpm for a speed): beyond,
     # the model is refused; a value is not physical there, and products of such values

@@ -473,6 +473,19 @@ def _check_slip_table(table: SlipTable, path: str) -> None:
         raise ModelError("a slip is listed twice", path=f"{path}.slip")
 
 
+def check_samples(duration: float, step: float, *, path: str) -> None:
+    """Refuse a run whose output would hold more than :data:`MAX_TRANSIENT_SAMPLES` samples
+    (``duration`` and ``step`` in s): its arrays would exhaust the memory before an answer."""
+    from ._limits import MAX_TRANSIENT_SAMPLES
+
+    count = duration / step
+    if not count <= MAX_TRANSIENT_SAMPLES:
+        raise ModelError(
+            f"a run of {duration:g} s sampled every {step:g} s would keep {count:.3g} output "
+            f"samples, more than torvib keeps ({MAX_TRANSIENT_SAMPLES:,}): shorten the "
+            f"duration or give a longer 'output_step'", path=path)
+
+
 def check_transient(spec: TransientSpec, model: Model, resolve: Callable[[str, str], int],
                     p: str = "transient") -> None:
     """Check the transient section's values and references (and those of its cases).
@@ -497,6 +510,8 @@ def check_transient(spec: TransientSpec, model: Model, resolve: Callable[[str, s
     if spec.output_step is not None and spec.output_step > spec.duration:
         raise ModelError(f"output step {spec.output_step:g} s is longer than the duration "
                          f"{spec.duration:g} s", path=f"{p}.output_step")
+    if spec.output_step is not None:
+        check_samples(spec.duration, spec.output_step, path=f"{p}.duration")
     if spec.rtol is not None and not 1e-12 <= spec.rtol <= 1e-2:
         raise ModelError(f"rtol must lie in [1e-12, 1e-2], got {spec.rtol:g}", path=f"{p}.rtol")
     _positive(spec.modes_up_to_hz, f"{p}.modes_up_to", "frequency")

@@ -7,16 +7,19 @@ DOP853) and :mod:`torvib.transients._sources` for the torques.
 from __future__ import annotations
 
 import dataclasses
+import math
 import warnings
 from collections.abc import Callable
 
 import numpy as np
 
 from ..analysis._modal import Modes
-from ..errors import ModelError, ModelWarning
+from ..errors import ArgumentError, ModelError, ModelWarning
 from ..fe._damping import damping_matrices, torque_rows
 from ..fe._elements import polar_moment
 from ..fe._kinematics import kinematics
+from ..model._origin import located
+from ..model._transient import check_samples
 from ..model._types import Model
 from ._fatigue import allowable_events, cycles, damage
 from ._reduce import dominant_omega, equivalent_viscous, prepare, reduce
@@ -217,6 +220,7 @@ def _nice_step(step: float) -> float:
     return float(10 ** exponent)
 
 
+@located
 def transient(model: Model, *, case: str | None = None, duration: float | None = None,
               rtol: float | None = None,
               progress: Callable[[float], None] | None = None) -> Transient:
@@ -249,8 +253,8 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         raise ModelError("the model has no 'transient' section", path="transient")
     spec = model.transient.case(case)
     if duration is not None:
-        if not duration > 0:
-            raise ModelError(f"duration must be positive, got {duration:g} s",
+        if not 0 < duration < math.inf:
+            raise ModelError(f"duration must be positive and finite, got {duration:g} s",
                              path="transient.duration")
         spec = dataclasses.replace(spec, duration=float(duration))
     rtol = rtol if rtol is not None else (spec.rtol if spec.rtol is not None else DEFAULT_RTOL)
@@ -365,6 +369,14 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
 
     # --- integrate -------------------------------------------------------------------
     step = spec.output_step or _nice_step(min(1e-3, 1.0 / (25.0 * max(forcing_hz, 50.0))))
+    try:
+        check_samples(spec.duration, step,
+                      path="transient.duration" if case is None else f"transient.cases.{case}")
+    except ModelError as exc:
+        if duration is None:
+            raise
+        # the duration came from the call (the CLI's --duration), not from the model's file
+        raise ArgumentError(f"duration {duration:g} s: {exc.message}") from None
     samples = _samples(spec.duration, step)
     integrator = _Integrator(sources, phi_f, c_r, lam, rtol, atol)
     integrator.method = spec.integrator
