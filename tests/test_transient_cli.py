@@ -95,6 +95,10 @@ BAD = [
     # traceback from numpy.arange); with an output step, refused on loading
     ("endless duration", "duration: 10 s", "duration: 1e300 s", "transient.duration",
      "output samples, more than torvib keeps (1,000,000)"),
+    # the transient section reads its values with the model's own bounded readers
+    # (model/_reading.py): a 401-digit integer was an OverflowError traceback
+    ("huge integer", "duration: 10 s", "duration: 1" + "0" * 400, "transient.duration",
+     "beyond the range torvib reads"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
 ]

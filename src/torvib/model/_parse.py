@@ -9,14 +9,23 @@ from __future__ import annotations
 
 import contextvars
 import dataclasses
-import re
 import warnings
 from collections.abc import Callable
-from typing import TypeVar, overload
 
 from ..errors import ModelError
 from . import _limits as limits
 from . import _units as units
+from ._reading import Path, dotted
+from ._reading import as_mapping as _mapping
+from ._reading import as_name as _name
+from ._reading import by_name as _named
+from ._reading import check_keys as _keys
+from ._reading import describe as _describe
+from ._reading import name_at as _string
+from ._reading import number_at as _number_at
+from ._reading import present as _required
+from ._reading import quantity_at as _value
+from ._reading import whole_at as _integer
 from ._types import (
     Damper,
     Damping,
@@ -39,114 +48,6 @@ from ._types import (
     TuningSpec,
     Variable,
 )
-
-Path = tuple
-T = TypeVar("T")
-
-
-def dotted(path: Path) -> str:
-    return ".".join(str(p) for p in path)
-
-
-def _mapping(data: object, path: Path, *, what: str = "a mapping of keys") -> dict:
-    if not isinstance(data, dict):
-        raise ModelError(f"expected {what}, got {_describe(data)}", path=dotted(path))
-    return data
-
-
-def _describe(value: object) -> str:
-    if value is None:
-        return "nothing (an empty value)"
-    return f"{type(value).__name__} {limits.short(value)}"  # bounded: aliases, long texts
-
-
-def _keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ()) -> None:
-    allowed = set(required) | set(optional)
-    for key in data:
-        if key not in allowed:
-            if isinstance(key, str | int | float) and re.match(r"\d", str(key)):
-                # YAML's flow mapping {inertia: 1,4 kg*m^2} splits at the comma
-                raise ModelError(
-                    f"unknown key '{key}': this looks like the end of a number written with "
-                    f"a decimal comma (e.g. '1,4 kg*m^2' read as 1 and '4 kg*m^2'); write a "
-                    f"decimal point", path=dotted((*path, key)))
-            raise ModelError(
-                f"unknown key '{limits.short_text(key)}'; allowed here: "
-                f"{', '.join(sorted(allowed))}",
-                path=dotted((*path, key)),
-            )
-    for key in required:
-        if key not in data:
-            raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
-
-
-def _value(data: dict, key: str, kind: units.Kind, path: Path, default=None):
-    if key not in data:
-        return default
-    where = dotted((*path, key))
-    value = limits.quantity(data[key], kind, path=where)
-    warning = units.plausibility(data[key], value, kind, key=key, path=where)
-    if warning is not None:
-        warnings.warn(warning, stacklevel=2)
-    return value
-
-
-@overload
-def _integer(data: dict, key: str, path: Path, default: int, *,
-             field: str | None = None) -> int: ...
-@overload
-def _integer(data: dict, key: str, path: Path, default: None = None, *,
-             field: str | None = None) -> int | None: ...
-def _integer(data: dict, key: str, path: Path, default: int | None = None, *,
-             field: str | None = None) -> int | None:
-    """A whole number at ``key`` (``default`` where the key is absent), finite and within its
-    range (:data:`limits.WHOLE_RANGES`)."""
-    if key not in data:
-        return default
-    return limits.whole(data[key], field or key, path=dotted((*path, key)))
-
-
-def _name(key: object, path: Path) -> str:
-    """A mapping key as a name (text, or a number written as a key)."""
-    if isinstance(key, bool) or not isinstance(key, str | int | float):
-        raise ModelError(f"expected a name as the key, got {_describe(key)}",
-                         path=dotted(path))
-    if isinstance(key, int) and abs(key) > 10**40:
-        raise ModelError(f"expected a name as the key, got the number {limits.short(key)}",
-                         path=dotted(path))
-    return str(key)
-
-
-@overload
-def _string(data: dict, key: str, path: Path, default: str) -> str: ...
-@overload
-def _string(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
-def _string(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
-    """A name at ``key`` (``default`` where the key is absent)."""
-    if key not in data:
-        return default
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, str | int):
-        raise ModelError(f"expected a name, got {_describe(value)}", path=dotted((*path, key)))
-    return _name(value, (*path, key))
-
-
-def _required(value: T | None, key: str, path: Path) -> T:
-    """A required key's value (``_keys`` checked that it is there)."""
-    if value is None:
-        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
-    return value
-
-
-def _named(data: dict, key: str, path: Path, build: Callable) -> dict:
-    """Parse a mapping ``name -> item`` with ``build(item, path)``."""
-    if key not in data or data[key] is None:
-        return {}
-    section = _mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
-    out = {}
-    for name, item in section.items():
-        out[_name(name, (*path, key))] = build(item, (*path, key, name))
-    return out
 
 
 def _material(data, path: Path) -> Material:
@@ -397,20 +298,6 @@ def _damping(data, path: Path) -> Damping:
         a = _value(raw, "mass", units.RATE, where, 0.0)
         b = _value(raw, "stiffness", units.TIME, where, 0.0)
     return Damping(modal=modal, modal_modes=modes, rayleigh_mass=a, rayleigh_stiffness=b)
-
-
-@overload
-def _number_at(data: dict, key: str, path: Path, default: float) -> float: ...
-@overload
-def _number_at(data: dict, key: str, path: Path, default: None = None) -> float | None: ...
-def _number_at(data: dict, key: str, path: Path, default: float | None = None) -> float | None:
-    """A plain number at ``key`` (``default`` where the key is absent)."""
-    if key not in data:
-        return default
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ModelError(f"expected a number, got {_describe(value)}", path=dotted((*path, key)))
-    return float(value)
 
 
 def speed_torque(data: object, path: Path) -> SpeedTorque:

@@ -16,8 +16,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from . import _limits as limits
 from . import _units as units
 from ._frozen import freeze_fields
+from ._reading import as_mapping as _mapping
+from ._reading import check_keys as _keys
+from ._reading import describe as _describe
+from ._reading import dotted as _dotted
+from ._reading import quantity_at as _value
 from ._types import SpeedTorque
 
 if TYPE_CHECKING:
@@ -182,37 +188,6 @@ class TransientSpec:
 
 # --- parsing -----------------------------------------------------------------------------
 
-def _dotted(path) -> str:
-    return ".".join(str(p) for p in path)
-
-
-def _mapping(data, path, what="a mapping of keys") -> dict:
-    if not isinstance(data, dict):
-        raise ModelError(f"expected {what}, got {_describe(data)}", path=_dotted(path))
-    return data
-
-
-def _describe(value) -> str:
-    return "nothing (an empty value)" if value is None else f"{type(value).__name__} {value!r}"
-
-
-def _keys(data: dict, path, *, required=(), optional=()) -> None:
-    allowed = set(required) | set(optional)
-    for key in data:
-        if key not in allowed:
-            raise ModelError(f"unknown key '{key}'; allowed here: {', '.join(sorted(allowed))}",
-                             path=_dotted((*path, key)))
-    for key in required:
-        if key not in data:
-            raise ModelError(f"missing key '{key}'", path=_dotted((*path, key)))
-
-
-def _value(data: dict, key: str, kind, path, default=None):
-    if key not in data:
-        return default
-    return units.parse(data[key], kind, path=_dotted((*path, key)))
-
-
 def _number(data: dict, key: str, path, default=None):
     if key not in data:
         return default
@@ -241,7 +216,8 @@ def _list(data: dict, key: str, kind, path, *, least: int = 1) -> tuple[float, .
     if not isinstance(raw, list) or len(raw) < least:
         raise ModelError(f"expected a list of {least} or more values, got {_describe(raw)}",
                          path=_dotted((*path, key)))
-    return tuple(units.parse(v, kind, path=_dotted((*path, key, i))) for i, v in enumerate(raw))
+    return tuple(limits.quantity(v, kind, path=_dotted((*path, key, i)))
+                 for i, v in enumerate(raw))
 
 
 def fatigue(data: object, path: tuple) -> Fatigue:

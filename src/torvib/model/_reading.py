@@ -1,0 +1,145 @@
+"""Readers of plain data at the input boundary: a mapping, its keys, a value with its unit,
+a whole number, a name; each reports a problem with its key path.
+
+Shared by the model's parser (:mod:`torvib.model._parse`) and the transient section's
+(:mod:`torvib.model._transient`), so that every section gets the same bounds (text length,
+number range: :mod:`torvib.model._limits`), the same hints (a decimal comma) and the same
+plausibility warnings.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Callable
+from typing import Any, TypeVar, overload
+
+from ..errors import ModelError
+from . import _limits as limits
+from . import _units as units
+
+Path = tuple
+T = TypeVar("T")
+
+
+def dotted(path: Path) -> str:
+    return ".".join(str(p) for p in path)
+
+
+def as_mapping(data: object, path: Path, *, what: str = "a mapping of keys") -> dict:
+    if not isinstance(data, dict):
+        raise ModelError(f"expected {what}, got {describe(data)}", path=dotted(path))
+    return data
+
+
+def describe(value: object) -> str:
+    if value is None:
+        return "nothing (an empty value)"
+    return f"{type(value).__name__} {limits.short(value)}"  # bounded: aliases, long texts
+
+
+def check_keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ()) -> None:
+    allowed = set(required) | set(optional)
+    for key in data:
+        if key not in allowed:
+            if isinstance(key, str | int | float) and re.match(r"\d", str(key)):
+                # YAML's flow mapping {inertia: 1,4 kg*m^2} splits at the comma
+                raise ModelError(
+                    f"unknown key '{key}': this looks like the end of a number written with "
+                    f"a decimal comma (e.g. '1,4 kg*m^2' read as 1 and '4 kg*m^2'); write a "
+                    f"decimal point", path=dotted((*path, key)))
+            raise ModelError(
+                f"unknown key '{limits.short_text(key)}'; allowed here: "
+                f"{', '.join(sorted(allowed))}",
+                path=dotted((*path, key)),
+            )
+    for key in required:
+        if key not in data:
+            raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+
+
+def quantity_at(data: dict, key: str, kind: units.Kind, path: Path,
+                default: Any = None) -> Any:  # float, or the default (most keys: required)
+    """A value with a unit (or a plain SI number) at ``key`` as a checked SI float
+    (:func:`torvib.model._limits.quantity`), with a warning where it is implausible for its
+    key (:func:`torvib.model._units.plausibility`); ``default`` where the key is absent."""
+    if key not in data:
+        return default
+    where = dotted((*path, key))
+    number = limits.quantity(data[key], kind, path=where)
+    warning = units.plausibility(data[key], number, kind, key=key, path=where)
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
+    return number
+
+
+@overload
+def whole_at(data: dict, key: str, path: Path, default: int, *,
+             field: str | None = None) -> int: ...
+@overload
+def whole_at(data: dict, key: str, path: Path, default: None = None, *,
+             field: str | None = None) -> int | None: ...
+def whole_at(data: dict, key: str, path: Path, default: int | None = None, *,
+             field: str | None = None) -> int | None:
+    """A whole number at ``key`` (``default`` where the key is absent), finite and within its
+    range (:data:`limits.WHOLE_RANGES`)."""
+    if key not in data:
+        return default
+    return limits.whole(data[key], field or key, path=dotted((*path, key)))
+
+
+def as_name(key: object, path: Path) -> str:
+    """A mapping key as a name (text, or a number written as a key)."""
+    if isinstance(key, bool) or not isinstance(key, str | int | float):
+        raise ModelError(f"expected a name as the key, got {describe(key)}",
+                         path=dotted(path))
+    if isinstance(key, int) and abs(key) > 10**40:
+        raise ModelError(f"expected a name as the key, got the number {limits.short(key)}",
+                         path=dotted(path))
+    return str(key)
+
+
+@overload
+def name_at(data: dict, key: str, path: Path, default: str) -> str: ...
+@overload
+def name_at(data: dict, key: str, path: Path, default: None = None) -> str | None: ...
+def name_at(data: dict, key: str, path: Path, default: str | None = None) -> str | None:
+    """A name at ``key`` (``default`` where the key is absent)."""
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, str | int):
+        raise ModelError(f"expected a name, got {describe(value)}", path=dotted((*path, key)))
+    return as_name(value, (*path, key))
+
+
+def present(value: T | None, key: str, path: Path) -> T:
+    """A required key's value (:func:`check_keys` checked that it is there)."""
+    if value is None:
+        raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
+    return value
+
+
+def by_name(data: dict, key: str, path: Path, build: Callable) -> dict:
+    """Parse a mapping ``name -> item`` with ``build(item, path)``."""
+    if key not in data or data[key] is None:
+        return {}
+    section = as_mapping(data[key], (*path, key), what=f"a mapping of {key} by name")
+    out = {}
+    for key_, item in section.items():
+        out[as_name(key_, (*path, key))] = build(item, (*path, key, key_))
+    return out
+
+
+@overload
+def number_at(data: dict, key: str, path: Path, default: float) -> float: ...
+@overload
+def number_at(data: dict, key: str, path: Path, default: None = None) -> float | None: ...
+def number_at(data: dict, key: str, path: Path, default: float | None = None) -> float | None:
+    """A plain number at ``key`` (``default`` where the key is absent)."""
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(f"expected a number, got {describe(value)}", path=dotted((*path, key)))
+    return float(value)
