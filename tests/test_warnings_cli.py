@@ -41,3 +41,29 @@ def test_no_warning_gives_an_empty_list(tmp_path):
     target = tmp_path / "m.json"
     assert main(["modal", str(MILL), "--json", str(target)]) == 0
     assert json.loads(target.read_text())["warnings"] == []
+
+
+def test_a_python_warning_is_passed_on_once(tmp_path):
+    # A warning that is not the model's (numpy's RuntimeWarning, say) goes on to Python's
+    # display. Passed on while the recording was still on, it was recorded again behind the
+    # loop printing them: a loop without end that filled the memory (found by
+    # benchmarks/fuzz.py --dynamics on a motor torque of 1e300 N*m). In a process of its own:
+    # pytest's own recording of warnings would stand in for Python's display here.
+    import subprocess
+    import sys
+
+    script = f"""
+import warnings
+import torvib.cli.modal as modal
+real = modal.write_json
+def write_json(data, target):
+    warnings.warn("invalid value encountered in dot", RuntimeWarning, stacklevel=1)
+    real(data, target)
+modal.write_json = write_json
+from torvib.cli import main
+raise SystemExit(main(["modal", {str(MILL)!r}, "--json", {str(tmp_path / "m.json")!r}]))
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stderr.count("RuntimeWarning: invalid value encountered in dot") == 1

@@ -150,10 +150,11 @@ def run(args: argparse.Namespace) -> int:
     The unguarded core of :func:`main` (the fuzz tests call it to tell expected errors from
     bugs).
     """
-    with warnings.catch_warnings(record=True) as recorded:
-        warnings.simplefilter("always", ModelWarning)
-        common.RECORDED_WARNINGS = recorded
-        try:
+    recorded: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as recorded:
+            warnings.simplefilter("always", ModelWarning)
+            common.RECORDED_WARNINGS = recorded
             _files.check_outputs(args)
             status = int(args.run(args) or 0)
             try:
@@ -164,9 +165,11 @@ def run(args: argparse.Namespace) -> int:
                 _silence_stdout()
                 raise ModelError(f"cannot write the output to stdout: {exc.strerror}") from None
             return status
-        finally:
-            common.RECORDED_WARNINGS = []
-            _print_warnings(recorded)
+    finally:
+        # Printed once the recording has ended: inside it, passing a warning on to Python
+        # would record it again, behind the loop that prints them (a loop without end).
+        common.RECORDED_WARNINGS = []
+        _print_warnings(recorded)
 
 
 def main(argv: list[str] | None = None) -> int:
