@@ -99,6 +99,11 @@ BAD = [
     # (model/_reading.py): a 401-digit integer was an OverflowError traceback
     ("huge integer", "duration: 10 s", "duration: 1" + "0" * 400, "transient.duration",
      "beyond the range torvib reads"),
+    # a torque beyond any drivetrain's (1e12 N*m): refused on loading, where it stands (a
+    # value of the section was reported under the first case inheriting it); at 1e300 N*m
+    # the run went non-finite and the CLI's warnings loop filled the memory
+    ("absurd torque", "torque: [53.05 kN*m,", "torque: [1e300 N*m,",
+     "transient.motor.average_torque.torque.0", "too large to be physical"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
 ]
@@ -172,3 +177,19 @@ def test_a_running_start_of_a_train_tied_to_the_frame(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "tied to the frame" in err
     assert f"{path}:" in err  # found by the run, located in the file all the same
+
+
+def test_a_run_that_goes_non_finite_stops_with_an_error():
+    # Built in Python, past the file's bounds: a motor torque of 1e300 N*m overflows the
+    # equations at once; the run stops there with a ModelError (it took the solver minutes
+    # of shrinking steps, one RuntimeWarning each, to give up)
+    import dataclasses
+
+    model = torvib.load(COMPRESSOR)
+    spec = model.transient
+    table = spec.motor.average_torque
+    huge = dataclasses.replace(table, torque=tuple(1e300 for _ in table.torque))
+    spec = dataclasses.replace(spec, motor=dataclasses.replace(spec.motor, average_torque=huge))
+    model = dataclasses.replace(model, transient=spec)
+    with pytest.raises(torvib.ModelError, match="became non-finite at t ="):
+        torvib.transient(model, duration=0.05)

@@ -81,6 +81,11 @@ HARD_RANGES: dict[str, tuple[float, float]] = {
     units.STIFFNESS_PER_WIDTH.name: (1e-6, 1e20),
     units.FREQUENCY.name: (1e-6, 1e9),
     units.SPEED.name: (1e-6, 1e7),
+    # the largest drivetrains carry some 10 MN*m and 1 GW; their products with stiffness
+    # and speed overflow the transient equations long before 1e300 (no lower bound of note)
+    units.TORQUE.name: (1e-30, 1e12),
+    units.POWER.name: (1e-30, 1e13),
+    units.STRESS.name: (1e-30, 1e13),
     # angles and fractions: finite only here; validation gives their ranges (0-90 deg...)
 }
 

@@ -333,10 +333,13 @@ def transient(data: object, path: tuple = ("transient",)) -> TransientSpec:
     """
     data = _mapping(data, path)
     _keys(data, path, optional=TRANSIENT_KEYS)
+    base = {k: v for k, v in data.items() if k != "cases"}
+    # the section first: a bad value of its own is reported where it stands, not under the
+    # first case that inherits it
+    section = _single(base, path)
     cases = {}
     if data.get("cases") is not None:
         raw = _mapping(data["cases"], (*path, "cases"), what="a mapping of cases by name")
-        base = {k: v for k, v in data.items() if k != "cases"}
         for name, item in raw.items():
             where = (*path, "cases", name)
             item = _mapping(item, where, what="a mapping of the keys this case changes")
@@ -345,8 +348,7 @@ def transient(data: object, path: tuple = ("transient",)) -> TransientSpec:
             merged = {**base, **item}
             merged = {k: v for k, v in merged.items() if v is not None}
             cases[str(name)] = _single(merged, where)
-    return dataclasses.replace(_single({k: v for k, v in data.items() if k != "cases"}, path),
-                               cases=cases)
+    return dataclasses.replace(section, cases=cases)
 
 
 def _single(data: dict, path) -> TransientSpec:

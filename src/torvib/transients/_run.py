@@ -147,7 +147,10 @@ class _Integrator:
         state = z[:2 * r]
         at = self.gather @ state + self.drift_f * t
         speed = at[nf:]
-        torque = self.sources.torques(t, at[:nf], speed)
+        try:
+            torque = self.sources.torques(t, at[:nf], speed)
+        except OverflowError:  # Python floats raise where NumPy's give inf: the same end
+            raise self._non_finite(t) from None
         out = np.empty_like(z)
         out[:2 * r] = self.linear @ state  # the drift lies in rigid modes (lambda = 0)
         v = state[r:]
@@ -157,7 +160,19 @@ class _Integrator:
         out[2 * r] = torque @ speed
         # v^T C_r v = -v^T (-Lambda q - C_r v) - v^T Lambda q
         out[2 * r + 1] = -(v @ elastic_and_damping) - v @ (self.values * state[:r])
+        # Left to the solver, a NaN shrinks the step to nothing over minutes, one warning per
+        # rejected step; stopped here, the run says what went wrong. The two power states
+        # are dot products of every torque, speed and modal state (0 * inf is NaN too), so
+        # they turn non-finite with any of them: two scalar tests instead of one per state.
+        if not (math.isfinite(out[2 * r]) and math.isfinite(out[2 * r + 1])):
+            raise self._non_finite(t)
         return out
+
+    @staticmethod
+    def _non_finite(t: float) -> ModelError:
+        return ModelError(f"the equations of motion became non-finite at t = {t:.6g} s: a "
+                          f"torque, a table value or a speed is out of any scale",
+                          path="transient")
 
     def run(self, t0: float, t1: float, z0: np.ndarray, samples: np.ndarray,
             until=None, progress=None):
@@ -183,9 +198,12 @@ class _Integrator:
             inside = samples[(samples > a) & (samples < b)]
             at_end = np.any(np.abs(samples - b) <= 1e-9 * max(abs(b), 1e-12))
             options = {"jac": self.jacobian} if self.method == "Radau" else {}
-            sol = solve_ivp(self.rhs, (a, b), z, method=self.method,
-                            t_eval=np.append(inside, b), rtol=self.rtol, atol=self.atol,
-                            events=events, **options)
+            # an overflow inside the solver's own steps shows as a non-finite state at the
+            # next call of rhs, which stops the run with a ModelError: no warnings as well
+            with np.errstate(over="ignore", invalid="ignore"):
+                sol = solve_ivp(self.rhs, (a, b), z, method=self.method,
+                                t_eval=np.append(inside, b), rtol=self.rtol, atol=self.atol,
+                                events=events, **options)
             if sol.status == -1:
                 raise ModelError(f"the integration failed after t = {a:g} s: {sol.message}",
                                  path="transient")
