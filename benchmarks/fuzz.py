@@ -3,6 +3,7 @@ resonance and sensitivity, in-process, each run with a time limit, the process w
 limit; prints a table of outcomes and every bug found (with its mutant saved for the corpus).
 
     python benchmarks/fuzz.py --mutants 5000 --seed 1 --save /tmp/fuzz-bugs
+    python benchmarks/fuzz.py --dynamics --mutants 500   # response and a short transient
 
 Outcomes: ok (exit 0/1, finite output), error (ModelError: one line, exit 2), usage, solver
 (LinAlgError: one line, exit 2, but a limit should have caught it first), and the bugs:
@@ -25,7 +26,15 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from tests.fuzzing import BUGS, COMMANDS, mutants, run_mutant  # noqa: E402
+from tests.fuzzing import (  # noqa: E402
+    BUGS,
+    COMMANDS,
+    DYNAMICS_COMMANDS,
+    DYNAMICS_EXAMPLES,
+    DYNAMICS_SECTIONS,
+    mutants,
+    run_mutant,
+)
 
 
 def main() -> None:
@@ -36,11 +45,20 @@ def main() -> None:
     parser.add_argument("--memory-gb", type=float, default=2.0,
                         help="address-space limit of the process beyond its start [GB]")
     parser.add_argument("--save", type=Path, help="folder for the mutants that found bugs")
+    parser.add_argument("--dynamics", action="store_true",
+                        help="response and a short transient instead, on the examples with "
+                             "loads or a transient section, mutated in those sections")
     args = parser.parse_args()
+    commands = DYNAMICS_COMMANDS if args.dynamics else COMMANDS
+    options = ({"examples": DYNAMICS_EXAMPLES, "under": DYNAMICS_SECTIONS} if args.dynamics
+               else {})
 
     import torvib.analysis._modal  # noqa: F401
     import torvib.cli.main  # noqa: F401 - imported before the memory limit is set
     import torvib.sensitivities._analytic  # noqa: F401
+    if args.dynamics:
+        import torvib.forced._response  # noqa: F401
+        import torvib.transients._run  # noqa: F401
 
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6  # GB
     with open("/proc/self/statm") as f:
@@ -49,15 +67,16 @@ def main() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     print(f"fuzz: {args.mutants} mutants, seed {args.seed}, {args.timeout:g} s per run, "
           f"address space limited to {limit / 1e9:.2f} GB ({args.memory_gb:g} GB above the "
-          f"start), commands: {', '.join(COMMANDS)}", flush=True)
-    counts = {c: collections.Counter() for c in COMMANDS}
-    slowest = {c: 0.0 for c in COMMANDS}
+          f"start), commands: {', '.join(commands)}", flush=True)
+    counts = {c: collections.Counter() for c in commands}
+    slowest = {c: 0.0 for c in commands}
     bugs = []
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for i, (name, text, suffix, done) in enumerate(mutants(args.mutants, args.seed)):
-            outcomes = run_mutant(folder, name, text, suffix, timeout=args.timeout)
+        for i, (name, text, suffix, done) in enumerate(mutants(args.mutants, args.seed, **options)):
+            outcomes = run_mutant(folder, name, text, suffix, timeout=args.timeout,
+                                  commands=commands)
             for command, outcome in outcomes.items():
                 counts[command][outcome.kind] += 1
                 slowest[command] = max(slowest[command], outcome.seconds)
@@ -74,11 +93,11 @@ def main() -> None:
                 print(f"  {i + 1} mutants, {time.time() - start:.0f} s", flush=True)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
     kinds = ["ok", "error", "usage", "solver", *BUGS]
-    print(f"\n{args.mutants} mutants x {len(COMMANDS)} commands = "
-          f"{args.mutants * len(COMMANDS)} runs in {time.time() - start:.0f} s; peak memory "
+    print(f"\n{args.mutants} mutants x {len(commands)} commands = "
+          f"{args.mutants * len(commands)} runs in {time.time() - start:.0f} s; peak memory "
           f"of the process {peak:.2f} GB (at start {base:.2f} GB)")
     print(f"{'command':<12}" + "".join(f"{k:>11}" for k in kinds) + f"{'slowest [s]':>13}")
-    for command in COMMANDS:
+    for command in commands:
         print(f"{command:<12}" + "".join(f"{counts[command][k]:>11}" for k in kinds)
               + f"{slowest[command]:>13.2f}")
     total = collections.Counter()

@@ -143,13 +143,19 @@ def _structural(rng: random.Random, data: dict) -> str:
     return "top-level value"
 
 
-def mutate(data: dict, rng: random.Random, count: int | None = None) -> tuple[dict, list]:
-    """A mutated deep copy of ``data`` and the list of mutations made."""
+def mutate(data: dict, rng: random.Random, count: int | None = None, *,
+           under: tuple[str, ...] | None = None) -> tuple[dict, list]:
+    """A mutated deep copy of ``data`` and the list of mutations made; with ``under``, only
+    values in those top-level sections change (where the model has any)."""
     data = copy.deepcopy(data)
     done = []
     for _ in range(count or rng.choice([1, 1, 1, 2, 3])):
         paths = list(_paths(data))
+        if under is not None:
+            paths = [p for p in paths if p[0] in under and len(p) > 1] or paths
         kind = rng.random()
+        if under is not None and paths and kind < 0.15:
+            kind = 0.5  # a section's values, not the train's structure
         if not paths or kind < 0.15:
             done.append(_structural(rng, data))
             continue
@@ -190,15 +196,16 @@ def dump(data: dict, suffix: str) -> tuple[str, str]:
     return yaml.safe_dump(data, allow_unicode=True, sort_keys=False, width=10_000), ".yaml"
 
 
-def mutants(n: int, seed: int = 0):
-    """``n`` mutants as (name, text, suffix, mutations), cycling over the examples and the
-    three file formats."""
+def mutants(n: int, seed: int = 0, *, examples: list[Path] | None = None,
+            under: tuple[str, ...] | None = None):
+    """``n`` mutants as (name, text, suffix, mutations), cycling over the examples (all, or
+    ``examples``) and the three file formats; ``under`` as for :func:`mutate`."""
     rng = random.Random(seed)
-    bases = [(p, load_example(p)) for p in EXAMPLES]
+    bases = [(p, load_example(p)) for p in (examples or EXAMPLES)]
     formats = [None, None, ".json"]  # mostly the example's own format
     for i in range(n):
         path, data = bases[i % len(bases)]
-        mutated, done = mutate(data, rng)
+        mutated, done = mutate(data, rng, under=under)
         fmt = formats[(i // len(bases)) % len(formats)] or path.suffix
         text, suffix = dump(mutated, fmt)
         yield f"{i:05d}-{path.stem}", text, suffix, done
@@ -278,6 +285,17 @@ COMMANDS = {
 }
 
 BUGS = ("traceback", "non-finite", "multi-line", "timeout", "memory")
+
+# The dynamic analyses, on the examples that have their sections, with mutations there: a
+# short run of the transient (its set-up and checks are the point, not a long integration).
+DYNAMICS_COMMANDS = {
+    "response": ["response", "{m}", "--json", "{j}", "--force"],
+    "transient": ["transient", "{m}", "--duration", "0.05 s", "--json", "{j}", "--force"],
+}
+DYNAMICS_SECTIONS = ("transient", "loads", "damping", "dampers", "materials", "springs",
+                     "operation")
+DYNAMICS_EXAMPLES = [p for p in EXAMPLES
+                     if {"transient", "loads"} & set(load_example(p))]
 
 
 def run_mutant(folder: Path, name: str, text: str, suffix: str, *, timeout: float = 20.0,

@@ -17,6 +17,9 @@ from hypothesis import strategies as st
 
 from .fuzzing import (
     BUGS,
+    DYNAMICS_COMMANDS,
+    DYNAMICS_EXAMPLES,
+    DYNAMICS_SECTIONS,
     EXAMPLES,
     NAMES,
     NUMBERS,
@@ -136,3 +139,14 @@ def test_mutated_examples_end_cleanly(tmp_path_factory, seed, example):
     text, suffix = dump(data, example.suffix)
     assert_clean(run_mutant(folder, "model", text, suffix), text)
 
+
+
+@settings(FAST, max_examples=8)
+@given(seed=st.integers(0, 10**9), example=st.sampled_from(DYNAMICS_EXAMPLES))
+def test_mutated_dynamics_end_cleanly(tmp_path_factory, seed, example):
+    # the forced response and a short transient, the examples mutated in their loads,
+    # damping, transient and neighbouring sections (benchmarks/fuzz.py --dynamics: hundreds)
+    folder = tmp_path_factory.mktemp("dyn")
+    data, _ = mutate(load_example(example), random.Random(seed), under=DYNAMICS_SECTIONS)
+    text, suffix = dump(data, example.suffix)
+    assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)
