@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import torvib
-from torvib import ModelError
+from torvib import ModelError, ModelWarning
 from torvib.analysis import modal_damping
 from torvib.fe import damping_matrices, static_torques, torque_rows
 
@@ -227,6 +227,17 @@ BAD = [
      "dampers.d1.between.0", "does not exist"),
     ("wrong damping unit", "damping: 40 N*m*s/rad", "damping: 40 N*m/rad", "disks.a.damping",
      "not a torsional damping coefficient"),
+    # values read by the bounded reader, as every other value (they skipped it): a table
+    # torque of 1e300 N*m ran to torques of 1e296 kN*m; 200 transmission-error harmonics
+    # took 10 s and several GB (limit: MAX_HARMONICS)
+    ("absurd table torque", "values: [0 N*m, 5 kN*m, 8 kN*m]",
+     "values: [0 N*m, 1e300 N*m, 8 kN*m]", "loads.table.torque.values.1",
+     "too large to be physical"),
+    ("too many harmonics", "transmission_error: [4 um, 1.5 um]",
+     "transmission_error: [" + ", ".join(["1 um"] * 101) + "]",
+     "loads.te.transmission_error", "at most 100 mesh harmonics"),
+    ("huge modal ratio", "modes: {2: 5 %}", "modes: {2: " + "1" + "0" * 400 + "}",
+     "damping.modal.modes.2", "beyond the range torvib reads"),
 ]
 
 
@@ -240,6 +251,15 @@ def test_bad_input(old, new, path, fragment):
     # the line is that of the key named
     key = path.split(".")[-1] if not path.split(".")[-1].isdigit() else path.split(".")[-2]
     assert key in text.splitlines()[error.line - 1] or path.endswith("power")
+
+
+def test_a_transmission_error_in_plain_metres_warns():
+    # 4 written without a unit is 4 m: far outside what gears have (0.01 um .. 1 mm); the
+    # warning names the unit meant (units.PLAUSIBLE["transmission_error"])
+    with pytest.warns(ModelWarning, match="4 is 4 m .*did you mean 4 um") as caught:
+        model(BASE.replace("transmission_error: [4 um, 1.5 um]", "transmission_error: [4, 1.5 um]"))
+    assert [w.message.path for w in caught if issubclass(w.category, ModelWarning)] == [
+        "loads.te.transmission_error.0"]
 
 
 def test_transmission_error_on_ground_gear():

@@ -73,6 +73,7 @@ HARD_RANGES: dict[str, tuple[float, float]] = {
     # the model is refused; a value is not physical there, and products of such values
     # (G Jp / l, rho Jp l, c r^2) would overflow or underflow.
     units.LENGTH.name: (1e-6, 1e4),
+    units.TRANSMISSION_ERROR.name: (1e-15, 1e3),  # a plain 15 meant in um: warned, not refused
     units.MODULUS.name: (1e3, 1e13),
     units.DENSITY.name: (1e-6, 1e6),
     units.INERTIA.name: (1e-30, 1e15),

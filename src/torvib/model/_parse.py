@@ -262,8 +262,8 @@ def _operation(data, path: Path) -> Operation:
         raw = _mapping(data["absorbed"], (*path, "absorbed"),
                        what="a mapping of nodes to their shares of the power (e.g. 60 %)")
         for node in raw:
-            absorbed[str(node)] = units.parse(raw[node], units.FRACTION,
-                                              path=dotted((*path, "absorbed", node)))
+            absorbed[str(node)] = limits.quantity(raw[node], units.FRACTION,
+                                                  path=dotted((*path, "absorbed", node)))
     return Operation(driver=_nodes(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm,
                      power=_value(data, "power", units.POWER, path), absorbed=absorbed)
 
@@ -287,9 +287,9 @@ def _damping(data, path: Path) -> Damping:
                     if isinstance(number, bool) or not text.isdigit() or int(text) < 1:
                         raise ModelError(f"expected a mode number (1, 2, ...), got "
                                          f"{_describe(number)}", path=dotted(key))
-                    modes[int(text)] = units.parse(ratio, units.FRACTION, path=dotted(key))
+                    modes[int(text)] = limits.quantity(ratio, units.FRACTION, path=dotted(key))
         else:
-            modal = units.parse(raw, units.FRACTION, path=dotted(where))
+            modal = limits.quantity(raw, units.FRACTION, path=dotted(where))
     a = b = 0.0
     if data.get("rayleigh") is not None:
         where = (*path, "rayleigh")
@@ -304,7 +304,7 @@ def speed_torque(data: object, path: Path) -> SpeedTorque:
     """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
     table ``{speeds: [...], values: [...]}``."""
     if not isinstance(data, dict):
-        return SpeedTorque(value=units.parse(data, units.TORQUE, path=dotted(path)))
+        return SpeedTorque(value=limits.quantity(data, units.TORQUE, path=dotted(path)))
     if "speeds" in data or "values" in data:
         _keys(data, path, required=("speeds", "values"))
         lists = {}
@@ -313,7 +313,7 @@ def speed_torque(data: object, path: Path) -> SpeedTorque:
             if not isinstance(raw, list) or len(raw) < 2:
                 raise ModelError(f"expected a list of two or more {key}, got {_describe(raw)}",
                                  path=dotted((*path, key)))
-            lists[key] = tuple(units.parse(v, kind, path=dotted((*path, key, i)))
+            lists[key] = tuple(limits.quantity(v, kind, path=dotted((*path, key, i)))
                                for i, v in enumerate(raw))
         if len(lists["speeds"]) != len(lists["values"]):
             raise ModelError(f"{len(lists['speeds'])} speeds but {len(lists['values'])} "
@@ -341,12 +341,20 @@ def _load(data, path: Path) -> TorqueLoad | TransmissionError:
         if not raw:
             raise ModelError("expected the amplitudes of mesh harmonics 1, 2, ... (e.g. "
                              "[4 um, 1.5 um])", path=dotted((*path, "transmission_error")))
-        return TransmissionError(
-            mesh=_nodes(data["mesh"], (*path, "mesh"))[0],
-            amplitudes=tuple(units.parse(v, units.LENGTH,
-                                         path=dotted((*path, "transmission_error", i)))
-                             for i, v in enumerate(raw)),
-            phase=phase)
+        if len(raw) > limits.MAX_HARMONICS:
+            raise ModelError(f"{len(raw)} amplitudes: at most {limits.MAX_HARMONICS} mesh "
+                             f"harmonics are read", path=dotted((*path, "transmission_error")))
+        amplitudes = []
+        for i, v in enumerate(raw):
+            where = dotted((*path, "transmission_error", i))
+            amplitude = limits.quantity(v, units.TRANSMISSION_ERROR, path=where)
+            warning = units.plausibility(v, amplitude, units.TRANSMISSION_ERROR,
+                                         key="transmission_error", path=where)
+            if warning is not None:
+                warnings.warn(warning, stacklevel=2)
+            amplitudes.append(amplitude)
+        return TransmissionError(mesh=_nodes(data["mesh"], (*path, "mesh"))[0],
+                                 amplitudes=tuple(amplitudes), phase=phase)
     _keys(data, path, required=("at", "torque"), optional=("frequency", "order", "phase"))
     if ("frequency" in data) == ("order" in data):
         raise ModelError("give either 'frequency' (a fixed frequency) or 'order' (of the "

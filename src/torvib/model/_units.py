@@ -36,6 +36,8 @@ class Kind:
 
 
 LENGTH = Kind("length", "[length]", "m", "190 mm", display="mm")
+# a length too, but a small one: the hard bounds of lengths (from 1 um) would refuse it
+TRANSMISSION_ERROR = Kind("transmission error", "[length]", "m", "4 um", display="um")
 MODULUS = Kind("shear modulus", "[mass] / [length] / [time] ** 2", "Pa", "80.8 GPa", display="GPa")
 DENSITY = Kind("density", "[mass] / [length] ** 3", "kg/m^3", "7850 kg/m^3", display="kg/m^3")
 INERTIA = Kind("moment of inertia", "[mass] * [length] ** 2", "kg*m^2", "420 kg*m^2")
@@ -99,6 +101,7 @@ def explicit(flag: bool = True) -> Iterator[None]:
 
 COMMON_UNITS: dict[str, dict[str, float]] = {
     "length": {"m": 1.0, "mm": 0.001, "cm": 0.01, "um": 1e-06, "km": 1000.0},
+    "transmission error": {"m": 1.0, "mm": 0.001, "um": 1e-06},
     "shear modulus": {"Pa": 1.0, "kPa": 1000.0, "MPa": 1000000.0, "GPa": 1000000000.0,
                       "N/mm^2": 1000000.0},
     "density": {"kg/m^3": 1.0},
@@ -329,6 +332,8 @@ PLAUSIBLE: dict[str, Plausible] = {
     "stiffness": Plausible(10.0, 1e12, "10 N*m/rad .. 1e6 MN*m/rad",
                            ("kN*m/rad", "MN*m/rad")),
     "inertia": Plausible(1e-7, 1e9, "1e-7 .. 1e9 kg*m^2", ("kg*cm^2", "t*m^2")),
+    # gear quality grades give a few um to some 100 um of transmission error
+    "transmission_error": Plausible(1e-8, 1e-3, "0.01 um .. 1 mm", ("um", "mm")),
     "shear_modulus": Plausible(1e9, 250e9, "1 GPa .. 250 GPa", ("GPa", "MPa")),
     "density": Plausible(500.0, 25e3, "500 .. 25000 kg/m^3", ("g/cm^3",)),
     "pressure_angle": Plausible(10 * _DEG, 35 * _DEG, "10 deg .. 35 deg", ("deg",)),
