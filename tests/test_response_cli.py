@@ -132,3 +132,11 @@ def test_bad_options_exit_2(argv, capsys):
     assert main(["response", str(MILL), *argv]) == 2
     err = capsys.readouterr().err
     assert err.startswith("torvib: error:") and "Traceback" not in err
+
+
+def test_check_shares_stay_short():
+    # whole percent as before; an absurd share in three digits, not a 30-digit column
+    from torvib.cli.response import _share
+
+    assert _share(57.3, 100.0) == "57%"
+    assert _share(1e30, 1.0) == "1e+32%"

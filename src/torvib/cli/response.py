@@ -77,16 +77,22 @@ def _contributions(e, count: int = 2) -> str:
     return ", ".join(parts)
 
 
+def _share(value: float, limit: float) -> str:
+    """value / limit in percent, whole; in three digits where it is absurdly large."""
+    percent = 100 * value / limit
+    return f"{percent:.0f}%" if abs(percent) < 1e5 else f"{percent:.3g}%"
+
+
 def _check_text(e, checks: dict) -> str:
     c = checks.get(e.name)
     if c is None:
         return ""
     verdict = "ok" if c.ok else "FAIL"
     if e.kind == "shaft section":
-        return f"{100 * c.value / c.limit:.0f}% of {c.limit / 1e6:g} MPa {verdict}"
+        return f"{_share(c.value, c.limit)} of {c.limit / 1e6:g} MPa {verdict}"
     if e.kind == "spring":
-        return f"{100 * c.value / c.limit:.0f}% of {c.limit / 1e3:g} kN*m {verdict}"
-    return (f"{100 * c.value / c.limit:.0f}% of static: "
+        return f"{_share(c.value, c.limit)} of {c.limit / 1e3:g} kN*m {verdict}"
+    return (f"{_share(c.value, c.limit)} of static: "
             + ("no reversal ok" if c.ok else "torque reversal FAIL"))
 
 
