@@ -236,6 +236,9 @@ BAD = [
     ("too many harmonics", "transmission_error: [4 um, 1.5 um]",
      "transmission_error: [" + ", ".join(["1 um"] * 101) + "]",
      "loads.te.transmission_error", "at most 100 mesh harmonics"),
+    # an SCF of 1e300 scaled stresses to 1e300 MPa (MAX_STRESS_CONCENTRATION: 20)
+    ("absurd stress concentration", "stress_concentration: 1.6}", "stress_concentration: 25}",
+     "shafts.s.sections.0.stress_concentration", "lies in 1..20, got 25"),
     ("huge modal ratio", "modes: {2: 5 %}", "modes: {2: " + "1" + "0" * 400 + "}",
      "damping.modal.modes.2", "beyond the range torvib reads"),
 ]

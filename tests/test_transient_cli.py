@@ -104,6 +104,9 @@ BAD = [
     # the run went non-finite and the CLI's warnings loop filled the memory
     ("absurd torque", "torque: [53.05 kN*m,", "torque: [1e300 N*m,",
      "transient.motor.average_torque.torque.0", "too large to be physical"),
+    # 200 short-circuit harmonics: forcing at 12 kHz (at most MAX_HARMONICS)
+    ("too many harmonics", "amplitudes: [1.5]", "amplitudes: [" + ", ".join(["1"] * 101) + "]",
+     "transient.events.switch_on.amplitudes", "101 values: at most 100"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
 ]
@@ -193,3 +196,12 @@ def test_a_run_that_goes_non_finite_stops_with_an_error():
     model = dataclasses.replace(model, transient=spec)
     with pytest.raises(torvib.ModelError, match="became non-finite at t ="):
         torvib.transient(model, duration=0.05)
+
+
+def test_infinite_life_and_failure_read_as_words():
+    # allowable events are infinite where nothing is damaged, damage infinite where a mean
+    # stress reaches the ultimate strength (transients/_fatigue.py): words, not "inf"
+    from torvib.cli.transient import _damage, _events
+
+    assert _events(math.inf) == "unlimited" and _events(1.85e9) == "1.85e+09"
+    assert _damage(math.inf) == "failure" and _damage(5.4e-10) == " 5.40e-10"

@@ -93,7 +93,14 @@ def _kn(value: float) -> str:
 def _events(value) -> str:
     if value is None:
         return "-"
-    return f"{value:.3g}" if math.isfinite(value) else "inf"
+    return f"{value:.3g}" if math.isfinite(value) else "unlimited"  # no damage at all
+
+
+def _damage(value) -> str:
+    if value is None:
+        return "-"
+    # infinite where a mean stress reaches the ultimate strength: the part fails at once
+    return f"{value:9.2e}" if math.isfinite(value) else "failure"
 
 
 def peak_table(result: Transient) -> str:
@@ -104,7 +111,7 @@ def peak_table(result: Transient) -> str:
     lines = [head]
     for e in result.elements:
         stress = "-" if e.max_stress is None else f"{e.max_stress / 1e6:9.1f}"
-        damage = "-" if e.damage_per_event is None else f"{e.damage_per_event:9.2e}"
+        damage = _damage(e.damage_per_event)
         lines.append(f"{e.name:<26} {e.kind:<13} {_kn(e.max_torque)} {e.time_of_max_s:7.3f} "
                      f"{e.speed_at_max_rpm:8.1f} {_kn(e.min_torque)} {e.time_of_min_s:7.3f} "
                      f"{e.reversals:4d} {stress:>9} {damage:>9} "

@@ -211,10 +211,14 @@ def _node(data: dict, key: str, path) -> str:
     return value.strip()
 
 
-def _list(data: dict, key: str, kind, path, *, least: int = 1) -> tuple[float, ...]:
+def _list(data: dict, key: str, kind, path, *, least: int = 1,
+          most: int | None = None) -> tuple[float, ...]:
     raw = data[key]
     if not isinstance(raw, list) or len(raw) < least:
         raise ModelError(f"expected a list of {least} or more values, got {_describe(raw)}",
+                         path=_dotted((*path, key)))
+    if most is not None and len(raw) > most:
+        raise ModelError(f"{len(raw)} values: at most {most} are read here",
                          path=_dotted((*path, key)))
     return tuple(limits.quantity(v, kind, path=_dotted((*path, key, i)))
                  for i, v in enumerate(raw))
@@ -299,7 +303,9 @@ def _event(data, path) -> TransientEvent:
     if kind == "short_circuit":
         _keys(data, path, required=("at", "start", "line_frequency", "amplitudes",
                                     "time_constant", "base"), optional=common)
-        amplitudes = _list(data, "amplitudes", units.FRACTION, path)
+        # harmonics h of the line frequency; a fault has a few (1 and 2 in practice)
+        amplitudes = _list(data, "amplitudes", units.FRACTION, path,
+                           most=limits.MAX_HARMONICS)
         return TransientEvent(kind=kind, start=_value(data, "start", TIME, path),
                      at=_node(data, "at", path),
                      line_frequency_hz=_value(data, "line_frequency", units.FREQUENCY, path),

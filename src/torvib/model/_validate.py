@@ -24,6 +24,11 @@ if TYPE_CHECKING:
 
 _RATIO_TOLERANCE = 0.01
 
+MAX_STRESS_CONCENTRATION = 20.0
+"""Largest stress concentration factor read. Shoulders, keyways and shrink fits in torsion
+give 1.2 to 5 (Peterson); beyond 20 a value is a slip, and it would scale the stress past any
+limit (an SCF of 1e300 gave stresses of 1e300 MPa)."""
+
 
 def _positive_problem(value: object, what: str, *, allow_zero: bool = False) -> str | None:
     """What is wrong with a value that must be a positive (or non-negative) number."""
@@ -142,8 +147,9 @@ def _shaft_values(model: Model) -> None:
                     f"outer diameter {s.outer_diameter * 1e3:g} mm", path=f"{sp}.inner_diameter")
             _positive(s.stress_concentration, f"{sp}.stress_concentration",
                       "stress concentration factor")
-            if s.stress_concentration < 1:
-                raise ModelError(f"a stress concentration factor is 1 or more, got "
+            if not 1 <= s.stress_concentration <= MAX_STRESS_CONCENTRATION:
+                raise ModelError(f"a stress concentration factor lies in 1.."
+                                 f"{MAX_STRESS_CONCENTRATION:g}, got "
                                  f"{s.stress_concentration:g}", path=f"{sp}.stress_concentration")
 
 
