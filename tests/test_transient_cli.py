@@ -205,3 +205,19 @@ def test_infinite_life_and_failure_read_as_words():
 
     assert _events(math.inf) == "unlimited" and _events(1.85e9) == "1.85e+09"
     assert _damage(math.inf) == "failure" and _damage(5.4e-10) == " 5.40e-10"
+
+
+def test_an_until_met_before_the_first_sample(tmp_path):
+    # A motor on a 60 uHz line is synchronous at once: the `until` speed is met at about
+    # 1e-6 s, before the first output sample; SciPy then returns its output as empty lists
+    # (an AttributeError before; found by benchmarks/fuzz.py --dynamics)
+    text = TEXT.replace("    line_frequency: 60 Hz\n", "    line_frequency: 6e-5 Hz\n")
+    assert text != TEXT
+    path = tmp_path / "slow-line.yaml"
+    path.write_text(text)
+    with pytest.warns(torvib.ModelWarning, match="drivetrains use 0.001 Hz"):
+        model = torvib.load(path)  # implausible, and said so
+    run = torvib.transient(model, duration=0.05)
+    assert run.stopped_by == "until"
+    assert 0 < run.final_time_s < 1e-3  # before the first sample of the default step
+    assert run.times[-1] == pytest.approx(run.final_time_s)

@@ -207,15 +207,19 @@ class _Integrator:
             if sol.status == -1:
                 raise ModelError(f"the integration failed after t = {a:g} s: {sol.message}",
                                  path="transient")
+            # SciPy leaves t and y as empty lists where no output time was reached (an
+            # `until` met before the first sample)
+            t_sol = np.asarray(sol.t, dtype=float).reshape(-1)
+            y_sol = np.asarray(sol.y, dtype=float).reshape(len(z), len(t_sol))
             if sol.status == 1:  # the `until` event
                 t_stop = float(sol.t_events[0][0])
-                times.append(np.append(sol.t, t_stop))
-                states.append(np.vstack([sol.y.T, sol.y_events[0][0][None, :]]))
+                times.append(np.append(t_sol, t_stop))
+                states.append(np.vstack([y_sol.T, sol.y_events[0][0][None, :]]))
                 return np.concatenate(times), np.concatenate(states), t_stop
-            keep = len(sol.t) if at_end else len(sol.t) - 1
-            times.append(sol.t[:keep])
-            states.append(sol.y.T[:keep])
-            z = sol.y[:, -1]
+            keep = len(t_sol) if at_end else len(t_sol) - 1
+            times.append(t_sol[:keep])
+            states.append(y_sol.T[:keep])
+            z = y_sol[:, -1]
             if progress is not None:
                 progress(b)
         return np.concatenate(times), np.concatenate(states), None
