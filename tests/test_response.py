@@ -354,3 +354,22 @@ def test_damped_modes_of_modal_damping():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert np.isnan(d.damping_ratio[modes.rigid]).all()
+
+
+def test_full_rank_modal_damping_goes_to_the_state_space_above_200_dof():
+    # The propeller drive with its long shaft in 244 elements (258 DOF) and its modal ratio
+    # on every mode: LU per frequency would cost O(n^3) each (Woodbury of full rank), the
+    # expansion O(n^3) once, so the automatic choice takes the state space (computed in the
+    # undamped modes' coordinates); the direct dense solve is the independent check.
+    from pathlib import Path
+
+    text = (Path(__file__).parent.parent / "examples" / "propeller-drive.yaml").read_text()
+    assert text.count("elements: 44}") == 1
+    model = torvib.loads(text.replace("elements: 44}", "elements: 244}"), source="long.yaml")
+    speeds = (150.0, 600.0, 21)
+    auto = torvib.response(model, speeds_rpm=speeds)
+    dense = torvib.response(model, speeds_rpm=speeds, method="dense")
+    assert "state space" in auto.solver and "dense" in dense.solver
+    assert len(auto.elements) == len(dense.elements)
+    for a, d in zip(auto.elements, dense.elements, strict=True):
+        assert a.max_torque_amplitude == pytest.approx(d.max_torque_amplitude, rel=1e-9)

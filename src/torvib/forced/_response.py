@@ -47,6 +47,12 @@ STATE_SPACE_SOLVE_LIMIT = 200
 """Largest model [DOF] solved by the complete state-space expansion when the method is chosen
 automatically (one eigen-solution of size 2n, then O(n^2) per frequency)."""
 
+STATE_SPACE_MODAL_LIMIT = 1500
+"""Largest model [DOF] solved by the state-space expansion when its modal damping has a rank
+of more than a quarter of the DOFs (a modal ratio on every mode, as the examples have): LU
+and Woodbury then cost O(n^3) per frequency, the expansion O(n^3) once (a 452-DOF propeller
+drive: 6.6 s against 25 s banded with Woodbury and 10 s dense)."""
+
 DENSE_LIMIT = 400
 """Largest model [DOF] solved by dense LU when the method is chosen automatically."""
 
@@ -73,16 +79,18 @@ class Engine:
         self.system = system
         model = system.model
         n = system.n_dof
-        if method == "auto":
-            method = ("state space" if n <= STATE_SPACE_SOLVE_LIMIT else
-                      "dense" if n <= DENSE_LIMIT else "sparse")
-        if method not in ("dense", "sparse", "state space", "modal"):
+        if method not in ("auto", "dense", "sparse", "state space", "modal"):
             raise ValueError(f"method must be 'auto', 'dense', 'sparse', 'state space' or "
                              f"'modal', not {method!r}")
         self.matrices = damping_matrices(system)
         self.rows = torque_rows(system, self.matrices)
         self.modes: Modes = modal(system, n_modes=n_modes)
         self.modal = modal_damping(self.modes) if model.damping.has_modal else None
+        if method == "auto":
+            rank = 0 if self.modal is None else len(self.modal.weights)
+            method = ("state space" if n <= STATE_SPACE_SOLVE_LIMIT
+                      or (rank > n // 4 and n <= STATE_SPACE_MODAL_LIMIT) else
+                      "dense" if n <= DENSE_LIMIT else "sparse")
         self.undamped = not (self.matrices.has_viscous or self.matrices.has_hysteretic
                              or (self.modal is not None and len(self.modal.weights)))
         self.solver = DynamicStiffness(system, self.matrices, self.modal, method, self.modes)

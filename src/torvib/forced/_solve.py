@@ -7,7 +7,8 @@
   (SuperLU); exact. Modal damping, a low-rank term i omega U diag(w) U^T, enters by the
   Woodbury identity.
 - ``state space``: the complete damped state space, z = (x, s x), s = i omega:
-  (s B - A) z = (0, F) with A V = B V diag(mu) solved once (all 2n complex modes), so that
+  (s B - A) z = (0, F) with A V = B V diag(mu) solved once (all 2n complex modes; in the
+  coordinates of the undamped modes, where B is diagonal and the problem standard), so that
   z = V diag(1 / (s - mu)) (B V)^-1 (0, F): exact (up to the conditioning of V, which is
   checked) and O(n^2) per frequency, for small models and many frequencies. Undamped
   rigid-body modes (K r = C r = 0, a Jordan block at s = 0) are split off exactly first:
@@ -40,6 +41,16 @@ def _real_times(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a @ b for a real a and a complex b as two real products (NumPy would copy a to complex
     first; on a loaded machine the mixed product is many times slower)."""
     return a @ b.real + 1j * (a @ b.imag)
+
+
+def _complete_basis(system: System, modes: Modes | None) -> np.ndarray:
+    """Every undamped mode shape of ``system``, mass-normalised, rigid-body modes first in
+    the order of ``system.rigid_shapes`` (those of ``modes`` where they are complete)."""
+    if modes is not None and modes.shapes.shape[1] == system.n_dof:
+        return np.asarray(modes.shapes)
+    from ..analysis._modal import modal
+
+    return np.asarray(modal(system, n_modes=system.n_dof, solver="dense").shapes)
 
 
 class DynamicStiffness:
@@ -76,7 +87,7 @@ class DynamicStiffness:
             c, h = matrices.dense()
             if modal is not None:
                 c = c + modal.matrix()
-            self._state_space(k + 1j * h, c, m, system.rigid_shapes)
+            self._state_space(k + 1j * h, c, m, system.rigid_shapes, modes)
         elif method == "modal":
             if modes is None:
                 raise ValueError("modal superposition needs the modes")
@@ -91,40 +102,53 @@ class DynamicStiffness:
             raise ValueError(f"method must be 'dense', 'sparse', 'state space' or 'modal', not "
                              f"{method!r}")
 
-    def _state_space(self, k, c, m, rigid) -> None:
-        import scipy.linalg
-
+    def _state_space(self, k, c, m, rigid, modes: Modes | None) -> None:
         n = k.shape[0]
         free = []
         scale_c = max(float(np.abs(c).max()), 1e-300)
         for j in range(rigid.shape[1]):
             r = rigid[:, j] / np.linalg.norm(rigid[:, j])
             if np.abs(c @ r).max() <= 1e-12 * scale_c:
-                free.append(r)
-        self._rigid = np.column_stack(free) if free else np.zeros((n, 0))
-        if free:
-            q = scipy.linalg.null_space((m @ self._rigid).T)
-            k, c, m = (q.T @ a @ q for a in (k, c, m))
-        else:
-            q = None
-        self._basis = q
+                free.append(j)
+        self._rigid = (np.column_stack([rigid[:, j] / np.linalg.norm(rigid[:, j])
+                                        for j in free]) if free else np.zeros((n, 0)))
+        # In the coordinates of the undamped modes (Phi^T M Phi = I), B is diagonal and the
+        # pencil a standard eigenproblem: NumPy's geev instead of QZ on the physical pencil
+        # (14 s against 1.2 s at 450 DOF; as damped_modes, analysis/_damped.py). The free
+        # rigid-body modes are left out: M-orthogonal to the rest, they are split off exactly.
+        phi = _complete_basis(self.system, modes)
+        keep = np.ones(n, dtype=bool)
+        keep[[int(j) for j in free]] = False  # modal() puts rigid_shapes' columns first
+        phi = phi[:, keep]
+        self._basis = phi
+        k = phi.T @ (k @ phi)
+        c = phi.T @ (c @ phi)
+        m = np.eye(phi.shape[1])
         size = k.shape[0]
         k0 = max(float(np.trace(k).real) / size, 1e-300)
-        m0 = max(float(np.trace(m).real) / size, 1e-300)
-        self._omega0 = omega0 = np.sqrt(k0 / m0)
-        eye, zero = np.eye(size), np.zeros((size, size))
-        a = np.block([[zero, k0 * eye], [-k, -omega0 * c]])
-        b = np.block([[k0 * eye, zero], [zero, omega0**2 * m]])
-        mu, v = scipy.linalg.eig(a.astype(complex), b.astype(complex), check_finite=False)
-        bv = b @ v
+        self._omega0 = omega0 = np.sqrt(k0)  # m0 = 1: the basis is mass-normalised
+        # (s B - A) z = (0, F) with A = [[0, k0 I], [-K, -omega0 C]], B = diag(k0 I, k0 I):
+        # B^-1 A V = V diag(mu), B V = k0 V
+        a = np.block([[np.zeros((size, size)), np.eye(size)], [-k / k0, -c / omega0]])
+        mu, v = np.linalg.eig(a.astype(complex))
+        bv = k0 * v
         self._condition = float(np.linalg.cond(bv)) if np.all(np.isfinite(mu)) else np.inf
-        self._mu, self._v = mu, v[:size]
-        self._lu = scipy.linalg.lu_factor(bv, check_finite=False) if np.isfinite(
-            self._condition) else None
-        self._k0, self._size = k0, size
+        self._mu = mu
         self._fallback = None
         if not self._condition < 1e10:   # defective or nearly so: solve directly instead
             self._fallback = (k, c, m)
+        else:
+            import scipy.linalg
+
+            # Both bases folded in once, x = Phi V_x diag(1/(s - mu)) (B V)^-1 (0, Phi^T F):
+            # a solve is then two products, W F and V_phys (...)
+            rhs = np.zeros((2 * size, n), dtype=complex)
+            rhs[size:] = phi.T
+            self._w = scipy.linalg.lu_solve(scipy.linalg.lu_factor(bv, check_finite=False),
+                                            rhs, check_finite=False)
+            self._v_phys = phi @ v[:size]
+        m_full = self.system.mass
+        self._rigid_mass = np.einsum("ij,ij->j", self._rigid, m_full @ self._rigid)
 
     @property
     def condition(self) -> float:
@@ -143,30 +167,22 @@ class DynamicStiffness:
         return self._batched(omega, loads)
 
     def _expand(self, omega, loads):
-        import scipy.linalg
-
-        q, rigid = self._basis, self._rigid
-        reduced = loads if q is None else q.T @ loads
+        rigid = self._rigid
         if self._fallback is not None:
             k, c, m = self._fallback
             saved = self._k, self._c, self._m
             self._k, self._c, self._m = k, c, m
             try:
-                y = self._batched(omega, reduced.astype(complex))
+                x = self._basis @ self._batched(omega, (self._basis.T @ loads).astype(complex))
             finally:
                 self._k, self._c, self._m = saved
         else:
-            rhs = np.zeros((2 * self._size, loads.shape[1]), dtype=complex)
-            rhs[self._size:] = reduced
-            g = scipy.linalg.lu_solve(self._lu, rhs, check_finite=False)
             sigma = 1j * omega / self._omega0
-            y = self._v @ (g / (sigma[None, :] - self._mu[:, None]))
-        x = y if q is None else q @ y
+            x = self._v_phys @ ((self._w @ loads) / (sigma[None, :] - self._mu[:, None]))
         if rigid.shape[1]:
             # s^2 r^T M r q = r^T F on each undamped rigid-body mode (r^T M r from M)
-            m_full = self.system.mass
-            mass = np.einsum("ij,ij->j", rigid, m_full @ rigid)
-            x = x + rigid @ ((rigid.T @ loads) / (-(omega[None, :] ** 2) * mass[:, None]))
+            x = x + rigid @ ((rigid.T @ loads)
+                             / (-(omega[None, :] ** 2) * self._rigid_mass[:, None]))
         return x
 
     def _batched(self, omega, loads):
