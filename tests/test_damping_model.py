@@ -239,6 +239,11 @@ BAD = [
     # an SCF of 1e300 scaled stresses to 1e300 MPa (MAX_STRESS_CONCENTRATION: 20)
     ("absurd stress concentration", "stress_concentration: 1.6}", "stress_concentration: 25}",
      "shafts.s.sections.0.stress_concentration", "lies in 1..20, got 25"),
+    # psi = 1e15 made the transient equations so stiff that the run never ended
+    ("absurd relative damping", "relative_damping: 0.6, damping", "relative_damping: 1e15, damping",
+     "springs.cp.relative_damping", "lies in 0..12.6"),
+    ("absurd loss factor", "loss_factor: 0.002,", "loss_factor: 2.5,",
+     "materials.steel.loss_factor", "a loss factor lies in 0..2"),
     ("huge modal ratio", "modes: {2: 5 %}", "modes: {2: " + "1" + "0" * 400 + "}",
      "damping.modal.modes.2", "beyond the range torvib reads"),
 ]

@@ -49,6 +49,22 @@ def _positive(value: object, path: str, what: str, *, allow_zero: bool = False) 
         raise ModelError(problem, path=path)
 
 
+MAX_LOSS_FACTOR = 2.0
+"""Largest loss factor eta read (relative damping psi = 2 pi eta up to 4 pi). Steel has some
+1e-4, elastomer couplings 0.1 to 0.2, the most lossy viscoelastic layers about 1; an eta of
+1e14 made the transient equations so stiff that the run never ended."""
+
+
+def _loss(value: float | None, path: str, *, relative: bool = False) -> None:
+    """A loss factor eta (or, ``relative``, psi = 2 pi eta): zero or more, and physical."""
+    what = "relative damping" if relative else "loss factor"
+    _positive(value, path, what, allow_zero=True)
+    most = 2 * math.pi * MAX_LOSS_FACTOR if relative else MAX_LOSS_FACTOR
+    if value is not None and value > most:
+        raise ModelError(f"a {what} lies in 0..{most:.3g} (eta up to {MAX_LOSS_FACTOR:g}, "
+                         f"psi = 2 pi eta), got {value:g}", path=path)
+
+
 def variable_problem(v: Variable) -> tuple[str, str] | None:
     """(field, what is wrong) for bounds, step or weight of a tuning variable; None if good.
 
@@ -130,8 +146,7 @@ def _shaft_values(model: Model) -> None:
     for m_name, material in model.materials.items():
         _positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
         _positive(material.density, f"materials.{m_name}.density", "density")
-        _positive(material.loss_factor, f"materials.{m_name}.loss_factor", "loss factor",
-                  allow_zero=True)
+        _loss(material.loss_factor, f"materials.{m_name}.loss_factor")
         _positive(material.allowable_shear_stress,
                   f"materials.{m_name}.allowable_shear_stress", "allowable shear stress")
     for name, shaft in model.shafts.items():
@@ -229,9 +244,8 @@ def _discrete_values(model: Model) -> None:
         if spring.loss_factor is not None and spring.relative_damping is not None:
             raise ModelError("give either 'loss_factor' (eta) or 'relative_damping' (psi = "
                              "2 pi eta), not both", path=f"{path}.relative_damping")
-        _positive(spring.loss_factor, f"{path}.loss_factor", "loss factor", allow_zero=True)
-        _positive(spring.relative_damping, f"{path}.relative_damping", "relative damping",
-                  allow_zero=True)
+        _loss(spring.loss_factor, f"{path}.loss_factor")
+        _loss(spring.relative_damping, f"{path}.relative_damping", relative=True)
         _positive(spring.damping, f"{path}.damping", "damping", allow_zero=True)
         _positive(spring.rated_vibratory_torque, f"{path}.rated_vibratory_torque",
                   "rated vibratory torque")
@@ -274,7 +288,7 @@ def _mesh_values(model: Model) -> None:
                              f"{math.degrees(mesh.helix_angle):g} deg (a plain number is in "
                              f"rad; write e.g. '10 deg')", path=f"{path}.helix_angle")
         _mesh_stiffness(mesh, path)
-        _positive(mesh.loss_factor, f"{path}.loss_factor", "loss factor", allow_zero=True)
+        _loss(mesh.loss_factor, f"{path}.loss_factor")
         if mesh.kind == "internal" and mesh.wheel.teeth <= mesh.pinion.teeth:
             raise ModelError(f"an internal mesh needs a ring wheel with more teeth than the "
                              f"pinion ({mesh.wheel.teeth} <= {mesh.pinion.teeth})",
