@@ -4,6 +4,7 @@ limit; prints a table of outcomes and every bug found (with its mutant saved for
 
     python benchmarks/fuzz.py --mutants 5000 --seed 1 --save /tmp/fuzz-bugs
     python benchmarks/fuzz.py --dynamics --mutants 500   # response and a short transient
+    python benchmarks/fuzz.py --dynamics --scaled --mutants 300   # mostly valid, far-off designs
 
 Outcomes: ok (exit 0/1, finite output), error (ModelError: one line, exit 2), usage, solver
 (LinAlgError: one line, exit 2, but a limit should have caught it first), and the bugs:
@@ -32,6 +33,7 @@ from tests.fuzzing import (  # noqa: E402
     DYNAMICS_COMMANDS,
     DYNAMICS_EXAMPLES,
     DYNAMICS_SECTIONS,
+    SCALED_SECTIONS,
     mutants,
     run_mutant,
 )
@@ -48,10 +50,16 @@ def main() -> None:
     parser.add_argument("--dynamics", action="store_true",
                         help="response and a short transient instead, on the examples with "
                              "loads or a transient section, mutated in those sections")
+    parser.add_argument("--scaled", action="store_true",
+                        help="with --dynamics: numbers scaled by 1e-3..1e4 instead of broken, "
+                             "so that most mutants stay valid and the analyses run")
     args = parser.parse_args()
     commands = DYNAMICS_COMMANDS if args.dynamics else COMMANDS
-    options = ({"examples": DYNAMICS_EXAMPLES, "under": DYNAMICS_SECTIONS} if args.dynamics
-               else {})
+    options: dict = {}
+    if args.dynamics:
+        options = {"examples": DYNAMICS_EXAMPLES, "under": DYNAMICS_SECTIONS}
+        if args.scaled:
+            options = {**options, "under": SCALED_SECTIONS, "scaled": True}
 
     import torvib.analysis._modal  # noqa: F401
     import torvib.cli.main  # noqa: F401 - imported before the memory limit is set

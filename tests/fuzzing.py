@@ -177,6 +177,39 @@ def mutate(data: dict, rng: random.Random, count: int | None = None, *,
     return data, done
 
 
+SCALE_FACTORS = (1e-3, 0.01, 0.1, 0.5, 2.0, 10.0, 100.0, 1e3, 1e4)
+_LEADING_NUMBER = re.compile(r"\s*([-+]?[\d.]+(?:[eE][-+]?\d+)?)\s*(.*)$")
+
+
+def _scaled(value, factor: float):
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return value * factor
+    match = _LEADING_NUMBER.match(str(value))
+    if not match:
+        return value
+    return f"{float(match.group(1)) * factor:g} {match.group(2)}".strip()
+
+
+def scale(data: dict, rng: random.Random, count: int | None = None, *,
+          under: tuple[str, ...] | None = None) -> tuple[dict, list]:
+    """A deep copy of ``data`` with one to three of its numbers (plain or with a unit)
+    multiplied by a factor of :data:`SCALE_FACTORS`: mostly still a valid model, so that the
+    analyses themselves run on far-off designs (``under`` as for :func:`mutate`)."""
+    data = copy.deepcopy(data)
+    done = []
+    for _ in range(count or rng.choice([1, 2, 3])):
+        paths = [(p, v) for p, v in _paths(data)
+                 if (under is None or p[0] in under) and not isinstance(v, bool | dict | list)
+                 and _LEADING_NUMBER.match(str(v))]
+        if not paths:
+            break
+        path, value = rng.choice(paths)
+        factor = rng.choice(SCALE_FACTORS)
+        _parent(data, path)[path[-1]] = _scaled(value, factor)
+        done.append(f"{'.'.join(map(str, path))} x {factor:g}")
+    return data, done
+
+
 def _short(value) -> str:
     text = repr(value)
     return text if len(text) < 60 else text[:57] + "..."
@@ -197,15 +230,16 @@ def dump(data: dict, suffix: str) -> tuple[str, str]:
 
 
 def mutants(n: int, seed: int = 0, *, examples: list[Path] | None = None,
-            under: tuple[str, ...] | None = None):
+            under: tuple[str, ...] | None = None, scaled: bool = False):
     """``n`` mutants as (name, text, suffix, mutations), cycling over the examples (all, or
-    ``examples``) and the three file formats; ``under`` as for :func:`mutate`."""
+    ``examples``) and the three file formats; ``under`` as for :func:`mutate`; ``scaled``:
+    by :func:`scale` instead of :func:`mutate`."""
     rng = random.Random(seed)
     bases = [(p, load_example(p)) for p in (examples or EXAMPLES)]
     formats = [None, None, ".json"]  # mostly the example's own format
     for i in range(n):
         path, data = bases[i % len(bases)]
-        mutated, done = mutate(data, rng, under=under)
+        mutated, done = (scale if scaled else mutate)(data, rng, under=under)
         fmt = formats[(i // len(bases)) % len(formats)] or path.suffix
         text, suffix = dump(mutated, fmt)
         yield f"{i:05d}-{path.stem}", text, suffix, done
@@ -294,6 +328,7 @@ DYNAMICS_COMMANDS = {
 }
 DYNAMICS_SECTIONS = ("transient", "loads", "damping", "dampers", "materials", "springs",
                      "operation")
+SCALED_SECTIONS = (*DYNAMICS_SECTIONS, "shafts", "disks", "gear_meshes")
 DYNAMICS_EXAMPLES = [p for p in EXAMPLES
                      if {"transient", "loads"} & set(load_example(p))]
 

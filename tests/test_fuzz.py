@@ -24,12 +24,14 @@ from .fuzzing import (
     NAMES,
     NUMBERS,
     OTHER,
+    SCALED_SECTIONS,
     UNIT_TEXTS,
     WHOLE,
     dump,
     load_example,
     mutate,
     run_mutant,
+    scale,
 )
 
 FAST = settings(max_examples=12, deadline=None, derandomize=True,
@@ -148,5 +150,16 @@ def test_mutated_dynamics_end_cleanly(tmp_path_factory, seed, example):
     # damping, transient and neighbouring sections (benchmarks/fuzz.py --dynamics: hundreds)
     folder = tmp_path_factory.mktemp("dyn")
     data, _ = mutate(load_example(example), random.Random(seed), under=DYNAMICS_SECTIONS)
+    text, suffix = dump(data, example.suffix)
+    assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)
+
+
+@settings(FAST, max_examples=4)
+@given(seed=st.integers(0, 10**9), example=st.sampled_from(DYNAMICS_EXAMPLES))
+def test_scaled_dynamics_end_cleanly(tmp_path_factory, seed, example):
+    # numbers scaled by 1e-3..1e4: mostly valid models, so the analyses themselves run on
+    # far-off designs (a 452-DOF response took 25 s before its state-space solve was redone)
+    folder = tmp_path_factory.mktemp("scaled")
+    data, _ = scale(load_example(example), random.Random(seed), under=SCALED_SECTIONS)
     text, suffix = dump(data, example.suffix)
     assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)

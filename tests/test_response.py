@@ -2,6 +2,7 @@
 
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -361,8 +362,6 @@ def test_full_rank_modal_damping_goes_to_the_state_space_above_200_dof():
     # on every mode: LU per frequency would cost O(n^3) each (Woodbury of full rank), the
     # expansion O(n^3) once, so the automatic choice takes the state space (computed in the
     # undamped modes' coordinates); the direct dense solve is the independent check.
-    from pathlib import Path
-
     text = (Path(__file__).parent.parent / "examples" / "propeller-drive.yaml").read_text()
     assert text.count("elements: 44}") == 1
     model = torvib.loads(text.replace("elements: 44}", "elements: 244}"), source="long.yaml")
@@ -372,4 +371,20 @@ def test_full_rank_modal_damping_goes_to_the_state_space_above_200_dof():
     assert "state space" in auto.solver and "dense" in dense.solver
     assert len(auto.elements) == len(dense.elements)
     for a, d in zip(auto.elements, dense.elements, strict=True):
+        assert a.max_torque_amplitude == pytest.approx(d.max_torque_amplitude, rel=1e-9)
+
+
+def test_an_ill_conditioned_state_space_falls_back_to_lu(monkeypatch):
+    # Past CONDITION_LIMIT the expansion is replaced by LU on the same (modal) matrices; with
+    # the limit at zero every basis is "ill-conditioned": the result must still be the dense
+    # direct solve's, and the solver line must say so
+    import torvib.forced._solve as solve
+
+    model = torvib.load(Path(__file__).parent.parent / "examples" / "propeller-drive.yaml")
+    speeds = (150.0, 600.0, 11)
+    dense = torvib.response(model, speeds_rpm=speeds, method="dense")
+    monkeypatch.setattr(solve, "CONDITION_LIMIT", 0.0)
+    fallback = torvib.response(model, speeds_rpm=speeds, method="state space")
+    assert "ill-conditioned" in fallback.solver
+    for a, d in zip(fallback.elements, dense.elements, strict=True):
         assert a.max_torque_amplitude == pytest.approx(d.max_torque_amplitude, rel=1e-9)

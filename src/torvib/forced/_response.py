@@ -82,6 +82,9 @@ class Engine:
         if method not in ("auto", "dense", "sparse", "state space", "modal"):
             raise ValueError(f"method must be 'auto', 'dense', 'sparse', 'state space' or "
                              f"'modal', not {method!r}")
+        if need_loads and not model.loads:  # before any solver work (seconds at 1,000 DOF)
+            raise ModelError("the model has no loads: nothing excites it (add a 'loads' "
+                             "section)", path="loads")
         self.matrices = damping_matrices(system)
         self.rows = torque_rows(system, self.matrices)
         self.modes: Modes = modal(system, n_modes=n_modes)
@@ -118,9 +121,6 @@ class Engine:
                                              strict=True)):
             if kind == "gear mesh":
                 mesh_rows[name] = self.rows.spans[e][0]
-        if need_loads and not model.loads:
-            raise ModelError("the model has no loads: nothing excites it (add a 'loads' "
-                             "section)", path="loads")
         self.excitations = excitations(system, self.speeds, mesh_rows)
         lines = [(x.fixed_hz, x.hz_per_rpm) for x in self.excitations]
         self.group = frequency_groups(lines)

@@ -32,6 +32,10 @@ from ..fe._damping import DampingMatrices
 
 _BATCH_BYTES = 32e6
 
+CONDITION_LIMIT = 1e10
+"""Largest condition number of the state-space eigenvector basis B V used for the expansion;
+beyond (a defective or nearly defective pencil) the state space is solved by LU instead."""
+
 BANDED_LIMIT = 40
 """Largest bandwidth (after reverse Cuthill-McKee) solved in banded storage (LAPACK gbsv)
 rather than by SuperLU."""
@@ -132,10 +136,21 @@ class DynamicStiffness:
         a = np.block([[np.zeros((size, size)), np.eye(size)], [-k / k0, -c / omega0]])
         mu, v = np.linalg.eig(a.astype(complex))
         bv = k0 * v
-        self._condition = float(np.linalg.cond(bv)) if np.all(np.isfinite(mu)) else np.inf
         self._mu = mu
+        self._condition = np.inf
+        factors = None
+        if np.all(np.isfinite(mu)):
+            import scipy.linalg
+            from scipy.linalg import lapack
+
+            # the 1-norm condition estimate of the LU (gecon, O(n^2)); an SVD for the 2-norm
+            # took 5.6 s at 1,250 DOF, a third of the whole expansion
+            factors = scipy.linalg.lu_factor(bv, check_finite=False)
+            rcond, _ = lapack.zgecon(factors[0], float(np.abs(bv).sum(axis=0).max()),
+                                     norm="1")
+            self._condition = 1.0 / rcond if rcond > 0 else np.inf
         self._fallback = None
-        if not self._condition < 1e10:   # defective or nearly so: solve directly instead
+        if factors is None or not self._condition < CONDITION_LIMIT:  # (nearly) defective
             self._fallback = (k, c, m)
         else:
             import scipy.linalg
@@ -144,15 +159,15 @@ class DynamicStiffness:
             # a solve is then two products, W F and V_phys (...)
             rhs = np.zeros((2 * size, n), dtype=complex)
             rhs[size:] = phi.T
-            self._w = scipy.linalg.lu_solve(scipy.linalg.lu_factor(bv, check_finite=False),
-                                            rhs, check_finite=False)
+            self._w = scipy.linalg.lu_solve(factors, rhs, check_finite=False)
             self._v_phys = phi @ v[:size]
         m_full = self.system.mass
         self._rigid_mass = np.einsum("ij,ij->j", self._rigid, m_full @ self._rigid)
 
     @property
     def condition(self) -> float:
-        """Condition number of B V of the state-space expansion (``state space`` only)."""
+        """Condition number (1-norm estimate) of B V of the state-space expansion (``state
+        space`` only)."""
         return self._condition
 
     def solve(self, omega: np.ndarray, loads: np.ndarray) -> np.ndarray:
