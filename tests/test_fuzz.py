@@ -142,24 +142,19 @@ def test_mutated_examples_end_cleanly(tmp_path_factory, seed, example):
     assert_clean(run_mutant(folder, "model", text, suffix), text)
 
 
+# Broken values (mutate) in the loads, damping and transient sections, or numbers scaled by
+# 1e-3..1e4 (scale) there and in the train: mostly valid models, so that the analyses
+# themselves run on far-off designs (a 452-DOF response took 25 s before its state-space
+# solve was redone). benchmarks/fuzz.py --dynamics [--scaled] runs hundreds.
+MUTATORS = {"broken": (mutate, DYNAMICS_SECTIONS), "scaled": (scale, SCALED_SECTIONS)}
 
-@settings(FAST, max_examples=8)
-@given(seed=st.integers(0, 10**9), example=st.sampled_from(DYNAMICS_EXAMPLES))
-def test_mutated_dynamics_end_cleanly(tmp_path_factory, seed, example):
-    # the forced response and a short transient, the examples mutated in their loads,
-    # damping, transient and neighbouring sections (benchmarks/fuzz.py --dynamics: hundreds)
+
+@settings(FAST, max_examples=12)
+@given(seed=st.integers(0, 10**9), example=st.sampled_from(DYNAMICS_EXAMPLES),
+       how=st.sampled_from(sorted(MUTATORS)))
+def test_mutated_dynamics_end_cleanly(tmp_path_factory, seed, example, how):
+    mutator, under = MUTATORS[how]
     folder = tmp_path_factory.mktemp("dyn")
-    data, _ = mutate(load_example(example), random.Random(seed), under=DYNAMICS_SECTIONS)
-    text, suffix = dump(data, example.suffix)
-    assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)
-
-
-@settings(FAST, max_examples=4)
-@given(seed=st.integers(0, 10**9), example=st.sampled_from(DYNAMICS_EXAMPLES))
-def test_scaled_dynamics_end_cleanly(tmp_path_factory, seed, example):
-    # numbers scaled by 1e-3..1e4: mostly valid models, so the analyses themselves run on
-    # far-off designs (a 452-DOF response took 25 s before its state-space solve was redone)
-    folder = tmp_path_factory.mktemp("scaled")
-    data, _ = scale(load_example(example), random.Random(seed), under=SCALED_SECTIONS)
+    data, _ = mutator(load_example(example), random.Random(seed), under=under)
     text, suffix = dump(data, example.suffix)
     assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)
