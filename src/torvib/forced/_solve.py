@@ -107,22 +107,25 @@ class DynamicStiffness:
                              f"{method!r}")
 
     def _state_space(self, k, c, m, rigid, modes: Modes | None) -> None:
+        import scipy.linalg
+        from scipy.linalg import lapack
+
         n = k.shape[0]
-        free = []
+        free, shapes = [], []
         scale_c = max(float(np.abs(c).max()), 1e-300)
         for j in range(rigid.shape[1]):
             r = rigid[:, j] / np.linalg.norm(rigid[:, j])
             if np.abs(c @ r).max() <= 1e-12 * scale_c:
                 free.append(j)
-        self._rigid = (np.column_stack([rigid[:, j] / np.linalg.norm(rigid[:, j])
-                                        for j in free]) if free else np.zeros((n, 0)))
+                shapes.append(r)
+        self._rigid = np.column_stack(shapes) if shapes else np.zeros((n, 0))
         # In the coordinates of the undamped modes (Phi^T M Phi = I), B is diagonal and the
         # pencil a standard eigenproblem: NumPy's geev instead of QZ on the physical pencil
         # (14 s against 1.2 s at 450 DOF; as damped_modes, analysis/_damped.py). The free
         # rigid-body modes are left out: M-orthogonal to the rest, they are split off exactly.
         phi = _complete_basis(self.system, modes)
         keep = np.ones(n, dtype=bool)
-        keep[[int(j) for j in free]] = False  # modal() puts rigid_shapes' columns first
+        keep[free] = False  # modal() puts rigid_shapes' columns first
         phi = phi[:, keep]
         self._basis = phi
         k = phi.T @ (k @ phi)
@@ -140,9 +143,6 @@ class DynamicStiffness:
         self._condition = np.inf
         factors = None
         if np.all(np.isfinite(mu)):
-            import scipy.linalg
-            from scipy.linalg import lapack
-
             # the 1-norm condition estimate of the LU (gecon, O(n^2)); an SVD for the 2-norm
             # took 5.6 s at 1,250 DOF, a third of the whole expansion
             factors = scipy.linalg.lu_factor(bv, check_finite=False)
@@ -153,8 +153,6 @@ class DynamicStiffness:
         if factors is None or not self._condition < CONDITION_LIMIT:  # (nearly) defective
             self._fallback = (k, c, m)
         else:
-            import scipy.linalg
-
             # Both bases folded in once, x = Phi V_x diag(1/(s - mu)) (B V)^-1 (0, Phi^T F):
             # a solve is then two products, W F and V_phys (...)
             rhs = np.zeros((2 * size, n), dtype=complex)

@@ -458,15 +458,14 @@ def _check_slip_table(table: SlipTable, path: str) -> None:
 
 
 def check_samples(duration: float, step: float, *, path: str) -> None:
-    """Refuse a run whose output would hold more than :data:`MAX_TRANSIENT_SAMPLES` samples
-    (``duration`` and ``step`` in s): its arrays would exhaust the memory before an answer."""
-    from ._limits import MAX_TRANSIENT_SAMPLES
-
+    """Refuse a run whose output would hold more than :data:`limits.MAX_TRANSIENT_SAMPLES`
+    samples (``duration`` and ``step`` in s): its arrays would exhaust the memory before an
+    answer."""
     count = duration / step
-    if not count <= MAX_TRANSIENT_SAMPLES:
+    if not count <= limits.MAX_TRANSIENT_SAMPLES:
         raise ModelError(
             f"a run of {duration:g} s sampled every {step:g} s would keep {count:.3g} output "
-            f"samples, more than torvib keeps ({MAX_TRANSIENT_SAMPLES:,}): shorten the "
+            f"samples, more than torvib keeps ({limits.MAX_TRANSIENT_SAMPLES:,}): shorten the "
             f"duration or give a longer 'output_step'", path=path)
 
 
