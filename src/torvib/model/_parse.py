@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import contextvars
 import dataclasses
-import warnings
 from collections.abc import Callable
 
 from ..errors import ModelError
 from . import _limits as limits
 from . import _units as units
-from ._reading import Path, dotted
+from ._reading import Path, dotted, plausible_quantity
 from ._reading import as_mapping as _mapping
 from ._reading import as_name as _name
 from ._reading import by_name as _named
@@ -344,17 +343,12 @@ def _load(data, path: Path) -> TorqueLoad | TransmissionError:
         if len(raw) > limits.MAX_HARMONICS:
             raise ModelError(f"{len(raw)} amplitudes: at most {limits.MAX_HARMONICS} mesh "
                              f"harmonics are read", path=dotted((*path, "transmission_error")))
-        amplitudes = []
-        for i, v in enumerate(raw):
-            where = dotted((*path, "transmission_error", i))
-            amplitude = limits.quantity(v, units.TRANSMISSION_ERROR, path=where)
-            warning = units.plausibility(v, amplitude, units.TRANSMISSION_ERROR,
-                                         key="transmission_error", path=where)
-            if warning is not None:
-                warnings.warn(warning, stacklevel=2)
-            amplitudes.append(amplitude)
+        amplitudes = tuple(
+            plausible_quantity(v, units.TRANSMISSION_ERROR, key="transmission_error",
+                               where=dotted((*path, "transmission_error", i)))
+            for i, v in enumerate(raw))
         return TransmissionError(mesh=_nodes(data["mesh"], (*path, "mesh"))[0],
-                                 amplitudes=tuple(amplitudes), phase=phase)
+                                 amplitudes=amplitudes, phase=phase)
     _keys(data, path, required=("at", "torque"), optional=("frequency", "order", "phase"))
     if ("frequency" in data) == ("order" in data):
         raise ModelError("give either 'frequency' (a fixed frequency) or 'order' (of the "
@@ -391,12 +385,8 @@ def _excitation(data, path: Path) -> Excitation:
         _keys(data, path, required=("frequency",), optional=("harmonics",))
         return Excitation(frequency_hz=_value(data, "frequency", units.FREQUENCY, path),
                           harmonics=_integer(data, "harmonics", path, 1))
-    value = limits.quantity(data, units.FREQUENCY, path=dotted(path))
-    warning = units.plausibility(data, value, units.FREQUENCY, key="frequency",
-                                 path=dotted(path))
-    if warning is not None:
-        warnings.warn(warning, stacklevel=2)
-    return Excitation(frequency_hz=value)
+    return Excitation(frequency_hz=plausible_quantity(data, units.FREQUENCY, key="frequency",
+                                                      where=dotted(path)))
 
 
 def _order_number(value, path: Path) -> float:

@@ -58,19 +58,23 @@ def check_keys(data: dict, path: Path, *, required: tuple = (), optional: tuple 
             raise ModelError(f"missing key '{key}'", path=dotted((*path, key)))
 
 
+def plausible_quantity(value: object, kind: units.Kind, *, key: str, where: str) -> float:
+    """``value`` (with a unit, or a plain SI number) as a checked SI float
+    (:func:`torvib.model._limits.quantity`), with a warning where it is implausible for
+    ``key`` (:func:`torvib.model._units.plausibility`); ``where`` is its key path."""
+    number = limits.quantity(value, kind, path=where)
+    warning = units.plausibility(value, number, kind, key=key, path=where)
+    if warning is not None:
+        warnings.warn(warning, stacklevel=3)
+    return number
+
+
 def quantity_at(data: dict, key: str, kind: units.Kind, path: Path,
                 default: Any = None) -> Any:  # float, or the default (most keys: required)
-    """A value with a unit (or a plain SI number) at ``key`` as a checked SI float
-    (:func:`torvib.model._limits.quantity`), with a warning where it is implausible for its
-    key (:func:`torvib.model._units.plausibility`); ``default`` where the key is absent."""
+    """:func:`plausible_quantity` of the value at ``key``; ``default`` where it is absent."""
     if key not in data:
         return default
-    where = dotted((*path, key))
-    number = limits.quantity(data[key], kind, path=where)
-    warning = units.plausibility(data[key], number, kind, key=key, path=where)
-    if warning is not None:
-        warnings.warn(warning, stacklevel=2)
-    return number
+    return plausible_quantity(data[key], kind, key=key, where=dotted((*path, key)))
 
 
 @overload
