@@ -119,6 +119,7 @@ class DynamicStiffness:
                 free.append(j)
                 shapes.append(r)
         self._rigid = np.column_stack(shapes) if shapes else np.zeros((n, 0))
+        self._rigid_mass = np.einsum("ij,ij->j", self._rigid, m @ self._rigid)  # r^T M r
         # In the coordinates of the undamped modes (Phi^T M Phi = I), B is diagonal and the
         # pencil a standard eigenproblem: NumPy's geev instead of QZ on the physical pencil
         # (14 s against 1.2 s at 450 DOF; as damped_modes, analysis/_damped.py). The free
@@ -159,8 +160,6 @@ class DynamicStiffness:
             rhs[size:] = phi.T
             self._w = scipy.linalg.lu_solve(factors, rhs, check_finite=False)
             self._v_phys = phi @ v[:size]
-        m_full = self.system.mass
-        self._rigid_mass = np.einsum("ij,ij->j", self._rigid, m_full @ self._rigid)
 
     @property
     def condition(self) -> float:
@@ -193,7 +192,7 @@ class DynamicStiffness:
             sigma = 1j * omega / self._omega0
             x = self._v_phys @ ((self._w @ loads) / (sigma[None, :] - self._mu[:, None]))
         if rigid.shape[1]:
-            # s^2 r^T M r q = r^T F on each undamped rigid-body mode (r^T M r from M)
+            # s^2 r^T M r q = r^T F on each undamped rigid-body mode
             x = x + rigid @ ((rigid.T @ loads)
                              / (-(omega[None, :] ** 2) * self._rigid_mass[:, None]))
         return x
