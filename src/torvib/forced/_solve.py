@@ -144,12 +144,16 @@ class DynamicStiffness:
         self._condition = np.inf
         factors = None
         if np.all(np.isfinite(mu)):
-            # the 1-norm condition estimate of the LU (gecon, O(n^2)); an SVD for the 2-norm
-            # took 5.6 s at 1,250 DOF, a third of the whole expansion
+            # The 2-norm condition number decides, as it did; its SVD took 5.6 s at 1,250
+            # DOF, so a basis clearly well conditioned is recognised from the LU's 1-norm
+            # estimate first (gecon, O(n^2)): kappa_2 <= n kappa_1, and the estimate lies
+            # within a factor of about 3 of kappa_1 (Higham), so 10 n times it bounds kappa_2.
             factors = scipy.linalg.lu_factor(bv, check_finite=False)
             rcond, _ = lapack.zgecon(factors[0], float(np.abs(bv).sum(axis=0).max()),
                                      norm="1")
-            self._condition = 1.0 / rcond if rcond > 0 else np.inf
+            bound = 10.0 * len(mu) / rcond if rcond > 0 else np.inf
+            self._condition = (bound if bound < CONDITION_LIMIT
+                               else float(np.linalg.cond(bv)))
         self._fallback = None
         if factors is None or not self._condition < CONDITION_LIMIT:  # (nearly) defective
             self._fallback = (k, c, m)
@@ -163,8 +167,8 @@ class DynamicStiffness:
 
     @property
     def condition(self) -> float:
-        """Condition number (1-norm estimate) of B V of the state-space expansion (``state
-        space`` only)."""
+        """2-norm condition number of B V of the state-space expansion, or the bound of it
+        that showed it below :data:`CONDITION_LIMIT` (``state space`` only)."""
         return self._condition
 
     def solve(self, omega: np.ndarray, loads: np.ndarray) -> np.ndarray:
