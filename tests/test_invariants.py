@@ -9,7 +9,7 @@ from numpy.testing import assert_allclose
 import torvib
 from torvib import Disk, Material, Model, Section, Shaft, Spring
 from torvib.analysis._modal import SPARSE_DEFAULT_MODES
-from torvib.fe._elements import polar_moment
+from torvib.model._geometry import polar_moment
 
 
 def total_inertia(model: Model) -> float:

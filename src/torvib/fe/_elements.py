@@ -11,13 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from ..model._geometry import gear_radii
+from ..model._geometry import gear_radii, line_of_action_factor, polar_moment
 from ..model._types import GearMesh, Material, Section
-
-
-def polar_moment(outer_diameter: Any, inner_diameter: Any) -> Any:
-    """Jp = pi (D^4 - d^4) / 32 [m^4] (theory.md section 2)."""
-    return np.pi * (outer_diameter**4 - inner_diameter**4) / 32.0
 
 
 def shaft_element(material: Material, section: Section) -> tuple[Any, Any]:
@@ -58,7 +53,7 @@ def mesh_block(mesh: GearMesh) -> np.ndarray:
     For a wheel on the ground, only the [0, 0] entry enters the model.
     """
     r_p, r_w = gear_radii(mesh)
-    c = mesh_stiffness(mesh) * np.cos(mesh.pressure_angle) ** 2 * np.cos(mesh.helix_angle) ** 2
+    c = mesh_stiffness(mesh) * line_of_action_factor(mesh) ** 2
     s = mesh_sign(mesh)
     return np.array([[c * r_p * r_p, s * c * r_p * r_w], [s * c * r_p * r_w, c * r_w * r_w]])
 

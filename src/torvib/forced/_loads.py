@@ -24,7 +24,7 @@ from ..errors import ModelError
 from ..fe import _elements as el
 from ..fe._assembly import System
 from ..fe._kinematics import Kinematics
-from ..model._geometry import gear_radii
+from ..model._geometry import gear_radii, line_of_action_factor
 from ..model._types import SpeedTorque, TorqueLoad
 
 
@@ -120,7 +120,7 @@ def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[st
                              "frequency follows from the speed)", path=path)
         p, w = system.layout.mesh_dofs[load.mesh]
         r_p, r_w = (float(r) for r in gear_radii(mesh))
-        g = float(np.cos(mesh.pressure_angle) * np.cos(mesh.helix_angle))
+        g = float(line_of_action_factor(mesh))
         k = float(el.mesh_stiffness(mesh))
         s = el.mesh_sign(mesh)
         dofs: list[int] = []

@@ -24,13 +24,13 @@ from ..analysis._damped import STATE_SPACE_LIMIT, damped_modes
 from ..analysis._modal import Modes, modal
 from ..analysis._modal_damping import modal_damping
 from ..errors import ModelError, ModelWarning
-from ..fe import _elements as el
 from ..fe._assembly import System, assemble
 from ..fe._damping import damping_matrices, torque_rows
 from ..fe._kinematics import kinematics
 from ..fe._static import static_torques
-from ..model._geometry import gear_radii
+from ..model._geometry import gear_radii, line_of_action_factor, shear_stress_factor
 from ..model._origin import located
+from ..model._refs import ElementRef
 from ..model._types import Model, SpeedRange
 from ._combine import frequency_groups, multiples, waveform_peak
 from ._loads import excitations
@@ -449,16 +449,15 @@ def _factors(system: System, e: int) -> tuple[float | None, float | None, float 
     model = system.model
     name, kind = system.element_names[e], system.layout.kinds[e]
     if kind == "shaft section":
-        shaft, _, index = name.rpartition(".sections.")
-        section = model.shafts[shaft].sections[int(index)]
-        jp = float(el.polar_moment(section.outer_diameter, section.inner_diameter))
-        material = model.materials[model.shafts[shaft].material]
-        return (section.stress_concentration * section.outer_diameter / 2 / jp, None,
-                material.allowable_shear_stress)
+        ref = ElementRef.parse(name)
+        shaft, section = ref.shaft(model), ref.shaft_section(model)
+        assert shaft is not None and section is not None  # the layout names real sections
+        return (shear_stress_factor(section), None,
+                model.materials[shaft.material].allowable_shear_stress)
     if kind == "gear mesh":
         mesh = model.gear_meshes[name]
         r_p = float(gear_radii(mesh)[0])
-        g = float(np.cos(mesh.pressure_angle) * np.cos(mesh.helix_angle))
+        g = float(line_of_action_factor(mesh))
         return None, 1.0 / (g * r_p), None
     if kind == "spring":
         return None, None, model.springs[name].rated_vibratory_torque

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..model._refs import ElementRef
 from ._common import figure, settle, spread
 from ._train import marks, power_path, referred, shape_nodes
 
@@ -46,12 +47,12 @@ def _element_span(system, train, name: str) -> tuple[float, float] | None:
     """Axis stretch [m] of an element (shaft section, spring or mesh) for shading."""
     x = train.x_of()
     model = system.model
-    if ".sections." in name:
-        shaft, _, index = name.rpartition(".sections.")
-        first = system.nodes.shaft_offsets[shaft]
-        sections = model.shafts[shaft].sections
-        start = first + sum(s.elements for s in sections[: int(index)])
-        stop = start + sections[int(index)].elements
+    ref = ElementRef.parse(name)
+    if ref.section is not None:
+        first = system.nodes.shaft_offsets[ref.name]
+        sections = model.shafts[ref.name].sections
+        start = first + sum(s.elements for s in sections[: ref.section])
+        stop = start + sections[ref.section].elements
         return float(min(x[start], x[stop])), float(max(x[start], x[stop]))
     for link in train.links:
         if link.name == name:

@@ -16,9 +16,10 @@ import numpy as np
 from ..analysis._modal import Modes
 from ..errors import ArgumentError, ModelError, ModelWarning
 from ..fe._damping import damping_matrices, torque_rows
-from ..fe._elements import polar_moment
 from ..fe._kinematics import kinematics
+from ..model._geometry import shear_stress_factor
 from ..model._origin import located
+from ..model._refs import ElementRef
 from ..model._transient import check_samples
 from ..model._types import Model
 from ._fatigue import allowable_events, cycles, damage
@@ -601,11 +602,8 @@ def _reversals(history: np.ndarray, band: float) -> int:
 
 
 def _section(model: Model, name: str):
-    shaft_name, _, index = name.partition(".sections.")
-    shaft = model.shafts.get(shaft_name)
-    if shaft is None or not index.isdigit():
-        return None, None
-    return shaft, shaft.sections[int(index)]
+    ref = ElementRef.parse(name)
+    return ref.shaft(model), ref.shaft_section(model)
 
 
 def _shaft_fatigue(model: Model, name: str, kind: str, block: np.ndarray, spec):
@@ -615,8 +613,7 @@ def _shaft_fatigue(model: Model, name: str, kind: str, block: np.ndarray, spec):
     shaft, section = _section(model, name)
     if section is None:
         return None, None, None
-    jp = polar_moment(section.outer_diameter, section.inner_diameter)
-    per_torque = section.stress_concentration * section.outer_diameter / 2.0 / jp
+    per_torque = shear_stress_factor(section)
     stress = per_torque * float(np.max(np.abs(block)))
     curve = model.materials[shaft.material].fatigue
     if curve is None:
