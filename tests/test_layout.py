@@ -92,3 +92,93 @@ def test_no_public_function_shadows_a_subpackage(name):
     if (PACKAGE / name).is_dir():
         subpackage = importlib.import_module(f"torvib.{name}")
         assert getattr(torvib, name) is subpackage
+
+
+def _module_of(path: Path, package: Path) -> tuple[str, ...]:
+    parts = path.relative_to(package).with_suffix("").parts
+    return parts[:-1] if parts[-1] == "__init__" else parts
+
+
+def _import_graph(package: Path) -> dict[tuple[str, ...], set[tuple[str, ...]]]:
+    """Module -> the torvib modules it imports (anywhere in the file, TYPE_CHECKING too).
+
+    ``from .x import name`` points at module ``x``; ``from . import _y`` at ``_y`` where that
+    is a module, else at the package. A package's stub (``__init__.pyi``) counts as the
+    package.
+    """
+    files = [*package.rglob("*.py"), *package.rglob("*.pyi")]
+    modules = {_module_of(p, package) for p in files}
+    graph: dict[tuple[str, ...], set[tuple[str, ...]]] = {}
+    for path in files:
+        own = _module_of(path, package)
+        pkg = own if path.stem == "__init__" else own[:-1]
+        edges = graph.setdefault(own, set())
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            targets: list[tuple[str, ...]] = []
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = pkg[: len(pkg) - (node.level - 1)]
+                    target = base + tuple(p for p in (node.module or "").split(".") if p)
+                elif node.module and node.module.split(".")[0] == "torvib":
+                    target = tuple(node.module.split(".")[1:])
+                else:
+                    continue
+                targets = [target + (a.name,) if target + (a.name,) in modules else target
+                           for a in node.names]
+            elif isinstance(node, ast.Import):
+                targets = [tuple(a.name.split(".")[1:]) for a in node.names
+                           if a.name.split(".")[0] == "torvib"]
+            edges.update(t for t in targets if t != own and t in modules)
+    return graph
+
+
+def _circles(package: Path) -> list[list[str]]:
+    """The import circles: strongly connected groups of two or more modules (Tarjan)."""
+    graph = _import_graph(package)
+    index: dict = {}
+    low: dict = {}
+    stack: list = []
+    on_stack: set = set()
+    found: list[list[str]] = []
+
+    def visit(v) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                group.append(".".join(w) or "torvib")
+                if w == v:
+                    break
+            if len(group) > 1:
+                found.append(sorted(group))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
+def test_no_import_circle_anywhere():
+    # Inside a stage too: a circle means two modules that are one idea, or a missing lower
+    # module that both should import.
+    assert _circles(PACKAGE) == []
+
+
+def test_the_circle_check_can_fail(tmp_path):
+    fake = tmp_path / "torvib"
+    (fake / "model").mkdir(parents=True)
+    (fake / "model" / "__init__.py").write_text("")
+    (fake / "model" / "_a.py").write_text("from ._b import x\n")
+    (fake / "model" / "_b.py").write_text("def f():\n    from . import _a\n")
+    (fake / "model" / "_c.py").write_text("from ._a import y\n")
+    assert _circles(fake) == [["model._a", "model._b"]]
