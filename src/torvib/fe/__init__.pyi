@@ -10,7 +10,8 @@ from ._damping import (
     torque_rows,
 )
 from ._kinematics import Kinematics, kinematics
-from ._layout import Pattern, Structure
+from ._layout import Structure
+from ._patterns import Pattern
 from ._static import StaticTorques, static_torques
 
 __all__ = [

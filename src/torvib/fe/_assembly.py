@@ -26,7 +26,8 @@ from ..model._types import GROUND, GearMesh, Model
 from ..model._validate import validate
 from . import _elements as el
 from ._graph import Link, propagate
-from ._layout import Pattern, Structure, node_positions, structure
+from ._layout import Structure, node_positions, structure
+from ._patterns import Pattern
 
 if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
     from scipy.sparse import csr_matrix

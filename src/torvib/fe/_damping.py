@@ -22,7 +22,8 @@ import numpy as np
 
 from ..model._types import Model
 from ._assembly import System
-from ._layout import Pattern, Structure
+from ._layout import Structure
+from ._patterns import Pattern
 
 if TYPE_CHECKING:  # scipy.sparse is imported on use: the dense path never needs it
     from scipy.sparse import csr_matrix

@@ -2,7 +2,8 @@
 
 Shaft elements and springs join nodes that turn at one speed (one "body" each); gear meshes
 join bodies at a ratio. The same propagation gives the operating speeds (teeth ratios) and
-the rigid-body mode shapes (pitch-radius ratios, the null space of K).
+the rigid-body mode shapes (pitch-radius ratios, the null space of K). Rigid joints merge
+nodes into one independent DOF (:func:`independent_dofs`).
 """
 
 from __future__ import annotations
@@ -62,6 +63,31 @@ def _union_find(n_dof: int, rows: np.ndarray, cols: np.ndarray) -> tuple[int, np
     first = roots == np.arange(n_dof)  # a root is the lowest DOF of its component
     labels = (np.cumsum(first) - 1)[roots].astype(np.int32)
     return int(first.sum()), labels
+
+
+def independent_dofs(n_dof: int, pairs: list, grounded: list,
+                     ) -> tuple[np.ndarray, int, np.ndarray]:
+    """Independent DOFs under rigid joints: (index of each node's DOF or -1, count, one
+    representative node per independent DOF).
+
+    Nodes joined rigidly (``pairs`` of DOFs) share one DOF; a group rigidly joined to the
+    ground (a DOF in ``grounded``) has none.
+    """
+    if not pairs and not grounded:
+        index = np.arange(n_dof)
+        return index, n_dof, index
+    rows = np.array([a for a, _ in pairs], dtype=np.intp)
+    cols = np.array([b for _, b in pairs], dtype=np.intp)
+    _, group = bodies(n_dof, rows, cols)
+    fixed = np.zeros(int(group.max()) + 1, dtype=bool)
+    fixed[group[np.array(grounded, dtype=np.intp)]] = True
+    free_groups = np.flatnonzero(~fixed)
+    renumber = np.full(len(fixed), -1)
+    renumber[free_groups] = np.arange(len(free_groups))
+    index = renumber[group]
+    values, first = np.unique(index, return_index=True)
+    representative = first[values >= 0].astype(np.intp)
+    return index, len(free_groups), representative
 
 
 def propagate(n_bodies: int, links: list[Link], start: int, value: float = 1.0,

@@ -17,31 +17,11 @@ import numpy as np
 from ..model._frozen import freeze_fields
 from ..model._nodes import Nodes, layout_key
 from ..model._types import GROUND, Model
-from ._graph import bodies
+from ._graph import bodies, independent_dofs
+from ._patterns import Pattern, PatternBuilder, TorqueBuilder, add_two_node, pair
 
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_SIZE = 16
-
-
-@dataclass(frozen=True, eq=False)
-class Pattern:
-    """Triplets of one global matrix: value = coefficient[coefficient] * pattern.
-
-    ``span[e]`` is the (start, stop) slice of element e's triplets; ``nonempty`` the
-    elements with triplets and ``starts`` their first triplets (for ``np.add.reduceat``);
-    ``flat`` = rows * n + cols (for dense accumulation); ``diagonal`` the triplets on the
-    diagonal.
-    """
-
-    rows: np.ndarray
-    cols: np.ndarray
-    coefficient: np.ndarray
-    pattern: np.ndarray
-    span: tuple[tuple[int, int], ...]
-    nonempty: np.ndarray
-    starts: np.ndarray
-    flat: np.ndarray
-    diagonal: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,201 +64,180 @@ class Structure:
         freeze_fields(self, "mesh_dofs")
 
 
-class _Builder:
-    """Collects (row, col, coefficient index, pattern) per element for one matrix."""
+class _Layout:
+    """The triplets, torque rows and names of the elements, collected element by element in
+    the model's order (shafts, disks, springs, meshes, dampers), and the links they make."""
 
     def __init__(self) -> None:
-        self.parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
-        self.n_coef = 0
+        self.k, self.m, self.c = PatternBuilder(), PatternBuilder(), PatternBuilder()
+        self.torques = TorqueBuilder()
+        self.names: list[str] = []
+        self.kinds: list[str] = []
+        # DOF pairs of shaft elements and springs: they turn at one speed (one body)
+        self.joined_rows: list[np.ndarray] = []
+        self.joined_cols: list[np.ndarray] = []
+        self.grounded_dofs: list = []  # DOFs tied to the frame by a spring or a mesh
+        self.rigid_pairs: list = []    # rigid joints between two nodes
+        self.rigid_ground: list = []   # nodes rigidly joined to the frame
+        self.mesh_dofs: dict[str, tuple[int | None, int | None]] = {}
 
-    def add(self, rows, cols, coef_offsets, pattern, n_coef: int) -> None:
-        rows = np.asarray(rows, dtype=np.intp)
-        self.parts.append((rows, np.asarray(cols, dtype=np.intp),
-                           self.n_coef + np.asarray(coef_offsets, dtype=np.intp),
-                           np.asarray(pattern, dtype=float)))
-        self.n_coef += n_coef
+    @property
+    def element(self) -> int:
+        """Index of the element being added."""
+        return len(self.names)
 
-    def empty(self, n_coef: int = 0) -> None:
-        self.parts.append((np.zeros(0, np.intp),) * 3 + (np.zeros(0),))
-        self.n_coef += n_coef
+    def named(self, name: str, kind: str) -> None:
+        """The element just added is ``name`` of ``kind``."""
+        self.names.append(name)
+        self.kinds.append(kind)
 
-    def build(self, n_dof: int) -> Pattern:
-        lengths = [len(p[0]) for p in self.parts]
-        stops = np.cumsum(lengths)
-        starts = stops - lengths
-        rows, cols, coef, pattern = (np.concatenate([p[i] for p in self.parts])
-                                     for i in range(4))
-        nonempty = np.flatnonzero(np.array(lengths) > 0)
-        return Pattern(rows, cols, coef, pattern,
-                       tuple(zip(starts.tolist(), stops.tolist(), strict=True)), nonempty,
-                       starts[nonempty], rows * n_dof + cols, np.flatnonzero(rows == cols))
-
-
-def _pair(i: np.ndarray, j: np.ndarray):
-    """Rows and columns of [[a, b], [b, a]] blocks at node pairs (i, j)."""
-    return np.concatenate([i, j, i, j]), np.concatenate([i, j, j, i])
+    def join(self, rows: np.ndarray, cols: np.ndarray) -> None:
+        self.joined_rows.append(rows)
+        self.joined_cols.append(cols)
 
 
-class _Torques:
-    """Torque rows of the elements: elastic (over K coefficients), viscous (over C ones)."""
-
-    def __init__(self) -> None:
-        self.tk, self.tc = _Builder(), _Builder()
-        self.element: list[int] = []
-        self.spans: list[tuple[int, int]] = []
-
-    def add(self, element: int, n_rows: int, elastic=None, viscous=None) -> None:
-        """``elastic``/``viscous``: (local rows, cols, coefficient offsets, pattern, n_coef),
-        or the number of the element's coefficients (of K, of C) that give no torque."""
-        start = len(self.element)
-        for builder, part in ((self.tk, elastic), (self.tc, viscous)):
-            if part is None or isinstance(part, int):
-                builder.empty(part or 0)
-            else:
-                rows, cols, offsets, pattern, n_coef = part
-                builder.add(start + np.asarray(rows, dtype=np.intp), cols, offsets, pattern,
-                            n_coef)
-        self.element.extend([element] * n_rows)
-        self.spans.append((start, start + n_rows))
-
-    def two_node(self, element: int, ends, n_coef_k: int | None, n_coef_c: int | None):
-        """One row: coefficient x (x_b - x_a), or x at the one end off the frame."""
-        if None in ends:
-            dof = ends[0] if ends[1] is None else ends[1]
-            part = ([0], [dof], [0], [1.0])
-        else:
-            part = ([0, 0], [ends[0], ends[1]], [0, 0], [-1.0, 1.0])
-        self.add(element, 1, None if n_coef_k is None else (*part, n_coef_k),
-                 None if n_coef_c is None else (*part, n_coef_c))
+def _ends(nodes: Nodes, between, path: str) -> list[int | None]:
+    """The DOFs of a two-node element (None for ``ground``)."""
+    return [None if ref == GROUND else nodes.resolve(ref, path=path) for ref in between]
 
 
-def _two_node(builder: _Builder, ends) -> None:
-    """[[1, -1], [-1, 1]] between two DOFs, or 1 on the diagonal where one end is ground."""
-    if None in ends:
-        dof = ends[0] if ends[1] is None else ends[1]
-        builder.add([dof], [dof], [0], [1.0], 1)
-    else:
-        rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
-        builder.add(rows, cols, np.zeros(4), [1.0, 1.0, -1.0, -1.0], 1)
-
-
-def _build(model: Model, nodes: Nodes) -> Structure:
-    k, m, c = _Builder(), _Builder(), _Builder()
-    torques = _Torques()
-    names: list[str] = []
-    kinds: list[str] = []
+def _add_shafts(layout: _Layout, model: Model, nodes: Nodes) -> None:
+    """Each shaft section: K_e and M_e of its n elements over nodes i, i + 1 (coefficients
+    k_e, m_e), one torque row k_e (x_(i+1) - x_i) per element, no damping triplets."""
     for name, shaft in model.shafts.items():
         first = nodes.shaft_offsets[name]
         for index, section in enumerate(shaft.sections):
             n = section.elements
             i = np.arange(first, first + n, dtype=np.intp)
-            rows, cols = _pair(i, i + 1)
-            k.add(rows, cols, np.zeros(4 * n), np.repeat([1.0, 1.0, -1.0, -1.0], n), 1)
-            m.add(rows, cols, np.zeros(4 * n), np.repeat([2.0, 2.0, 1.0, 1.0], n), 1)
-            c.empty()
+            rows, cols = pair(i, i + 1)
+            layout.k.add(rows, cols, np.zeros(4 * n), np.repeat([1.0, 1.0, -1.0, -1.0], n), 1)
+            layout.m.add(rows, cols, np.zeros(4 * n), np.repeat([2.0, 2.0, 1.0, 1.0], n), 1)
+            layout.c.empty()
+            layout.join(rows, cols)
             local = np.arange(n)
-            torques.add(len(names), n, elastic=(np.concatenate([local, local]),
-                                                np.concatenate([i, i + 1]), np.zeros(2 * n),
-                                                np.repeat([-1.0, 1.0], n), 1))
-            names.append(f"{name}.sections.{index}")
-            kinds.append("shaft section")
+            layout.torques.add(layout.element, n, elastic=(
+                np.concatenate([local, local]), np.concatenate([i, i + 1]), np.zeros(2 * n),
+                np.repeat([-1.0, 1.0], n), 1))
+            layout.named(f"{name}.sections.{index}", "shaft section")
             first += n
+
+
+def _add_disks(layout: _Layout, model: Model, nodes: Nodes) -> None:
+    """Each disk: J and its damping to the frame on the diagonal of its node(s)."""
     for name, disk in model.disks.items():
         dofs = ([nodes.index[name]] if disk.at is None else
                 [nodes.resolve(ref, path=f"disks.{name}.at") for ref in disk.at])
-        k.empty()
-        m.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
-        c.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
-        torques.add(len(names), 0, viscous=1)
-        names.append(name)
-        kinds.append("disk")
-    # Shaft elements and springs between nodes join nodes into rigidly turning bodies.
-    joined_rows = [part[0] for part in k.parts]
-    joined_cols = [part[1] for part in k.parts]
-    grounded_dofs = []
-    rigid_pairs, rigid_ground = [], []
+        layout.k.empty()
+        layout.m.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
+        layout.c.add(dofs, dofs, np.zeros(len(dofs)), np.ones(len(dofs)), 1)
+        layout.torques.add(layout.element, 0, viscous=1)
+        layout.named(name, "disk")
+
+
+def _add_rigid_joint(layout: _Layout, name: str, ends: list[int | None]) -> None:
+    """A constraint: joins (or grounds) the nodes, adds no stiffness, and its torque (no
+    deflection) is not computed."""
+    layout.k.empty()
+    if None in ends:
+        dof = ends[0] if ends[1] is None else ends[1]
+        layout.grounded_dofs.append(dof)
+        layout.rigid_ground.append(dof)
+    else:
+        layout.join(*pair(np.array([ends[0]]), np.array([ends[1]])))
+        layout.rigid_pairs.append(ends)
+    layout.m.empty()
+    layout.c.empty()
+    layout.torques.add(layout.element, 0)
+    layout.named(name, "rigid joint")
+
+
+def _add_springs(layout: _Layout, model: Model, nodes: Nodes) -> None:
+    """Each spring: k [[1, -1], [-1, 1]] (k on the diagonal to the frame), its parallel
+    damper on the same pattern, one torque row."""
     for name, spring in model.springs.items():
-        ends = [None if ref == GROUND else nodes.resolve(ref, path=f"springs.{name}.between")
-                for ref in spring.between]
-        if spring.rigid:  # a constraint: joins (or grounds) the nodes, adds no stiffness
-            k.empty()
-            if None in ends:
-                dof = ends[0] if ends[1] is None else ends[1]
-                grounded_dofs.append(dof)
-                rigid_ground.append(dof)
-            else:
-                rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
-                joined_rows.append(rows)
-                joined_cols.append(cols)
-                rigid_pairs.append(ends)
-            m.empty()
-            c.empty()
-            torques.add(len(names), 0)  # no deflection: the joint's torque is not computed
-            names.append(name)
-            kinds.append("rigid joint")
+        ends = _ends(nodes, spring.between, f"springs.{name}.between")
+        if spring.rigid:
+            _add_rigid_joint(layout, name, ends)
             continue
+        add_two_node(layout.k, ends)
         if None in ends:
-            dof = ends[0] if ends[1] is None else ends[1]
-            k.add([dof], [dof], [0], [1.0], 1)
-            grounded_dofs.append(dof)
+            layout.grounded_dofs.append(ends[0] if ends[1] is None else ends[1])
         else:
-            rows, cols = _pair(np.array([ends[0]]), np.array([ends[1]]))
-            k.add(rows, cols, np.zeros(4), [1.0, 1.0, -1.0, -1.0], 1)
-            joined_rows.append(rows)
-            joined_cols.append(cols)
-        m.empty()
-        _two_node(c, ends)
-        torques.two_node(len(names), ends, 1, 1)
-        names.append(name)
-        kinds.append("spring")
-    mesh_dofs = {}
+            layout.join(*pair(np.array([ends[0]]), np.array([ends[1]])))
+        layout.m.empty()
+        add_two_node(layout.c, ends)
+        layout.torques.two_node(layout.element, ends, 1, 1)
+        layout.named(name, "spring")
+
+
+def _add_meshes(layout: _Layout, model: Model, nodes: Nodes) -> None:
+    """Each gear mesh: its block over (pinion, wheel) with the three coefficients
+    0 -> c r_p^2, 1 -> s c r_p r_w, 2 -> c r_w^2 (one entry where a gear is on the ground),
+    and one torque row, the pinion torque c r_p^2 phi_p + s c r_p r_w phi_w."""
     for name, mesh in model.gear_meshes.items():
         p, w = (None if gear.ground else nodes.resolve(gear.at, path=f"gear_meshes.{name}.{r}")
                 for r, gear in (("pinion", mesh.pinion), ("wheel", mesh.wheel)))
-        mesh_dofs[name] = (p, w)
-        # coefficients of a mesh: 0 -> c r_p^2, 1 -> s c r_p r_w, 2 -> c r_w^2
+        layout.mesh_dofs[name] = (p, w)
         if w is None:
-            k.add([p], [p], [0], [1.0], 3)
-            grounded_dofs.append(p)
+            layout.k.add([p], [p], [0], [1.0], 3)
+            layout.grounded_dofs.append(p)
         elif p is None:
-            k.add([w], [w], [2], [1.0], 3)
-            grounded_dofs.append(w)
+            layout.k.add([w], [w], [2], [1.0], 3)
+            layout.grounded_dofs.append(w)
         else:
-            k.add([p, w, p, w], [p, w, w, p], [0, 2, 1, 1], np.ones(4), 3)
-        m.empty()
-        c.empty()
-        # the pinion torque: c r_p^2 phi_p + s c r_p r_w phi_w (coefficients 0 and 1)
+            layout.k.add([p, w, p, w], [p, w, w, p], [0, 2, 1, 1], np.ones(4), 3)
+        layout.m.empty()
+        layout.c.empty()
         present = [(dof, offset) for dof, offset in ((p, 0), (w, 1)) if dof is not None]
-        torques.add(len(names), 1, elastic=([0] * len(present), [d for d, _ in present],
-                                            [o for _, o in present], [1.0] * len(present), 3))
-        names.append(name)
-        kinds.append("gear mesh")
+        layout.torques.add(layout.element, 1, elastic=(
+            [0] * len(present), [d for d, _ in present], [o for _, o in present],
+            [1.0] * len(present), 3))
+        layout.named(name, "gear mesh")
+
+
+def _add_dampers(layout: _Layout, model: Model, nodes: Nodes) -> None:
+    """Each damper: c on the two-node pattern of C, one torque row (viscous only)."""
     for name, damper in model.dampers.items():
-        ends = [None if ref == GROUND else nodes.resolve(ref, path=f"dampers.{name}.between")
-                for ref in damper.between]
-        k.empty()
-        m.empty()
-        _two_node(c, ends)
-        torques.two_node(len(names), ends, None, 1)
-        names.append(name)
-        kinds.append("damper")
-    n_bodies, body = bodies(nodes.n_dof, np.concatenate(joined_rows),
-                            np.concatenate(joined_cols))
-    # Parts = bodies joined through meshes; a part with a grounded body has no rigid mode.
-    mesh_rows = [body[p] for p, w in mesh_dofs.values() if p is not None and w is not None]
-    mesh_cols = [body[w] for p, w in mesh_dofs.values() if p is not None and w is not None]
-    n_parts, part = bodies(n_bodies, np.array(mesh_rows, dtype=np.intp),
-                           np.array(mesh_cols, dtype=np.intp))
+        ends = _ends(nodes, damper.between, f"dampers.{name}.between")
+        layout.k.empty()
+        layout.m.empty()
+        add_two_node(layout.c, ends)
+        layout.torques.two_node(layout.element, ends, None, 1)
+        layout.named(name, "damper")
+
+
+def _bodies_and_parts(layout: _Layout, n_dof: int) -> tuple[int, np.ndarray, tuple[int, ...]]:
+    """(number of bodies, body of each DOF, first DOF of each free part).
+
+    Bodies: nodes joined by shaft elements and springs. Parts: bodies joined through
+    meshes; a part with a body tied to the frame has no rigid-body mode.
+    """
+    n_bodies, body = bodies(n_dof, np.concatenate(layout.joined_rows or [np.zeros(0, np.intp)]),
+                            np.concatenate(layout.joined_cols or [np.zeros(0, np.intp)]))
+    between = [(p, w) for p, w in layout.mesh_dofs.values() if p is not None and w is not None]
+    n_parts, part = bodies(n_bodies, np.array([body[p] for p, _ in between], dtype=np.intp),
+                           np.array([body[w] for _, w in between], dtype=np.intp))
     grounded = np.zeros(n_parts, dtype=bool)
-    grounded[part[body[np.array(grounded_dofs, dtype=np.intp)]]] = True
+    grounded[part[body[np.array(layout.grounded_dofs, dtype=np.intp)]]] = True
     free_starts = tuple(int(np.flatnonzero(part == q)[0]) for q in range(n_parts)
                         if not grounded[q])
-    reduced, n_free, representative = _constraint(nodes.n_dof, rigid_pairs, rigid_ground)
-    return Structure(nodes=nodes, names=tuple(names), kinds=tuple(kinds),
-                     k=k.build(nodes.n_dof), m=m.build(nodes.n_dof),
-                     body=body, n_bodies=int(n_bodies), mesh_dofs=mesh_dofs,
-                     free_starts=free_starts, c=c.build(nodes.n_dof),
-                     tk=torques.tk.build(nodes.n_dof), tc=torques.tc.build(nodes.n_dof),
+    return int(n_bodies), body, free_starts
+
+
+def _build(model: Model, nodes: Nodes) -> Structure:
+    """The layout of every element, in the model's order, and the bodies they form."""
+    layout = _Layout()
+    for add in (_add_shafts, _add_disks, _add_springs, _add_meshes, _add_dampers):
+        add(layout, model, nodes)
+    n = nodes.n_dof
+    n_bodies, body, free_starts = _bodies_and_parts(layout, n)
+    reduced, n_free, representative = independent_dofs(n, layout.rigid_pairs,
+                                                       layout.rigid_ground)
+    torques = layout.torques
+    return Structure(nodes=nodes, names=tuple(layout.names), kinds=tuple(layout.kinds),
+                     k=layout.k.build(n), m=layout.m.build(n), body=body, n_bodies=n_bodies,
+                     mesh_dofs=layout.mesh_dofs, free_starts=free_starts, c=layout.c.build(n),
+                     tk=torques.tk.build(n), tc=torques.tc.build(n),
                      torque_element=np.array(torques.element, dtype=np.intp),
                      torque_rows=tuple(torques.spans), reduced=reduced, n_free=n_free,
                      representative=representative)
@@ -291,27 +250,6 @@ def node_positions(model: Model) -> dict[str, np.ndarray]:
         steps = [np.full(s.elements, s.length / s.elements) for s in shaft.sections]
         positions[name] = np.concatenate([[0.0], np.cumsum(np.concatenate(steps))])
     return positions
-
-
-def _constraint(n_dof: int, pairs: list, grounded: list):
-    """Independent DOFs under rigid joints: (index of each node's DOF or -1, count, one
-    representative node per independent DOF). Nodes joined rigidly share one DOF; a group
-    rigidly joined to the ground has none."""
-    if not pairs and not grounded:
-        index = np.arange(n_dof)
-        return index, n_dof, index
-    rows = np.array([a for a, _ in pairs], dtype=np.intp)
-    cols = np.array([b for _, b in pairs], dtype=np.intp)
-    _, group = bodies(n_dof, rows, cols)
-    fixed = np.zeros(int(group.max()) + 1, dtype=bool)
-    fixed[group[np.array(grounded, dtype=np.intp)]] = True
-    free_groups = np.flatnonzero(~fixed)
-    renumber = np.full(len(fixed), -1)
-    renumber[free_groups] = np.arange(len(free_groups))
-    index = renumber[group]
-    values, first = np.unique(index, return_index=True)
-    representative = first[values >= 0].astype(np.intp)
-    return index, len(free_groups), representative
 
 
 def structure(model: Model, nodes: Nodes) -> Structure:
