@@ -10,7 +10,9 @@ from numpy.testing import assert_allclose
 
 import torvib
 from torvib.analysis._bands import frequency_bands
-from torvib.analysis._resonance import check, crossings, passes, separation_margin
+from torvib.analysis._campbell import crossings
+from torvib.analysis._margins import passes, separation_margin
+from torvib.analysis._resonance import check
 from torvib.model._load import from_data
 from torvib.model._parameters import with_values
 

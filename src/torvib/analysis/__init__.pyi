@@ -2,23 +2,16 @@
 (lazy_loader.attach_stub reads the imports below; type checkers read them all)."""
 
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
+from ._campbell import Crossing, crossings
 from ._conditioning import Conditioning
 from ._damped import DampedModes, damped_modes
 from ._excitations import ExcitationLine, Excitations, excitations
+from ._margins import passes, separation_margin
 from ._modal import Modes, modal
 from ._modal_damping import ModalDamping, modal_damping
 from ._pairing import mac, pair_modes, paired_mac
-from ._resonance import (
-    Crossing,
-    LeftOut,
-    ModeCheck,
-    Resonance,
-    check,
-    crossings,
-    passes,
-    resonance,
-    separation_margin,
-)
+from ._resonance import check, resonance
+from ._resonance_result import LeftOut, ModeCheck, Resonance
 
 __all__ = [
     "Conditioning",

@@ -13,14 +13,9 @@ energy share times (omega h / c)^2 / 24, with c = sqrt(G / rho).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from ._resonance import Resonance
-
 import math
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -34,7 +29,7 @@ from ._modal import Modes, modal
 from ._pairing import mac
 
 if TYPE_CHECKING:
-    from ._resonance import Resonance
+    from ._resonance_result import Resonance
 
 DEFAULT_TOLERANCE = 0.01
 """Relative frequency error (1 %) a checked mode may carry before a warning, where the model
@@ -222,7 +217,7 @@ def convergence(modes: Modes, *, numbers: Iterable[int] | None = None,
 
 def _verdict_changes(resonance, mode: int, frequency_hz: float) -> bool:
     """Whether a checked mode's verdict differs at another frequency (the converged one)."""
-    from ._resonance import passes, separation_margin
+    from ._margins import passes, separation_margin
 
     check = resonance.check_of(mode)
     if check is None:

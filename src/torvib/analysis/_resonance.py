@@ -1,224 +1,34 @@
-"""Separation-margin check of the eigenfrequencies against the excitations (API 613/617/684).
+"""The resonance check: every flexible mode against every excitation, by the margin rule.
 
-Every flexible mode must lie outside the band [f_lo (1 - m), f_hi (1 + m)] of every
-excitation, where [f_lo, f_hi] is the excitation's band over the operating speed range (one
-frequency at a fixed speed) and m the separation margin. The margin of a mode against one
-excitation is the signed fraction
-
-    margin = (f_n - f_e) / f_e,
-
-with f_e the point of the excitation band nearest the mode: negative where the mode lies below
-the excitation, 0 where the mode lies inside the band. With parameter ranges the mode itself is
-a band [f_n,lo, f_n,hi] (:func:`torvib.frequency_bands`) and the margin is taken between the nearest
-edges (0 where the bands overlap). A mode passes when |margin| > m: a margin of exactly m puts
-the mode on the edge of the closed band and fails.
+:func:`resonance` runs the whole analysis of a model: its excitations over the operating
+speeds (:func:`torvib.excitations`), enough modes to pass the cut-off, their bands over the
+parameter ranges (:func:`torvib.frequency_bands`) and the check. :func:`check` is the check
+alone, a few array operations on a set of modes (the rule: :mod:`torvib.analysis._margins`),
+so that a tuning loop re-checks each candidate's modes against the same excitations cheaply.
 
 Modes above the cut-off (``resonance.max_frequency``; default (1 + m) times the highest
 excitation, above which no mode can fail) are left out and listed; rigid-body modes are never
 checked.
-
-The pieces are separate so that a tuning loop can re-check cheaply: the excitations depend on
-teeth and speeds only (:func:`torvib.excitations`), and :func:`check` is a few array operations
-on a new set of modes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
-from numpy.typing import ArrayLike
 
 from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
 from ..model._origin import located
-from ..model._records import Tabular
 from ..model._types import Model
 from ..model._validate import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
+from ._margins import above_cutoff, default_max_frequency_hz, passes, separation_margin
 from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, max_modes, modal
-
-MARGIN_DEFINITION = (
-    "margin = (f_n - f_e) / f_e, signed (negative: the mode lies below the excitation), f_e "
-    "the point of the excitation's band over the operating speeds nearest the mode (the "
-    "nearest edges of both bands where the mode has a band over parameter ranges), 0 where "
-    "the bands overlap; a mode passes when |margin| > m, i.e. it lies outside "
-    "[f_lo (1 - m), f_hi (1 + m)]; a margin of exactly m fails"
-)
-
-
-def separation_margin(mode_low_hz: ArrayLike, mode_high_hz: ArrayLike, exc_low_hz: ArrayLike,
-                      exc_high_hz: ArrayLike) -> np.ndarray:
-    """Signed separation margin between mode bands and excitation bands (broadcasting).
-
-    Parameters
-    ----------
-    mode_low_hz, mode_high_hz : array_like
-        Edges of each mode's band [Hz] (equal for a single frequency).
-    exc_low_hz, exc_high_hz : array_like
-        Edges of each excitation's band [Hz] (equal at a fixed speed).
-
-    Returns
-    -------
-    numpy.ndarray
-        (f_n,lo - f_hi) / f_hi where the mode lies above, (f_n,hi - f_lo) / f_lo where it lies
-        below (negative), 0 where the bands overlap.
-    """
-    a, b, lo, hi = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
-                                         (mode_low_hz, mode_high_hz, exc_low_hz, exc_high_hz)))
-    out = np.zeros(a.shape)
-    above = a > hi
-    below = b < lo
-    # Division only where the branch applies: an excitation band may start at 0 Hz (a speed
-    # range from standstill), and nothing lies below it.
-    np.divide(a - hi, hi, out=out, where=above)
-    np.divide(b - lo, lo, out=out, where=below)
-    return out
-
-
-def passes(margin: ArrayLike, separation: float) -> np.ndarray:
-    """True where |margin| > m (a margin of exactly m fails)."""
-    return np.abs(margin) > separation
-
-
-@dataclass(frozen=True)
-class ModeCheck:
-    """The check of one mode against its nearest excitation.
-
-    Attributes
-    ----------
-    mode : int
-        1-based mode number.
-    frequency_hz : float
-        Eigenfrequency [Hz] of the model as given.
-    low_hz, high_hz : float
-        The mode's band [Hz] over the parameter ranges (both equal ``frequency_hz`` without).
-    nearest_excitation : str
-        Name of the excitation with the smallest |margin| (the first of several at 0).
-    excitation_index : int
-        Its index in ``Resonance.excitations.lines``.
-    excitation_hz : float
-        The point [Hz] of that excitation's band nearest the mode.
-    excitation_low_hz, excitation_high_hz : float
-        That excitation's band [Hz] over the operating speeds.
-    margin : float
-        Signed margin against it (a fraction; see :data:`MARGIN_DEFINITION`).
-    ok : bool
-        |margin| > separation margin.
-    dominant : tuple of (str, float)
-        Elements with the largest shares of the mode's strain energy.
-    """
-
-    mode: int
-    frequency_hz: float
-    low_hz: float
-    high_hz: float
-    nearest_excitation: str
-    excitation_index: int
-    excitation_hz: float
-    excitation_low_hz: float
-    excitation_high_hz: float
-    margin: float
-    ok: bool
-    dominant: tuple[tuple[str, float], ...]
-
-
-@dataclass(frozen=True)
-class LeftOut:
-    """A mode not checked; ``reason``: ``"rigid-body mode"``, ``"above the cut-off"``,
-    ``"no excitations"`` (the model has none to check against) or ``"lost in round-off"``
-    (an ill-conditioned model: the mode's frequency carries no digit, and the check is
-    incomplete)."""
-
-    mode: int
-    frequency_hz: float
-    reason: str
-
-
-@dataclass(frozen=True, eq=False)
-class Resonance(Tabular):
-    """Result of a resonance check.
-
-    Attributes
-    ----------
-    excitations : Excitations
-        The excitation lines and the operating speed(s).
-    separation_margin : float
-        m, a fraction.
-    max_frequency_hz : float
-        Cut-off [Hz]: modes whose band lies wholly above it are left out.
-    max_frequency_default : bool
-        True where the cut-off is the default (1 + m) x the highest excitation.
-    checks : tuple of ModeCheck
-        One per checked mode, in mode order.
-    margins : numpy.ndarray
-        ``len(checks) x len(excitations)``: signed margin of every checked mode against every
-        excitation.
-    left_out : tuple of LeftOut
-        Rigid-body modes and modes above the cut-off.
-    modes : Modes
-        The nominal modes.
-    bands : FrequencyBands
-        Each mode's band over the parameter ranges (zero width without ranges).
-    complete : bool
-        False where fewer modes were computed than reach the cut-off (a sparse solution with
-        too few modes): modes above the highest computed one are unchecked.
-    """
-
-    excitations: Excitations
-    separation_margin: float
-    max_frequency_hz: float
-    max_frequency_default: bool
-    checks: tuple[ModeCheck, ...]
-    margins: np.ndarray
-    left_out: tuple[LeftOut, ...]
-    modes: Modes
-    bands: FrequencyBands
-    complete: bool
-
-    definition = MARGIN_DEFINITION
-
-    def __repr__(self) -> str:
-        return self.short_repr()
-
-    def summary(self) -> str:
-        return (f"{len(self.violations)} of {len(self.checks)} checked modes violate the "
-                f"{100 * self.separation_margin:g} % margin "
-                f"({len(self.excitations)} excitations, cut-off {self.max_frequency_hz:.4g} Hz)")
-
-    def records(self) -> list[dict]:
-        """One row a checked mode, in mode order."""
-        return [{"mode": c.mode, "frequency_hz": c.frequency_hz,
-                 "nearest_excitation": c.nearest_excitation, "excitation_hz": c.excitation_hz,
-                 "margin": c.margin, "ok": c.ok} for c in self.checks]
-
-    @property
-    def violations(self) -> tuple[ModeCheck, ...]:
-        """The checks that fail, in mode order."""
-        return tuple(c for c in self.checks if not c.ok)
-
-    @property
-    def ok(self) -> bool:
-        """True when every checked mode keeps the margin (and the check is complete)."""
-        return self.complete and not self.violations
-
-    def check_of(self, mode: int) -> ModeCheck | None:
-        """The check of a 1-based mode number, None where it was left out."""
-        for c in self.checks:
-            if c.mode == mode:
-                return c
-        return None
-
-
-def default_max_frequency_hz(excitations: Excitations, separation: float) -> float:
-    """(1 + m) x the highest excitation [Hz]: no mode above it can break the margin."""
-    if len(excitations) == 0:
-        return 0.0
-    return float((1.0 + separation) * np.max(excitations.high_hz))
+from ._resonance_result import LeftOut, ModeCheck, Resonance
 
 
 def _mode_check(number, bands, excitations, row, separation, dominant) -> ModeCheck:
+    """The verdict of mode ``number`` from its ``row`` of margins: its nearest excitation."""
     j = int(np.argmin(np.abs(row)))
     line = excitations.lines[j]
     i = number - 1
@@ -256,18 +66,22 @@ def _settings(model: Model, excitations: Excitations, margin, max_frequency_hz):
     return float(separation), float(cutoff), False
 
 
-def _above(bands: FrequencyBands, excitations: Excitations, separation: float, cutoff: float,
-           default: bool) -> np.ndarray:
-    """Modes above the cut-off (the whole band above it)."""
-    if not default or len(excitations) == 0:
-        return bands.low_hz > cutoff
-    # The default cut-off (1 + m) f_max, judged by the margin from the highest line itself:
-    # a mode exactly m above it is on the band's edge, fails, and must not be left out by a
-    # rounding of the product (1 + m) f_max.
-    top = int(np.argmax(excitations.high_hz))
-    line = excitations.lines[top]
-    return separation_margin(bands.low_hz, bands.high_hz, line.low_hz, line.high_hz) \
-        > separation
+def _checked_or_left_out(modes: Modes, excitations: Excitations,
+                         above: np.ndarray) -> tuple[list[LeftOut], list[int]]:
+    """(the modes left out with their reason, the 1-based numbers of the modes to check)."""
+    left_out, numbers = [], []
+    for i, f in enumerate(modes.frequencies_hz):
+        if modes.rigid[i]:
+            left_out.append(LeftOut(i + 1, float(f), "rigid-body mode"))
+        elif modes.unresolved[i]:  # no digit: neither "ok" nor "FAIL" can be said of it
+            left_out.append(LeftOut(i + 1, float(f), "lost in round-off"))
+        elif len(excitations) == 0:
+            left_out.append(LeftOut(i + 1, float(f), "no excitations"))
+        elif above[i]:
+            left_out.append(LeftOut(i + 1, float(f), "above the cut-off"))
+        else:
+            numbers.append(i + 1)
+    return left_out, numbers
 
 
 @located
@@ -281,40 +95,51 @@ def check(modes: Modes, excitations: Excitations, *, margin: float | None = None
 
     Parameters
     ----------
-    modes
+    modes : Modes
         The modes to check (:func:`torvib.modal`).
-    excitations
+    excitations : Excitations
         The excitation lines (:func:`torvib.excitations`).
-    margin
-        The separation margin m, a fraction (0.10 for 10 %); default the model's
+    margin : float, optional
+        The separation margin m [-], a fraction (0.10 for 10 %); default the model's
         ``resonance.separation_margin``.
-    max_frequency_hz
+    max_frequency_hz : float, optional
         Cut-off [Hz]; default the model's ``resonance.max_frequency``, else (1 + m) x the
         highest excitation.
-    bands
+    bands : FrequencyBands, optional
         Each mode's band over parameter ranges (:func:`torvib.frequency_bands`);
         default the eigenfrequencies themselves.
 
     Returns
     -------
     Resonance
+        ``checks`` (one :class:`~torvib.ModeCheck` per checked mode: its nearest excitation,
+        signed margin and verdict), ``margins`` against every excitation, the modes
+        ``left_out`` and why, ``ok`` (every checked mode passes and the check is complete).
+
+    Raises
+    ------
+    ModelError
+        The model's margin is outside [0, 1) or its cut-off is not positive.
+    ArgumentError
+        The same of the arguments.
+
+    Examples
+    --------
+    >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
+    >>> result = torvib.check(torvib.modal(system), torvib.excitations(system))
+    >>> first = result.checks[0]
+    >>> first.mode, round(first.frequency_hz, 3), first.nearest_excitation, first.ok
+    (1, 7.146, 'output_a/output_b 2x', True)
+    >>> [c.mode for c in result.violations]
+    [2, 3, 5, 6, 12, 13]
+    >>> torvib.check(result.modes, result.excitations, margin=0.03).ok
+    False
     """
     separation, cutoff, default = _settings(modes.system.model, excitations, margin,
                                             max_frequency_hz)
     bands = fixed_bands(modes) if bands is None else bands
-    above = _above(bands, excitations, separation, cutoff, default)
-    left_out, numbers = [], []
-    for i, f in enumerate(modes.frequencies_hz):
-        if modes.rigid[i]:
-            left_out.append(LeftOut(i + 1, float(f), "rigid-body mode"))
-        elif modes.unresolved[i]:  # no digit: neither "ok" nor "FAIL" can be said of it
-            left_out.append(LeftOut(i + 1, float(f), "lost in round-off"))
-        elif len(excitations) == 0:
-            left_out.append(LeftOut(i + 1, float(f), "no excitations"))
-        elif above[i]:
-            left_out.append(LeftOut(i + 1, float(f), "above the cut-off"))
-        else:
-            numbers.append(i + 1)
+    above = above_cutoff(bands, excitations, separation, cutoff, default)
+    left_out, numbers = _checked_or_left_out(modes, excitations, above)
     index = np.array(numbers, dtype=np.intp) - 1
     margins = separation_margin(bands.low_hz[index, None], bands.high_hz[index, None],
                                 excitations.low_hz[None, :], excitations.high_hz[None, :])
@@ -355,22 +180,27 @@ def resonance(model: Model, *, margin: float | None = None,
 
     Parameters
     ----------
-    model
+    model : Model
         The drivetrain.
-    margin
-        The separation margin m, a fraction (``resonance.separation_margin``, default 0.10).
-    speed_rpm, speed_range_rpm
-        A fixed driver speed [rpm] or a range (min, max) [rpm] instead of ``operation.speed``.
-    max_frequency_hz
+    margin : float, optional
+        The separation margin m [-], a fraction (``resonance.separation_margin``, default
+        0.10).
+    speed_rpm : float, optional
+        A fixed driver speed [rpm] instead of ``operation.speed``.
+    speed_range_rpm : tuple of float, optional
+        A driver speed range (min, max) [rpm] instead of ``operation.speed``.
+    max_frequency_hz : float, optional
         Cut-off [Hz] (``resonance.max_frequency``; default (1 + m) x the highest excitation).
-    ranges
+    ranges : dict, optional
         Parameter path -> (low, high) [SI] (``resonance.ranges``); ``{}`` for none.
-    n_modes
+    n_modes : int, optional
         Modes to compute; default enough to pass the cut-off.
 
     Returns
     -------
     Resonance
+        The check of every flexible mode (see :func:`check`), its ``excitations``, the
+        ``modes`` and their ``bands`` over the parameter ranges.
 
     Raises
     ------
@@ -378,6 +208,17 @@ def resonance(model: Model, *, margin: float | None = None,
         No ``operation`` section, too many ranges, or an invalid corner model.
     ArgumentError
         A margin outside [0, 1), a cut-off or a speed that is not positive.
+
+    Examples
+    --------
+    The conveyor's tyre coupling is known within 45-85 kN m/rad: its modes are bands.
+
+    >>> result = torvib.resonance(torvib.load("examples/variable-speed-conveyor.yaml"))
+    >>> print(result.summary())
+    2 of 7 checked modes violate the 10 % margin (13 excitations, cut-off 1045 Hz)
+    >>> c = result.check_of(4)
+    >>> round(c.low_hz, 1), round(c.high_hz, 1), c.nearest_excitation, round(c.margin, 3)
+    (54.7, 69.4, 'motor/input 2x', 0.095)
     """
     system = assemble(model)
     exc = excitations(system, speed_rpm=speed_rpm, speed_range_rpm=speed_range_rpm)
@@ -385,48 +226,3 @@ def resonance(model: Model, *, margin: float | None = None,
     modes = _modes_up_to(system, cutoff, n_modes)
     bands = frequency_bands(modes, model.resonance.ranges if ranges is None else ranges)
     return check(modes, exc, margin=margin, max_frequency_hz=max_frequency_hz, bands=bands)
-
-
-@dataclass(frozen=True)
-class Crossing:
-    """Where a speed-proportional excitation line meets a mode (Campbell diagram).
-
-    ``speed_rpm`` is the driver speed [rpm] at which the line reaches the mode's frequency
-    ``frequency_hz`` [Hz]; ``in_range`` says whether it lies in the operating range.
-    """
-
-    mode: int
-    excitation: str
-    speed_rpm: float
-    frequency_hz: float
-    in_range: bool
-
-
-def crossings(result: Resonance, *, max_speed_rpm: float | None = None) -> tuple[Crossing, ...]:
-    """Every crossing of a checked mode with a speed-proportional line up to a speed.
-
-    Parameters
-    ----------
-    result
-        A resonance check.
-    max_speed_rpm
-        Highest driver speed [rpm] to look at; default the top of the operating range.
-
-    Returns
-    -------
-    tuple of Crossing
-        Sorted by speed. Modes are independent of the speed (no gyroscopic term in the
-        torsional equations), so the line ``f = c n`` meets mode f_n at n = f_n / c.
-    """
-    low, high = result.excitations.speed_range_rpm
-    top = high if max_speed_rpm is None else max_speed_rpm
-    out = []
-    for c in result.checks:
-        for line in result.excitations.lines:
-            if not line.moves_with_speed:
-                continue
-            speed = (c.frequency_hz - line.fixed_hz) / line.hz_per_rpm
-            if 0 < speed <= top:
-                out.append(Crossing(c.mode, line.name, float(speed), c.frequency_hz,
-                                    bool(low <= speed <= high)))
-    return tuple(sorted(out, key=lambda x: (x.speed_rpm, x.mode, x.excitation)))

@@ -187,7 +187,7 @@ def _left_out(result) -> list[str]:
 
 def _crossings(result) -> list:
     """Every crossing of a checked mode with an excitation line inside the speed range."""
-    from ..analysis._resonance import crossings
+    from ..analysis._campbell import crossings
 
     if result.excitations.fixed_speed:
         return []

@@ -375,7 +375,7 @@ def _campbell_labels(fig, axes, result, x_max: float):
 
 
 def _crossing_marks(axes, result, x_max):
-    from ..analysis._resonance import crossings
+    from ..analysis._campbell import crossings
 
     hits = crossings(result, max_speed_rpm=x_max)
     index = {c.mode: k for k, c in enumerate(result.checks)}

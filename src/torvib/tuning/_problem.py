@@ -14,7 +14,7 @@ from functools import cached_property
 import numpy as np
 
 from ..analysis._modal import modal
-from ..analysis._resonance import Resonance
+from ..analysis._resonance_result import Resonance
 from ..errors import ModelError
 from ..fe._assembly import assemble
 from ..model._parameters import Parameter, with_values

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis._resonance import ModeCheck, Resonance
+from ..analysis._resonance_result import ModeCheck, Resonance
 from ..model._records import Tabular
 from ..model._types import Model
 

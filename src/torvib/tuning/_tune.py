@@ -31,7 +31,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis._pairing import paired_mac
-from ..analysis._resonance import Resonance, resonance
+from ..analysis._resonance import resonance
+from ..analysis._resonance_result import Resonance
 from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._parameters import Parameter, check_start, resolve, with_values
