@@ -75,7 +75,25 @@ class FrequencyBands:
 
 
 def fixed_bands(modes: Modes) -> FrequencyBands:
-    """Bands of zero width: the eigenfrequencies themselves."""
+    """Bands of zero width: the eigenfrequencies themselves (a model without ranges).
+
+    Parameters
+    ----------
+    modes : Modes
+        The modes (:func:`torvib.modal`).
+
+    Returns
+    -------
+    FrequencyBands
+        ``low_hz`` = ``high_hz`` = ``nominal_hz``, the eigenfrequencies [Hz]; no corners.
+
+    Examples
+    --------
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> bands = torvib.fixed_bands(modes)
+    >>> round(float(bands.low_hz[0]), 3), round(float(bands.high_hz[0]), 3), bands.n_analyses
+    (7.146, 7.146, 0)
+    """
     f = modes.frequencies_hz
     return FrequencyBands(nominal_hz=f, low_hz=f.copy(), high_hz=f.copy(),
                           corner_hz=np.zeros((0, len(f))), min_mac=np.ones(len(f)))
@@ -132,24 +150,36 @@ def frequency_bands(modes: Modes, ranges: dict[str, tuple[float, float]], *,
 
     Parameters
     ----------
-    modes
+    modes : Modes
         The nominal modes (their model gives every parameter not in ``ranges``).
-    ranges
+    ranges : dict
         Parameter path (full, or short where unique) -> (low, high) [SI].
-    max_ranges
+    max_ranges : int
         Most ranged parameters accepted: the corners grow as 2^k. Beyond it the analysis
         refuses rather than sample the box and miss an extreme.
 
     Returns
     -------
     FrequencyBands
-        Band of each nominal mode = [min, max] of its paired frequency over the corners.
+        Band [Hz] of each nominal mode = [min, max] of its paired frequency over the corners,
+        with the corners' parameter values, every corner's frequencies and each mode's
+        lowest MAC over its pairings.
 
     Raises
     ------
     ModelError
         More than ``max_ranges`` ranges, an unknown parameter, or a corner that is not a valid
         model (e.g. an inner diameter above the outer one).
+
+    Examples
+    --------
+    The conveyor's tyre coupling lies within 45-85 kN m/rad: two corners.
+
+    >>> model = torvib.load("examples/variable-speed-conveyor.yaml")
+    >>> modes = torvib.modal(torvib.assemble(model))
+    >>> bands = torvib.frequency_bands(modes, {"tyre_coupling.stiffness": (45e3, 85e3)})
+    >>> bands.n_analyses, round(float(bands.low_hz[3]), 1), round(float(bands.high_hz[3]), 1)
+    (2, 54.7, 69.4)
     """
     if not ranges:
         return fixed_bands(modes)

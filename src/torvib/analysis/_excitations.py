@@ -1,4 +1,4 @@
-"""Excitation frequencies of a drivetrain at its operating speed (theory.md section 4).
+"""Excitation frequencies of a drivetrain over its operating speeds (theory.md section 4).
 
 Every excitation is a line ``f = fixed_hz + hz_per_rpm * n`` over the driver speed n [rpm]:
 
@@ -292,20 +292,22 @@ def excitations(system: System, *, speed_rpm: float | None = None,
 
     Parameters
     ----------
-    system
+    system : System
         The assembled model; its ``operation`` and ``resonance`` sections say the driver, the
         speed, the mesh harmonics, running orders, user orders and fixed frequencies.
-    speed_rpm
+    speed_rpm : float, optional
         A fixed driver speed [rpm] instead of the model's.
-    speed_range_rpm
+    speed_range_rpm : tuple of float, optional
         A driver speed range (min, max) [rpm] instead of the model's.
 
     Returns
     -------
     Excitations
-        Lines for: every mesh (merged where mesh frequencies are equal), harmonics
-        1..``mesh_harmonics``; every running order of every driven body (merged where bodies
-        turn at one speed); every user order; every user frequency and its harmonics.
+        Lines f = fixed_hz + hz_per_rpm n [Hz] over the driver speed n [rpm], each with its
+        band [Hz] over the speeds, for: every mesh (merged where mesh frequencies are equal),
+        harmonics 1..``mesh_harmonics``; every running order of every driven body (merged
+        where bodies turn at one speed); every user order; every user frequency and its
+        harmonics.
 
     Raises
     ------
@@ -314,6 +316,18 @@ def excitations(system: System, *, speed_rpm: float | None = None,
         turn.
     ArgumentError
         A speed that is not positive, a range with min >= max, or both a speed and a range.
+
+    Examples
+    --------
+    >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
+    >>> lines = torvib.excitations(system)
+    >>> print(lines.summary())
+    15 lines, driver motor at 990 rpm
+    >>> lines.names[:4]
+    ('stage_1 mesh x1', 'stage_1 mesh x2', 'stage_1 mesh x3', 'stage_2a/stage_2b mesh x1')
+    >>> line = torvib.excitations(system, speed_range_rpm=(600, 990)).line("stage_1 mesh x1")
+    >>> line.hz_per_rpm, line.low_hz, line.high_hz      # z_p / 60 per rpm of the pinion
+    (0.45, 270.0, 445.5)
     """
     kin = kinematics(system)
     speeds = _speeds(kin, speed_rpm, speed_range_rpm)

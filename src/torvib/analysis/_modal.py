@@ -235,12 +235,12 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
 
     Parameters
     ----------
-    system
+    system : System
         The assembled model (:func:`torvib.assemble`).
-    n_modes
+    n_modes : int, optional
         Number of lowest modes, rigid-body modes included; default all modes for a model
         solved densely, :data:`SPARSE_DEFAULT_MODES` otherwise.
-    solver
+    solver : str
         ``"auto"``: dense for all modes up to :data:`DENSE_LIMIT` DOF, for a count of modes up
         to :data:`SPARSE_FROM` DOF or when more than a quarter of the modes are asked for;
         sparse otherwise. Or ``"dense"``, ``"sparse"``.
@@ -248,6 +248,28 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     Returns
     -------
     Modes
+        The eigenvalues lambda = Omega^2 [rad^2/s^2] ascending (``frequencies_hz`` [Hz]),
+        the mass-normalised shapes (V^T M V = I, largest entry positive), which modes are
+        rigid-body modes (exactly 0), the solver, the conditioning of a dense solution and
+        each element's share of every mode's strain and kinetic energy (theory.md
+        sections 5 and 8).
+
+    Raises
+    ------
+    ArgumentError
+        An unknown solver or a count below 1.
+    ModelError
+        More modes than torvib's memory limits allow for a model of that size.
+
+    Examples
+    --------
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> [round(float(f), 3) for f in modes.frequencies_hz[:3]]
+    [7.146, 54.929, 180.256]
+    >>> modes.solver, len(modes.eigenvalues)
+    ('dense', 54)
+    >>> [name for name, share in modes.dominant(1, count=2)]   # most of its strain energy
+    ['pencoflex', 'intermediate.sections.1']
     """
     n = system.n_free  # independent DOFs (fewer than n_dof with rigid joints)
     if solver not in ("auto", "dense", "sparse"):

@@ -1,4 +1,4 @@
-"""Modal damping (dynamics.md 1): C_m = M Phi diag(2 zeta_r omega_r) Phi^T M.
+"""Modal damping (dynamics.md section 1): C_m = M Phi diag(2 zeta_r omega_r) Phi^T M.
 
 Phi holds the mass-normalised flexible modes that were computed; rigid-body modes are
 undamped. Over the whole basis this gives every flexible mode exactly its ratio zeta_r
@@ -73,16 +73,37 @@ def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping
 
     Parameters
     ----------
-    modes
+    modes : Modes
         Mass-normalised modes (:func:`torvib.modal`).
-    ratios
-        zeta per computed mode (an array) or one for all; default the model's
-        ``damping.modal`` section (``modal`` for every flexible mode, ``modes`` per mode).
+    ratios : float or array_like of float, optional
+        Damping ratio zeta [-] per computed mode (an array) or one for all; default the
+        model's ``damping.modal`` section (``modal`` for every flexible mode, ``modes`` per
+        mode). Rigid-body modes get none.
+
+    Returns
+    -------
+    ModalDamping
+        C_m = M Phi diag(2 zeta_r Omega_r) Phi^T M [N m s/rad] in low-rank form (dynamics.md
+        section 1): the ratio of every computed mode, the numbers of the damped ones, the
+        factor M phi_r and the weights 2 zeta_r Omega_r [1/s], and whether every mode of the
+        model was computed (the form is then exact).
 
     Raises
     ------
     ModelError
         A ratio is given for a rigid-body mode or for a mode that was not computed.
+
+    Examples
+    --------
+    The propeller drive (1 % on every flexible mode) is free to turn: mode 1 is its
+    rigid-body rotation and gets no damping.
+
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/propeller-drive.yaml")))
+    >>> damping = torvib.modal_damping(modes)
+    >>> damping.ratios[:3], damping.numbers[:3], damping.complete
+    (array([0.  , 0.01, 0.01]), array([2, 3, 4]), True)
+    >>> print(f"{damping.weights[0] / modes.omega[1]:.3g}")     # 2 zeta
+    0.02
     """
     n = len(modes.eigenvalues)
     if ratios is None:

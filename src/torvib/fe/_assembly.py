@@ -1,4 +1,4 @@
-"""Model -> sparse M and K with DOF labels and the blocks of every element (theory.md 5).
+"""Model -> sparse M and K with DOF labels and the blocks of every element (theory.md section 5).
 
 Every element contributes coordinate triplets (row, column, value) to K and M; the global
 matrices are their sums. A triplet's value is one of its element's coefficients times a
@@ -61,9 +61,32 @@ class Element:
 def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
     """Element coefficients of K and M, in the order the layout's triplets refer to them.
 
-    Shaft section: k_e, m_e (theory.md 2); disk: J / (nodes it is spread over); spring: k;
-    gear mesh: c r_p^2, s c r_p r_w, c r_w^2 with c = k_G cos^2(alpha) cos^2(beta) (theory.md
-    4). Complex inputs give complex coefficients (complex-step derivatives).
+    Complex inputs give complex coefficients (complex-step derivatives).
+
+    Parameters
+    ----------
+    model : Model
+        The drivetrain whose values fill the coefficients.
+    layout : Structure
+        Its layout (``System.layout``; any model with the same topology shares it).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (k, m): the K coefficients [N m/rad], per shaft section k_e = G J_p / l_e
+        (theory.md section 2), per spring k, per gear mesh c r_p^2, s c r_p r_w, c r_w^2 with
+        c = k_G cos^2(alpha) cos^2(beta) (theory.md section 4); the M coefficients
+        [kg m^2], per shaft section m_e = rho J_p l_e / 6, per disk J / (the nodes it is
+        spread over).
+
+    Examples
+    --------
+    >>> model = torvib.load("examples/mill-side-drive.yaml")
+    >>> k, m = torvib.coefficients(model, torvib.assemble(model).layout)
+    >>> len(k), len(m)
+    (32, 23)
+    >>> f"{k[0]:.4g} N m/rad, {m[0]:.4g} kg m^2"      # input.sections.0: 160 mm, 2 elements
+    '5.199e+07 N m/rad, 0.008418 kg m^2'
     """
     k_coef: list = []
     m_coef: list = []
@@ -203,7 +226,7 @@ class System:
     @cached_property
     def mesh_links(self) -> tuple[Link, ...]:
         """Teeth-ratio links between bodies, one per mesh between two nodes:
-        n_w = -s (z_p / z_w) n_p (theory.md 4)."""
+        n_w = -s (z_p / z_w) n_p (theory.md section 4)."""
         return mesh_links(self.model, self.layout, el.teeth_ratio)
 
     @cached_property
@@ -291,17 +314,33 @@ def assemble(model: Model, *, check: bool = True) -> System:
 
     Parameters
     ----------
-    model
+    model : Model
         The drivetrain.
-    check
+    check : bool
         Validate the model first (:func:`torvib.validate`). Turn off only for a
         model already validated, e.g. in a parameter sweep, or for complex-step values.
 
     Returns
     -------
     System
-        M = sum of shaft mass blocks + disks, K = shaft blocks + springs + gear meshes
-        (theory.md section 5).
+        M [kg m^2] = sum of shaft mass blocks + disks, K [N m/rad] = shaft blocks + springs +
+        gear meshes (theory.md section 5), as triplets on the model's layout, with the DOF
+        labels, the elements and their blocks, and one rigid-body shape per free part.
+
+    Raises
+    ------
+    ModelError
+        An invalid model, a node without inertia, or meshes whose teeth ratios lock a loop.
+
+    Examples
+    --------
+    >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
+    >>> system.n_dof, system.n_rigid          # the girth gears tie the mill to the frame
+    (54, 0)
+    >>> system.dof_labels[:3], system.element_names[0]
+    (('input.0', 'input.1', 'input.2'), 'input.sections.0')
+    >>> torvib.assemble(torvib.load("examples/propeller-drive.yaml")).n_rigid
+    1
     """
     nodes = validate(model) if check else number_nodes(model)
     layout = structure(model, nodes)
@@ -336,7 +375,7 @@ def _node_path(model: Model, label: str) -> str:
 def _check_loops(system: System) -> None:
     """Refuse a locked train: meshes in a closed loop whose teeth ratios do not close.
 
-    Such a train cannot turn (theory.md 4); its modes would be those of a pre-loaded,
+    Such a train cannot turn (theory.md section 4); its modes would be those of a pre-loaded,
     over-constrained structure. Checked for every command, with or without an operation.
     """
     links = list(system.mesh_links)

@@ -1,4 +1,4 @@
-"""Damping matrices of the elements (dynamics.md 1) and the torque of every element.
+"""Damping matrices of the elements (dynamics.md section 1) and the torque of every element.
 
 - Viscous C [N m s/rad]: dampers between nodes or to the frame, disks' absolute damping to
   the frame, springs' parallel viscous damping, and Rayleigh damping a M + b K.
@@ -36,12 +36,33 @@ def _pattern(pattern: Pattern | None) -> Pattern:
 
 
 def damping_coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
-    """(c, eta): coefficients of the viscous triplets ``layout.c`` and one loss factor per
-    K coefficient (the order of :func:`torvib.fe.coefficients`).
+    """Coefficients of the viscous triplets ``layout.c`` and one loss factor per K
+    coefficient (in the order of :func:`torvib.fe.coefficients`).
 
-    c: a disk's damping over the nodes it is spread on, a spring's parallel viscous damping,
-    a damper's coefficient [N m s/rad]. eta: material loss factor of a shaft section, spring
-    loss factor or psi / (2 pi), mesh loss factor (for each of its three coefficients).
+    Parameters
+    ----------
+    model : Model
+        The drivetrain whose damping values fill the coefficients.
+    layout : Structure
+        Its layout (``System.layout``).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (c, eta): c [N m s/rad], per disk its damping to the frame over the nodes it is
+        spread on, per spring its parallel viscous damping, per damper its coefficient;
+        eta [-], per shaft section its material's loss factor, per spring its loss factor or
+        psi / (2 pi), per gear mesh its loss factor (for each of its three coefficients)
+        (dynamics.md section 1).
+
+    Examples
+    --------
+    >>> model = torvib.load("examples/propeller-drive.yaml")
+    >>> c, eta = torvib.damping_coefficients(model, torvib.assemble(model).layout)
+    >>> float(c.max())                     # the propeller in water, dT/domega
+    180000.0
+    >>> print(f"{eta.max():.4f}")          # the coupling's psi / (2 pi) = 0.8 / (2 pi)
+    0.1273
     """
     c_coef: list[float] = []
     eta: list[float] = []
@@ -144,8 +165,30 @@ class DampingMatrices:
 def damping_matrices(system: System) -> DampingMatrices:
     """The viscous matrix C and the hysteretic matrix H of an assembled model.
 
-    C = sum of element dampers (dampers, disks to the frame, springs' viscous part) + a M + b K
-    (Rayleigh, the model's ``damping.rayleigh``); H = sum eta_e K_e (dynamics.md 1).
+    Parameters
+    ----------
+    system : System
+        The assembled model (:func:`torvib.assemble`).
+
+    Returns
+    -------
+    DampingMatrices
+        C [N m s/rad] = sum of element dampers (dampers, disks to the frame, springs' viscous
+        part) + a M + b K (Rayleigh, the model's ``damping.rayleigh``) and H [N m/rad] =
+        sum eta_e K_e (dynamics.md section 1), as triplet values (``c_values``,
+        ``h_values``) and as matrices (``viscous``, ``hysteretic``, ``dense()``). Modal
+        damping is not included (:func:`torvib.modal_damping`).
+
+    Examples
+    --------
+    >>> system = torvib.assemble(torvib.load("examples/propeller-drive.yaml"))
+    >>> damping = torvib.damping_matrices(system)
+    >>> damping.has_viscous, damping.has_hysteretic
+    (True, True)
+    >>> c, h = damping.dense()
+    >>> i = system.dof_labels.index("propeller_shaft.48")   # the propeller's node
+    >>> float(c[i, i])
+    180000.0
     """
     model, layout = system.model, system.layout
     c_coef, eta = damping_coefficients(model, layout)
@@ -204,7 +247,34 @@ class TorqueRows:
 
 
 def torque_rows(system: System, damping: DampingMatrices | None = None) -> TorqueRows:
-    """The element torque rows of a system (see :class:`TorqueRows`)."""
+    """The element torque rows of a system: the torque of every element from DOF amplitudes.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model (:func:`torvib.assemble`).
+    damping : DampingMatrices, optional
+        Its damping (:func:`torvib.damping_matrices`), if already built.
+
+    Returns
+    -------
+    TorqueRows
+        Sparse rows over the DOFs: ``elastic`` [N m/rad] and ``viscous`` [N m s/rad] with
+        each row's loss factor, so that ``torques(x, omega)`` gives the complex torque
+        (1 + i eta) (elastic @ x) + i omega (viscous @ x) [N m] of every row; ``spans[e]``
+        are the rows of element e (dynamics.md section 2).
+
+    Examples
+    --------
+    The motor shaft's torque in the mill's static state, -P / omega:
+
+    >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
+    >>> rows = torvib.torque_rows(system)
+    >>> static = torvib.static_torques(system, rows=rows)
+    >>> start, stop = rows.spans[system.element_names.index("motor_shaft")]
+    >>> round(float(rows.torques(static.angles)[start].real) / 1e3, 2)
+    -57.87
+    """
     layout = system.layout
     damping = damping_matrices(system) if damping is None else damping
     k_coef = _k_coefficients(system)

@@ -42,7 +42,7 @@ def mesh_sign(mesh: GearMesh) -> int:
 
 
 def teeth_ratio(mesh: GearMesh) -> float:
-    """n_w / n_p = -s z_p / z_w: the wheel's speed per pinion speed (theory.md 4)."""
+    """n_w / n_p = -s z_p / z_w: the wheel's speed per pinion speed (theory.md section 4)."""
     return -mesh_sign(mesh) * mesh.pinion.teeth / mesh.wheel.teeth
 
 

@@ -1,4 +1,4 @@
-"""Operating speeds of every node and the frequency of every gear mesh (theory.md 4).
+"""Operating speeds of every node and the frequency of every gear mesh (theory.md section 4).
 
 Speeds follow from the driver's speed through the teeth ratios: n_w = -s n_p z_p / z_w,
 signed in the common absolute sense of rotation (s = +1 external, -1 internal). Mesh
@@ -75,15 +75,33 @@ def kinematics(system: System, *, driver_rpm: float | None = None) -> Kinematics
 
     Parameters
     ----------
-    system
-        The assembled model.
-    driver_rpm
+    system : System
+        The assembled model (:func:`torvib.assemble`).
+    driver_rpm : float, optional
         Driver speed [rpm]; default the model's operating speed (top of its range).
+
+    Returns
+    -------
+    Kinematics
+        Every DOF's speed per driver speed (``ratio``, signed: n_w = -s n_p z_p / z_w
+        across a mesh, theory.md section 4; NaN where the driver does not turn it), every
+        mesh gear's ratio, the driver speed [rpm] and the speed range; ``speed_rpm()``,
+        ``gear_speed_rpm()`` and ``mesh_frequency_hz()`` (f_z = z_p |n_p| / 60 [Hz]).
 
     Raises
     ------
     ModelError
         The model has no ``operation`` section, or its meshes lock the train.
+
+    Examples
+    --------
+    >>> speeds = torvib.kinematics(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> speeds.driver_rpm
+    990.0
+    >>> round(speeds.gear_speed_rpm("girth_a.wheel"), 2)     # the mill, on the girth gears
+    -15.06
+    >>> {name: round(f, 1) for name, f in speeds.mesh_frequency_hz().items()}
+    {'stage_1': 445.5, 'stage_2a': 123.5, 'stage_2b': 123.5, 'girth_a': 57.2, 'girth_b': 57.2}
     """
     model = system.model
     op = model.operation

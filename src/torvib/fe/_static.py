@@ -1,4 +1,4 @@
-"""Static torques from the transmitted power, through the gears (dynamics.md 4).
+"""Static torques from the transmitted power, through the gears (dynamics.md section 4).
 
 The driver's power P at its speed n gives the driver torque T = P / (2 pi n / 60). In a train
 tied to the frame (a mill's girth gear), K phi = F with F that torque. In a free train the
@@ -55,14 +55,38 @@ def static_torques(system: System, *, power: float | None = None,
 
     Parameters
     ----------
-    system
-        The assembled model.
-    power
+    system : System
+        The assembled model (:func:`torvib.assemble`).
+    power : float, optional
         Driver power [W]; default the model's ``operation.power`` (None there: returns None).
-    driver_rpm
+    driver_rpm : float, optional
         Driver speed [rpm]; default the operating speed (the top of a range).
-    rows
-        The element torque rows, if already built.
+    rows : TorqueRows, optional
+        The element torque rows (:func:`torvib.torque_rows`), if already built.
+
+    Returns
+    -------
+    StaticTorques or None
+        The driver speed [rpm] and power [W], the static load [N m] at every DOF, the twist
+        angles [rad], the torque of every torque row and, per element, its signed static
+        torque [N m] (a mesh: its pinion torque) (dynamics.md section 4). None where the
+        model has no ``operation`` section or no power.
+
+    Raises
+    ------
+    ModelError
+        A node that absorbs power is not turned by the driver.
+
+    Examples
+    --------
+    >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
+    >>> static = torvib.static_torques(system)
+    >>> static.driver_rpm, static.power
+    (990.0, 6000000.0)
+    >>> round(static.element_torques["motor_shaft"] / 1e3, 2)   # -P / omega [kN m]
+    -57.87
+    >>> round(static.element_torques["girth_a"] / 1e3, 1)       # one of the two branches
+    158.6
     """
     model = system.model
     op = model.operation
