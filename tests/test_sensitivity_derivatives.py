@@ -6,7 +6,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.fe._assembly import coefficients
+from torvib.fe._elements import coefficients
 from torvib.model._parameters import with_values
 from torvib.sensitivities._derivatives import parameter_derivatives
 

@@ -1,7 +1,7 @@
 """Type stub of :mod:`torvib.fe`: the names its ``__init__.py`` loads on first use
 (lazy_loader.attach_stub reads the imports below; type checkers read them all)."""
 
-from ._assembly import Element, System, Triplets, assemble, coefficients
+from ._assembly import Element, System, Triplets, assemble
 from ._damping import (
     DampingMatrices,
     TorqueRows,
@@ -9,6 +9,7 @@ from ._damping import (
     damping_matrices,
     torque_rows,
 )
+from ._elements import coefficients
 from ._kinematics import Kinematics, kinematics
 from ._layout import Structure
 from ._patterns import Pattern

@@ -11,7 +11,6 @@ the blocks that a parameter touches.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -22,11 +21,13 @@ from ..errors import ModelError
 from ..model._frozen import freeze_arrays
 from ..model._nodes import Nodes, number_nodes
 from ..model._origin import located
-from ..model._types import GROUND, GearMesh, Model
+from ..model._types import GROUND, Model
 from ..model._validate import validate
 from . import _elements as el
-from ._graph import Link, propagate
+from ._elements import coefficients, triplet_values
+from ._graph import Link
 from ._layout import Structure, node_positions, structure
+from ._links import check_loops, mesh_links, rigid_shapes
 from ._patterns import Pattern
 
 if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is asked for
@@ -56,75 +57,6 @@ class Element:
     kind: str
     stiffness: Triplets
     mass: Triplets
-
-
-def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
-    """Element coefficients of K and M, in the order the layout's triplets refer to them.
-
-    Complex inputs give complex coefficients (complex-step derivatives).
-
-    Parameters
-    ----------
-    model : Model
-        The drivetrain whose values fill the coefficients.
-    layout : Structure
-        Its layout (``System.layout``; any model with the same topology shares it).
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        (k, m): the K coefficients [N m/rad], per shaft section k_e = G J_p / l_e
-        (theory.md section 2), per spring k, per gear mesh c r_p^2, s c r_p r_w, c r_w^2 with
-        c = k_G cos^2(alpha) cos^2(beta) (theory.md section 4); the M coefficients
-        [kg m^2], per shaft section m_e = rho J_p l_e / 6, per disk J / (the nodes it is
-        spread over).
-
-    Examples
-    --------
-    >>> model = torvib.load("examples/mill-side-drive.yaml")
-    >>> k, m = torvib.coefficients(model, torvib.assemble(model).layout)
-    >>> len(k), len(m)
-    (32, 23)
-    >>> f"{k[0]:.4g} N m/rad, {m[0]:.4g} kg m^2"      # input.sections.0: 160 mm, 2 elements
-    '5.199e+07 N m/rad, 0.008418 kg m^2'
-    """
-    k_coef: list = []
-    m_coef: list = []
-    for shaft in model.shafts.values():
-        material = model.materials[shaft.material]
-        for section in shaft.sections:
-            k_e, m_e = el.shaft_element(material, section)
-            k_coef.append(k_e)
-            m_coef.append(m_e)
-    for disk in model.disks.values():
-        m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
-    for spring in model.springs.values():
-        if not spring.rigid:  # a rigid joint is a constraint, not a coefficient
-            k_coef.append(spring.stiffness)
-    for mesh in model.gear_meshes.values():
-        block = el.mesh_block(mesh)
-        k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
-    return np.array(k_coef), np.array(m_coef)
-
-
-def triplet_values(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
-    """Values of the K and M triplets of ``layout`` for the values of ``model``: each is its
-    element's coefficient (:func:`coefficients`) times the layout's fixed pattern factor."""
-    k_coef, m_coef = coefficients(model, layout)
-    return (k_coef[layout.k.coefficient] * layout.k.pattern,
-            m_coef[layout.m.coefficient] * layout.m.pattern)
-
-
-def mesh_links(model: Model, layout: Structure, ratio: Callable[[GearMesh], float],
-               ) -> tuple[Link, ...]:
-    """phi_w = ratio(mesh) phi_p between the bodies of every mesh between two nodes."""
-    links = []
-    for name, mesh in model.gear_meshes.items():
-        p, w = layout.mesh_dofs[name]
-        if p is not None and w is not None:
-            links.append(Link(int(layout.body[p]), int(layout.body[w]), float(ratio(mesh)),
-                              name))
-    return tuple(links)
 
 
 @dataclass(frozen=True, eq=False)
@@ -294,20 +226,6 @@ class System:
         return out.T
 
 
-def _rigid_shapes(model: Model, layout: Structure) -> np.ndarray:
-    """One rigid-body shape per part not tied to the frame: the null space of K.
-
-    Across a mesh, phi_w = -s (r_p / r_w) phi_p (zero tooth deflection).
-    """
-    if not layout.free_starts:
-        return np.zeros((layout.nodes.n_dof, 0))
-    links = list(mesh_links(model, layout, el.mesh_ratio))
-    shapes = [np.nan_to_num(propagate(layout.n_bodies, links, start,
-                                      what="pitch-radius ratios")[layout.body], nan=0.0)
-              for start in layout.free_starts]
-    return np.column_stack(shapes)
-
-
 @located
 def assemble(model: Model, *, check: bool = True) -> System:
     """Assemble the global mass and stiffness matrices of a model.
@@ -358,9 +276,9 @@ def assemble(model: Model, *, check: bool = True) -> System:
                              f"node '{label}' has no inertia: the mass matrix is singular",
                              path=_node_path(model, label))
     system = System(model=model, layout=layout, k_values=k_values, m_values=m_values,
-                    rigid_shapes=_rigid_shapes(model, layout))
+                    rigid_shapes=rigid_shapes(model, layout))
     if check:
-        _check_loops(system)
+        check_loops(system.mesh_links, int(system.body.max()) + 1)
     return system
 
 
@@ -372,21 +290,4 @@ def _node_path(model: Model, label: str) -> str:
     return f"disks.{label}.inertia"
 
 
-def _check_loops(system: System) -> None:
-    """Refuse a locked train: meshes in a closed loop whose teeth ratios do not close.
-
-    Such a train cannot turn (theory.md section 4); its modes would be those of a pre-loaded,
-    over-constrained structure. Checked for every command, with or without an operation.
-    """
-    links = list(system.mesh_links)
-    if len(links) < 2:
-        return
-    n_bodies = int(system.body.max()) + 1
-    seen = np.zeros(n_bodies, dtype=bool)
-    for start in sorted({link.a for link in links}):
-        if not seen[start]:
-            values = propagate(n_bodies, links, start, what="teeth ratios")
-            seen |= ~np.isnan(values)
-
-
-__all__ = ["GROUND", "Element", "System", "Triplets", "assemble", "coefficients"]
+__all__ = ["GROUND", "Element", "System", "Triplets", "assemble"]

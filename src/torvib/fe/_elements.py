@@ -1,8 +1,10 @@
-"""Element coefficients (theory.md sections 2-4).
+"""Element coefficients (theory.md sections 2-4), one element at a time and for a whole model.
 
 Each function maps the element's input values to the scalars that fill its matrices. They
 use NumPy operations only, so that they also accept complex arguments (complex-step
-derivatives of element matrices are exact to round-off).
+derivatives of element matrices are exact to round-off). :func:`coefficients` lists every
+element's coefficients in the order the layout's triplets refer to them, and
+:func:`triplet_values` puts them on the triplets.
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ from typing import Any
 import numpy as np
 
 from ..model._geometry import gear_radii, line_of_action_factor, polar_moment
-from ..model._types import GearMesh, Material, Section
+from ..model._types import GearMesh, Material, Model, Section
+from ._layout import Structure
 
 
 def shaft_element(material: Material, section: Section) -> tuple[Any, Any]:
@@ -62,3 +65,60 @@ def mesh_ratio(mesh: GearMesh) -> Any:
     """phi_w / phi_p in a rigid-body motion: -s r_p / r_w (zero tooth deflection)."""
     r_p, r_w = gear_radii(mesh)
     return -mesh_sign(mesh) * r_p / r_w
+
+
+def coefficients(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
+    """Element coefficients of K and M, in the order the layout's triplets refer to them.
+
+    Complex inputs give complex coefficients (complex-step derivatives).
+
+    Parameters
+    ----------
+    model : Model
+        The drivetrain whose values fill the coefficients.
+    layout : Structure
+        Its layout (``System.layout``; any model with the same topology shares it).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (k, m): the K coefficients [N m/rad], per shaft section k_e = G J_p / l_e
+        (theory.md section 2), per spring k, per gear mesh c r_p^2, s c r_p r_w, c r_w^2 with
+        c = k_G cos^2(alpha) cos^2(beta) (theory.md section 4); the M coefficients
+        [kg m^2], per shaft section m_e = rho J_p l_e / 6, per disk J / (the nodes it is
+        spread over).
+
+    Examples
+    --------
+    >>> model = torvib.load("examples/mill-side-drive.yaml")
+    >>> k, m = torvib.coefficients(model, torvib.assemble(model).layout)
+    >>> len(k), len(m)
+    (32, 23)
+    >>> f"{k[0]:.4g} N m/rad, {m[0]:.4g} kg m^2"      # input.sections.0: 160 mm, 2 elements
+    '5.199e+07 N m/rad, 0.008418 kg m^2'
+    """
+    k_coef: list = []
+    m_coef: list = []
+    for shaft in model.shafts.values():
+        material = model.materials[shaft.material]
+        for section in shaft.sections:
+            k_e, m_e = shaft_element(material, section)
+            k_coef.append(k_e)
+            m_coef.append(m_e)
+    for disk in model.disks.values():
+        m_coef.append(disk.inertia / (1 if disk.at is None else len(disk.at)))
+    for spring in model.springs.values():
+        if not spring.rigid:  # a rigid joint is a constraint, not a coefficient
+            k_coef.append(spring.stiffness)
+    for mesh in model.gear_meshes.values():
+        block = mesh_block(mesh)
+        k_coef.extend((block[0, 0], block[0, 1], block[1, 1]))
+    return np.array(k_coef), np.array(m_coef)
+
+
+def triplet_values(model: Model, layout: Structure) -> tuple[np.ndarray, np.ndarray]:
+    """Values of the K and M triplets of ``layout`` for the values of ``model``: each is its
+    element's coefficient (:func:`coefficients`) times the layout's fixed pattern factor."""
+    k_coef, m_coef = coefficients(model, layout)
+    return (k_coef[layout.k.coefficient] * layout.k.pattern,
+            m_coef[layout.m.coefficient] * layout.m.pattern)

@@ -27,7 +27,8 @@ import numpy as np
 
 from ..analysis._modal import DENSE_LIMIT, Modes, modal
 from ..analysis._pairing import pair_modes
-from ..fe._assembly import System, assemble, triplet_values
+from ..fe._assembly import System, assemble
+from ..fe._elements import triplet_values
 from ..model._parameters import Parameter, with_values
 from ._derivatives import frequency_derivatives
 
