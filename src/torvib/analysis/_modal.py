@@ -272,6 +272,37 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
     ['pencoflex', 'intermediate.sections.1']
     """
     n = system.n_free  # independent DOFs (fewer than n_dof with rigid joints)
+    solver, n_modes = _solver_and_count(n, n_modes, solver)
+    values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
+    n_rigid = min(system.n_rigid, n_modes)
+    values = np.array(values, dtype=float)
+    vectors = np.array(vectors, dtype=float)
+    if system.constrained:
+        vectors = system.expand(vectors)  # every node, the joined ones moving as one
+    values[:n_rigid] = 0.0
+    if n_rigid:
+        # a small model keeps to the dense M it has (no scipy.sparse); from a few hundred
+        # DOF the sparse products are far cheaper (M @ V dense is n^3)
+        mass = system.dense()[1] if solver == "dense" and n <= SPARSE_FROM else system.mass
+        _exact_rigid_modes(system, vectors, n_rigid, mass)
+    rigid = np.zeros(n_modes, dtype=bool)
+    rigid[:n_rigid] = True
+    # A sign convention makes shapes comparable across runs: largest entry positive.
+    peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
+    vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
+    cond = None
+    if solver == "dense" and n_modes == n:  # the whole spectrum: lambda_max is known
+        cond = conditioning(values, rigid, n, float(values[-1]))
+        if cond.error > ERROR_LIMIT:
+            message, path = diagnosis(system, cond)
+            warn(message, model=system.model, path=path)
+    return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
+                 solver=solver, conditioning=cond)
+
+
+def _solver_and_count(n: int, n_modes: int | None, solver: str) -> tuple[str, int]:
+    """The solver (``"dense"`` or ``"sparse"``) and the count of modes for a model of ``n``
+    independent DOFs, within torvib's memory limits."""
     if solver not in ("auto", "dense", "sparse"):
         raise ArgumentError(f"solver must be 'auto', 'dense' or 'sparse', not {solver!r}")
     if n_modes is not None and not 1 <= n_modes:
@@ -295,34 +326,16 @@ def modal(system: System, *, n_modes: int | None = None, solver: str = "auto") -
         raise ModelError(f"{n_modes} modes of a model of {n} DOF would take more memory "
                          f"than torvib allows: at most {max_modes(n)} modes of it are "
                          f"computed (dense solutions up to {DENSE_MAX} DOF)")
-    values, vectors = (_dense if solver == "dense" else _sparse)(system, n_modes)
-    n_rigid = min(system.n_rigid, n_modes)
-    values = np.array(values, dtype=float)
-    vectors = np.array(vectors, dtype=float)
-    if system.constrained:
-        vectors = system.expand(vectors)  # every node, the joined ones moving as one
-    values[:n_rigid] = 0.0
-    if n_rigid:
-        # a small model keeps to the dense M it has (no scipy.sparse); from a few hundred
-        # DOF the sparse products are far cheaper (M @ V dense is n^3)
-        mass = system.dense()[1] if solver == "dense" and n <= SPARSE_FROM else system.mass
-        rigid_basis = _rigid_basis(system, mass)
-        vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
-        # The solver's flexible modes carry round-off along the (exactly known) null space
-        # of K; removing it keeps V^T M V = I to machine precision.
-        flexible = vectors[:, n_rigid:]
-        flexible -= rigid_basis @ (rigid_basis.T @ (mass @ flexible))
-        flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, mass @ flexible))
-    rigid = np.zeros(n_modes, dtype=bool)
-    rigid[:n_rigid] = True
-    # A sign convention makes shapes comparable across runs: largest entry positive.
-    peaks = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(n_modes)]
-    vectors = vectors * np.where(peaks < 0, -1.0, 1.0)
-    cond = None
-    if solver == "dense" and n_modes == n:  # the whole spectrum: lambda_max is known
-        cond = conditioning(values, rigid, n, float(values[-1]))
-        if cond.error > ERROR_LIMIT:
-            message, path = diagnosis(system, cond)
-            warn(message, model=system.model, path=path)
-    return Modes(system=system, eigenvalues=values, shapes=vectors, rigid=rigid,
-                 solver=solver, conditioning=cond)
+    return solver, n_modes
+
+
+def _exact_rigid_modes(system: System, vectors: np.ndarray, n_rigid: int, mass) -> None:
+    """Put the exact rigid-body shapes (from the topology) in the first ``n_rigid`` columns
+    of ``vectors`` and M-orthonormalise the flexible ones against them, in place."""
+    rigid_basis = _rigid_basis(system, mass)
+    vectors[:, :n_rigid] = rigid_basis[:, :n_rigid]
+    # The solver's flexible modes carry round-off along the (exactly known) null space
+    # of K; removing it keeps V^T M V = I to machine precision.
+    flexible = vectors[:, n_rigid:]
+    flexible -= rigid_basis @ (rigid_basis.T @ (mass @ flexible))
+    flexible /= np.sqrt(np.einsum("ij,ij->j", flexible, mass @ flexible))

@@ -9,9 +9,12 @@ triplets of one matrix element after element, in the order of the model's elemen
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,9 +45,11 @@ class PatternBuilder:
         self.parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
         self.n_coef = 0
 
-    def add(self, rows, cols, coef_offsets, pattern, n_coef: int) -> None:
-        """The next element's triplets; ``coef_offsets`` count from its first coefficient,
-        and it has ``n_coef`` coefficients."""
+    def add(self, rows: Any, cols: Any, coef_offsets: ArrayLike, pattern: ArrayLike,
+            n_coef: int) -> None:
+        """The next element's triplets at DOF ``rows``, ``cols`` (integer sequences);
+        ``coef_offsets`` count from its first coefficient, and it has ``n_coef``
+        coefficients."""
         rows = np.asarray(rows, dtype=np.intp)
         self.parts.append((rows, np.asarray(cols, dtype=np.intp),
                            self.n_coef + np.asarray(coef_offsets, dtype=np.intp),
@@ -73,7 +78,7 @@ def pair(i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([i, j, i, j]), np.concatenate([i, j, j, i])
 
 
-def add_two_node(builder: PatternBuilder, ends) -> None:
+def add_two_node(builder: PatternBuilder, ends: Sequence[int | None]) -> None:
     """[[1, -1], [-1, 1]] between two DOFs, or 1 on the diagonal where one end is ground
     (None): a spring's or a damper's one coefficient."""
     if None in ends:
@@ -92,7 +97,8 @@ class TorqueBuilder:
         self.element: list[int] = []
         self.spans: list[tuple[int, int]] = []
 
-    def add(self, element: int, n_rows: int, elastic=None, viscous=None) -> None:
+    def add(self, element: int, n_rows: int, elastic: tuple | int | None = None,
+            viscous: tuple | int | None = None) -> None:
         """``elastic``/``viscous``: (local rows, cols, coefficient offsets, pattern, n_coef),
         or the number of the element's coefficients (of K, of C) that give no torque."""
         start = len(self.element)
@@ -106,7 +112,8 @@ class TorqueBuilder:
         self.element.extend([element] * n_rows)
         self.spans.append((start, start + n_rows))
 
-    def two_node(self, element: int, ends, n_coef_k: int | None, n_coef_c: int | None):
+    def two_node(self, element: int, ends: Sequence[int | None], n_coef_k: int | None,
+                 n_coef_c: int | None) -> None:
         """One row: coefficient x (x_b - x_a), or x at the one end off the frame."""
         if None in ends:
             dof = ends[0] if ends[1] is None else ends[1]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model._types import Operation
 from ._assembly import System
 from ._damping import TorqueRows, torque_rows
 from ._kinematics import kinematics
@@ -88,15 +89,26 @@ def static_torques(system: System, *, power: float | None = None,
     >>> round(static.element_torques["girth_a"] / 1e3, 1)       # one of the two branches
     158.6
     """
-    model = system.model
-    op = model.operation
+    op = system.model.operation
     if op is None:
         return None
     power = op.power if power is None else power
     if power is None:
         return None
     speeds = kinematics(system, driver_rpm=driver_rpm)
-    omega = speeds.speed_rpm() * np.pi / 30.0
+    load = _power_load(system, op, float(power), speeds.speed_rpm() * np.pi / 30.0)
+    angles = _static_angles(system, load)
+    if rows is None:
+        rows = torque_rows(system)
+    row_torques = rows.elastic @ angles
+    return StaticTorques(driver_rpm=speeds.driver_rpm, power=float(power), load=load,
+                         angles=angles, row_torques=row_torques,
+                         element_torques=_element_torques(system, rows, row_torques))
+
+
+def _power_load(system: System, op: Operation, power: float, omega: np.ndarray) -> np.ndarray:
+    """The torque [N m] at every DOF: P / omega at the driver, -share P / omega_i at each
+    absorbing node (omega signed [rad/s]), so that the powers balance."""
     nodes = system.nodes
     load = np.zeros(system.n_dof)
     driver = nodes.resolve(op.driver, path="operation.driver")
@@ -107,6 +119,11 @@ def static_torques(system: System, *, power: float | None = None,
             raise ModelError(f"node '{ref}' is not turned by the driver: it cannot absorb "
                              f"power", path=f"operation.absorbed.{ref}")
         load[i] -= share * power / omega[i]
+    return load
+
+
+def _static_angles(system: System, load: np.ndarray) -> np.ndarray:
+    """phi [rad] from K phi = F; in a free train with one DOF of each free part held at 0."""
     k = system.stiffness.tocsc()
     free = np.ones(system.n_dof, dtype=bool)
     balanced = load.copy()
@@ -123,15 +140,16 @@ def static_torques(system: System, *, power: float | None = None,
     from scipy.sparse.linalg import spsolve
 
     angles[free] = spsolve(k[free][:, free], balanced[free])
-    if rows is None:
-        rows = torque_rows(system)
-    row_torques = rows.elastic @ angles
+    return angles
+
+
+def _element_torques(system: System, rows: TorqueRows, row_torques: np.ndarray,
+                     ) -> dict[str, float]:
+    """Element name -> its row torque of largest magnitude, signed (dampers carry none)."""
     element_torques = {}
     for e, (start, stop) in enumerate(rows.spans):
         if stop > start and system.layout.kinds[e] != "damper":
             values = row_torques[start:stop]
             element_torques[system.element_names[e]] = float(
                 values[int(np.argmax(np.abs(values)))])
-    return StaticTorques(driver_rpm=speeds.driver_rpm, power=float(power), load=load,
-                         angles=angles, row_torques=row_torques,
-                         element_torques=element_torques)
+    return element_torques
