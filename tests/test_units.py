@@ -7,6 +7,7 @@ from numpy.testing import assert_allclose
 
 from torvib import ModelError
 from torvib.model import _units as units
+from torvib.model._units import _parse as parse_module
 
 
 @pytest.mark.parametrize(
@@ -78,8 +79,8 @@ def test_common_units_read_without_pint_exactly_as_pint_reads_them(kind_name):
                           "-3.25", ".5", "6.02e+23"):
             for text in (f"{magnitude} {unit}", f" {magnitude}{unit} ", f"{magnitude}  {unit}"):
                 fast = units.parse(text, kind, path="x")
-                number, unit_text = units._strict_split(text, kind, "x")
-                assert fast == units._parse_with_pint(text, number, unit_text, kind,
+                number, unit_text = parse_module._strict_split(text, kind, "x")
+                assert fast == parse_module._parse_with_pint(text, number, unit_text, kind,
                                                       path="x"), (text, factor)
 
 

@@ -37,7 +37,7 @@ from ._types import (
     TuningSpec,
     Variable,
 )
-from ._units import Kind
+from ._units._kinds import Kind
 from ._validate import validate
 from ._writer import model_text, write_model
 

@@ -35,7 +35,7 @@ from ._safe_io import write_atomic
 def _unit_of(written: object) -> str:
     if not isinstance(written, str):
         return ""
-    return units._written_unit(written)[1]  # noqa: SLF001 - one module's helper
+    return units.written_unit(written)[1]
 
 
 def _number(value: float, digits: int) -> str:

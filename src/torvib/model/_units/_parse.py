@@ -1,8 +1,8 @@
-"""Unit strings to SI floats. The only module that knows about units.
+"""Unit strings to SI floats: the one place where a value's unit is read.
 
 A value in a model file is a plain number in SI units or a string such as ``"190 mm"`` or
-``"2.5 MN*m/rad"``; strings are parsed with pint and converted here, at the input boundary,
-so that the rest of torvib sees SI floats only.
+``"2.5 MN*m/rad"``; strings are read here, at the input boundary (the common spellings by
+table, any other by pint), so that the rest of torvib sees SI floats only.
 
 Radian is dimensionless in pint, so ``Hz`` and ``rad/s`` would convert into each other
 one-to-one. Rates are therefore converted by hand: a rate whose unit holds an angle
@@ -17,49 +17,10 @@ import contextvars
 import math
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass
-from functools import lru_cache
-from typing import Any, cast
 
-from ..errors import ModelError, ModelWarning
-
-
-@dataclass(frozen=True)
-class Kind:
-    """A physical kind of value: its pint dimensionality and how to read it."""
-
-    name: str
-    dimensionality: str
-    si_unit: str
-    example: str
-    display: str = ""
-
-
-LENGTH = Kind("length", "[length]", "m", "190 mm", display="mm")
-# a length too, but a small one: the hard bounds of lengths (from 1 um) would refuse it
-TRANSMISSION_ERROR = Kind("transmission error", "[length]", "m", "4 um", display="um")
-MODULUS = Kind("shear modulus", "[mass] / [length] / [time] ** 2", "Pa", "80.8 GPa", display="GPa")
-DENSITY = Kind("density", "[mass] / [length] ** 3", "kg/m^3", "7850 kg/m^3", display="kg/m^3")
-INERTIA = Kind("moment of inertia", "[mass] * [length] ** 2", "kg*m^2", "420 kg*m^2")
-TORSIONAL_STIFFNESS = Kind(
-    "torsional stiffness", "[mass] * [length] ** 2 / [time] ** 2", "N*m/rad", "2.5 MN*m/rad"
-, display="MN*m/rad")
-LINEAR_STIFFNESS = Kind("mesh stiffness", "[mass] / [time] ** 2", "N/m", "3.8 GN/m", display="GN/m")
-STIFFNESS_PER_WIDTH = Kind(
-    "stiffness per face width", "[mass] / [length] / [time] ** 2", "N/m^2", "20 N/(mm*um)"
-, display="N/(mm*um)")
-ANGLE = Kind("angle", "", "rad", "20 deg", display="deg")
-FRACTION = Kind("fraction", "", "1", "10 %")
-FREQUENCY = Kind("frequency", "1 / [time]", "Hz", "50 Hz")
-SPEED = Kind("speed", "1 / [time]", "rpm", "990 rpm")
-RATE = Kind("rate", "1 / [time]", "1/s", "0.5 1/s")
-TIME = Kind("time", "[time]", "s", "2e-5 s")
-DAMPING = Kind("torsional damping coefficient", "[mass] * [length] ** 2 / [time]",
-               "N*m*s/rad", "3 kN*m*s/rad", display="kN*m*s/rad")
-TORQUE = Kind("torque", "[mass] * [length] ** 2 / [time] ** 2", "N*m", "20 kN*m",
-              display="kN*m")
-STRESS = Kind("stress", "[mass] / [length] / [time] ** 2", "Pa", "30 MPa", display="MPa")
-POWER = Kind("power", "[mass] * [length] ** 2 / [time] ** 3", "W", "6 MW", display="kW")
+from ...errors import ModelError
+from ._kinds import FRACTION, FREQUENCY, SPEED, Kind
+from ._registry import has_angle, registry
 
 _EXPLICIT: contextvars.ContextVar[bool] = contextvars.ContextVar("torvib_units_explicit",
                                                                 default=False)
@@ -79,13 +40,6 @@ def recording() -> Iterator[dict[str, str]]:
         yield written
     finally:
         _WRITTEN.reset(token)
-
-
-def convert(value: float, kind: Kind, unit: str) -> float:
-    """An SI value of a kind in another unit of that kind (``0.19`` m -> 190 in mm)."""
-    if not unit or unit == kind.si_unit:
-        return value
-    return float(registry().Quantity(value, kind.si_unit).to(unit).magnitude)
 
 
 @contextlib.contextmanager
@@ -128,30 +82,6 @@ COMMON_UNITS: dict[str, dict[str, float]] = {
 importing pint (which takes longer than the whole modal analysis of a small model). pint
 converts by one multiplication, magnitude * factor, so the result is the same to the bit;
 tests/test_units.py checks every entry against pint. Any other spelling goes to pint."""
-
-_ANGLE_UNITS = {"radian", "degree", "revolution", "turn", "arcminute", "arcsecond", "gradian"}
-
-
-@lru_cache(maxsize=1)
-def registry() -> Any:
-    """The shared pint registry (created on first use: pint is slow to start)."""
-    import pint
-
-    try:
-        # pint's on-disk cache of its parsed definitions (the user's cache folder, as
-        # matplotlib keeps its font cache) saves most of the registry's start-up time.
-        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True,
-                                      cache_folder=":auto:")
-    except (OSError, RuntimeError, ValueError):
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
-    ureg.define("rev = revolution")
-    ureg.define("rps = revolution / second")
-    return ureg
-
-
-def _has_angle(quantity) -> bool:
-    base = quantity.to_base_units()
-    return "radian" in base.units._units  # noqa: SLF001 - pint keeps no public view of this
 
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
@@ -291,14 +221,14 @@ def _parse_with_pint(value: str, number: float, unit: str, kind: Kind, *, path: 
             f"{value!r} is not a {kind.name}: its unit '{quantity.units:~}' has dimension "
             f"{quantity.dimensionality}; expected a unit like {kind.si_unit}")
     if kind is SPEED:
-        if not _has_angle(quantity):
+        if not has_angle(quantity):
             raise ModelError(
                 f"{value!r}: a speed in cycles per second is ambiguous; write it in rpm, "
                 f"rev/s or rad/s (e.g. '{kind.example}')",
                 path=path,
             )
         return float(quantity.to("revolutions_per_minute").magnitude)
-    if kind is FREQUENCY and _has_angle(quantity):
+    if kind is FREQUENCY and has_angle(quantity):
         return float(quantity.to("revolution / second").magnitude)
     magnitude = float(quantity.to_base_units().magnitude)
     if not math.isfinite(magnitude):
@@ -306,141 +236,8 @@ def _parse_with_pint(value: str, number: float, unit: str, kind: Kind, *, path: 
     return magnitude
 
 
-@dataclass(frozen=True)
-class Plausible:
-    """The range [SI] of a value that drivetrains use, and the units a plain number outside
-    it was likely meant in."""
-
-    low: float
-    high: float
-    text: str
-    alternatives: tuple[str, ...]
-
-
-_DEG = math.pi / 180
-#: Plausible ranges by key (the last key of the value's path; ``speed`` for every speed and
-#: ``frequency`` for every frequency). Values outside get a ModelWarning, never an error.
-PLAUSIBLE: dict[str, Plausible] = {
-    "normal_module": Plausible(0.3e-3, 60e-3, "0.3 mm .. 60 mm", ("mm",)),
-    "outer_diameter": Plausible(3e-3, 6.0, "3 mm .. 6 m", ("mm", "cm")),
-    "inner_diameter": Plausible(1e-3, 6.0, "1 mm .. 6 m", ("mm", "cm")),
-    "length": Plausible(1e-3, 100.0, "1 mm .. 100 m", ("mm", "cm")),
-    "face_width": Plausible(1e-3, 3.0, "1 mm .. 3 m", ("mm", "cm")),
-    "radius": Plausible(1.5e-3, 10.0, "1.5 mm .. 10 m", ("mm", "cm")),
-    "stiffness_per_width": Plausible(3e9, 40e9, "3 .. 40 N/(mm*um)", ("N/(mm*um)",)),
-    "mesh_stiffness": Plausible(1e6, 1e12, "1 N/um .. 1000 GN/m", ("N/um", "GN/m")),
-    "stiffness": Plausible(10.0, 1e12, "10 N*m/rad .. 1e6 MN*m/rad",
-                           ("kN*m/rad", "MN*m/rad")),
-    "inertia": Plausible(1e-7, 1e9, "1e-7 .. 1e9 kg*m^2", ("kg*cm^2", "t*m^2")),
-    # gear quality grades give a few um to some 100 um of transmission error
-    "transmission_error": Plausible(1e-8, 1e-3, "0.01 um .. 1 mm", ("um", "mm")),
-    "shear_modulus": Plausible(1e9, 250e9, "1 GPa .. 250 GPa", ("GPa", "MPa")),
-    "density": Plausible(500.0, 25e3, "500 .. 25000 kg/m^3", ("g/cm^3",)),
-    "pressure_angle": Plausible(10 * _DEG, 35 * _DEG, "10 deg .. 35 deg", ("deg",)),
-    "helix_angle": Plausible(0.0, 45 * _DEG, "0 deg .. 45 deg", ("deg",)),
-    "speed": Plausible(0.1, 2e5, "0.1 rpm .. 200000 rpm", ()),
-    "frequency": Plausible(1e-3, 1e6, "0.001 Hz .. 1 MHz", ()),
-}
-
-
-def _field(key: str, kind: Kind) -> str:
-    return "speed" if kind is SPEED else "frequency" if kind is FREQUENCY else key
-
-
-def _written_unit(value: str) -> tuple[str, str]:
+def written_unit(value: str) -> tuple[str, str]:
+    """``"190 mm"`` -> ("190", "mm"): the number and the unit of a value as written (the
+    text itself and "" where it is no number with a unit)."""
     match = _STRICT.fullmatch(value.strip())
     return (match.group(1), match.group(2)) if match else (value, "")
-
-
-def _candidates(unit: str, alternatives: tuple[str, ...]) -> list[str]:
-    """Units a written one may have been meant as: the alternatives, and the unit with its
-    prefix's case swapped (``Mm`` -> ``mm``), most similar first."""
-    import difflib
-
-    options = list(alternatives)
-    if unit and unit[0].isalpha():
-        options.append(unit[0].swapcase() + unit[1:])
-    options = [o for o in dict.fromkeys(options) if o != unit]
-    return sorted(options, key=lambda o: -difflib.SequenceMatcher(None, unit, o).ratio())
-
-
-def plausibility(value: object, si: float, kind: Kind, *, key: str,
-                 path: str) -> ModelWarning | None:
-    """A warning where ``si`` (the parsed ``value``) lies outside the range drivetrains use
-    for ``key``, with the reading that would be plausible; None where it is plausible.
-
-    Zero and negative values are left to the checks of the model's values.
-    """
-    field = _field(key, kind)
-    limits = PLAUSIBLE.get(field)
-    if limits is None or not si > 0:
-        return None
-    magnitude = abs(si)
-    if limits.low <= magnitude <= limits.high:
-        return None
-    ureg = registry()
-    if limits.alternatives and not ureg.Quantity(1.0, limits.alternatives[0]).check(
-            kind.dimensionality or "[]"):
-        return None  # a key of the same name with another meaning (rayleigh.stiffness in s)
-
-    def fits(number: float, unit: str) -> bool:
-        try:
-            quantity = ureg.Quantity(number, unit)
-            if not quantity.check(kind.dimensionality or "[]"):
-                return False
-            return limits.low <= abs(float(quantity.to(kind.si_unit).magnitude)) <= limits.high
-        except Exception:  # an alternative that does not parse: not a candidate
-            return False
-
-    if isinstance(value, str):
-        number, unit = _written_unit(value)
-        shown = f"{value.strip()!r} is {si:.4g} {kind.si_unit}"
-        options = [f"'{number} {u}'" for u in _candidates(unit, limits.alternatives)
-                   if fits(float(number), u)]
-    else:
-        number = f"{value:g}"
-        shown = f"{number} is {number} {kind.si_unit}"
-        options = [f"{number} {u}" for u in limits.alternatives
-                   if fits(float(cast(float, value)), u)]
-    hint = (f"; did you mean {options[0]}?" if options
-            else "; check the value and its unit")
-    return ModelWarning(f"{field}: {shown} (drivetrains use {limits.text}){hint}", path=path)
-
-
-def bounds_hint(low: float, high: float, value: float, kind: Kind, *, key: str) -> str:
-    """Why bounds [SI] that miss ``value`` may be in the wrong unit: the unit in which the
-    same numbers would contain it (``" (a plain number is in m: did you mean 150mm:320mm?)"``),
-    or an empty string."""
-    limits = PLAUSIBLE.get(_field(key, kind))
-    if limits is None or kind is SPEED:
-        return ""
-    ureg = registry()
-    for unit in limits.alternatives:
-        factor = float(ureg.Quantity(1.0, unit).to(kind.si_unit).magnitude)
-        if low * factor <= value <= high * factor:
-            return (f" (a plain number is in {kind.si_unit}: did you mean "
-                    f"{low:g}{unit}:{high:g}{unit}?)")
-    return ""
-
-
-def in_display_unit(value: float, kind: Kind) -> tuple[float, str]:
-    """An SI value in the unit engineers read for its kind (mm, GPa, MN*m/rad, deg...)."""
-    if not kind.display or kind.display == kind.si_unit:
-        return value, kind.si_unit
-    quantity = registry().Quantity(value, kind.si_unit).to(kind.display)
-    return float(quantity.magnitude), kind.display
-
-
-def in_unit_of(value: float, kind: Kind, written: str) -> str | None:
-    """An SI value written in the unit of ``written`` (a value as the user gave it, e.g.
-    ``"190 mm"``), with 12 significant digits; None where ``written`` holds no unit."""
-    match = re.match(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(.*\S)\s*$", written)
-    if not match:
-        return None
-    unit = match.group(3)
-    ureg = registry()
-    try:
-        factor = ureg.Quantity(1.0, unit).to(kind.si_unit).magnitude
-    except Exception:  # an unparseable unit: the caller writes SI instead
-        return None
-    return f"{value / factor:.12g} {unit}"
