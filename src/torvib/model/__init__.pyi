@@ -5,7 +5,34 @@ from ._load import load, loads
 from ._nodes import Nodes
 from ._parameters import Parameter, parameters, resolve, with_values
 from ._parse import model_from_dict
-from ._transient import (
+from ._types._model import Model
+from ._types._operation import (
+    Operation,
+    SpeedRange,
+    SpeedTorque,
+    TorqueLoad,
+    TransmissionError,
+)
+from ._types._parts import (
+    GROUND,
+    Damper,
+    Disk,
+    Gear,
+    GearMesh,
+    Material,
+    Section,
+    Shaft,
+    Spring,
+)
+from ._types._settings import (
+    Damping,
+    Excitation,
+    Order,
+    ResonanceSpec,
+    TuningSpec,
+    Variable,
+)
+from ._types._transient import (
     Fatigue,
     GroundGears,
     Motor,
@@ -13,29 +40,6 @@ from ._transient import (
     SlipTable,
     TransientEvent,
     TransientSpec,
-)
-from ._types import (
-    GROUND,
-    Damper,
-    Damping,
-    Disk,
-    Excitation,
-    Gear,
-    GearMesh,
-    Material,
-    Model,
-    Operation,
-    Order,
-    ResonanceSpec,
-    Section,
-    Shaft,
-    SpeedRange,
-    SpeedTorque,
-    Spring,
-    TorqueLoad,
-    TransmissionError,
-    TuningSpec,
-    Variable,
 )
 from ._units._kinds import Kind
 from ._validate import validate

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model._transient import Fatigue
+from ..model._types import Fatigue
 
 
 def turning_points(values: np.ndarray) -> np.ndarray:

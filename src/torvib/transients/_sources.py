@@ -23,8 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..model._transient import Motor, SlipTable, TransientSpec
-from ..model._types import Model, SpeedTorque, TorqueLoad
+from ..model._types import Model, Motor, SlipTable, SpeedTorque, TorqueLoad, TransientSpec
 
 RPM = np.pi / 30.0
 """rad/s per rpm."""

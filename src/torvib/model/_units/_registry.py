@@ -30,7 +30,7 @@ def registry() -> Any:
     return ureg
 
 
-def has_angle(quantity) -> bool:
+def has_angle(quantity: Any) -> bool:
     """Whether a pint quantity's unit holds an angle (rpm, rad/s: an angular speed)."""
     base = quantity.to_base_units()
     return "radian" in base.units._units  # noqa: SLF001 - pint keeps no public view of this
