@@ -15,7 +15,7 @@ import pytest
 from torvib.cli import main
 from torvib.cli import modal as modal_command
 from torvib.errors import ArgumentError
-from torvib.model._safe_io import write_atomic
+from torvib.model._reading._safe_io import write_atomic
 
 from .conftest import EXAMPLES, MILL
 

@@ -8,7 +8,7 @@ import yaml
 from numpy.testing import assert_allclose
 
 import torvib
-from torvib.model import _files as files
+from torvib.model._reading import _files as files
 
 from .conftest import EXAMPLES, MILL
 

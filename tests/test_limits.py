@@ -8,7 +8,7 @@ import pytest
 import torvib
 from torvib import ModelError
 from torvib.analysis._modal import DENSE_MAX, max_modes
-from torvib.model import _limits as limits
+from torvib.model._reading import _limits as limits
 
 BASE = """name: limits
 materials: {{steel: {{shear_modulus: 80 GPa, density: 7850 kg/m^3}}}}

@@ -16,7 +16,7 @@ import pytest
 
 from tests.conftest import EXAMPLES, MILL
 from torvib.errors import ModelError
-from torvib.model import _files as files
+from torvib.model._reading import _files as files
 
 NEVER = ("scipy.sparse.linalg", "scipy.optimize", "matplotlib")
 """Never imported by ``import torvib`` or ``torvib modal`` on a small model (issue 14)."""

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError
-from ..model._safe_io import write_atomic
+from ..model._reading._safe_io import write_atomic
 
 __all__ = ["Output", "approved", "check_output", "check_outputs", "write_atomic"]
 

@@ -69,7 +69,7 @@ def unit_option(text: str, kind: Kind, flag: str) -> float:
         The text is no value of ``kind``; the message names the option.
     """
     from ..errors import ModelError
-    from ..model import _limits as limits
+    from ..model._reading import _limits as limits
 
     try:  # finite and within the magnitude range of its kind (1e999rpm is refused)
         return limits.quantity(text, kind, path=flag)

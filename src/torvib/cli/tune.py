@@ -53,8 +53,8 @@ def add_parsers(subparsers: Any) -> None:
 
 def _vary(model, items: list[str], weights: list[str]):
     from ..errors import ArgumentError, ModelError
-    from ..model._limits import plain, quantity
     from ..model._parameters import check_start, resolve
+    from ..model._reading._limits import plain, quantity
     from ..model._types import Variable
 
     def parameter_of(flag: str, item: str, name: str):

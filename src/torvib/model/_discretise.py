@@ -154,6 +154,10 @@ def cutoff_hz(model: Model, nodes: Nodes) -> float:
     return (1.0 + spec.separation_margin) * max(top)
 
 
+DEFAULT_MAX_FREQUENCY_ERROR = 0.001
+"""The tolerance of ``elements: auto`` where no ``discretisation.max_frequency_error`` is
+given: 0.1 % relative frequency error at the analysis cut-off."""
+
 MAX_AUTO_ELEMENTS = 2000
 """The most elements ``elements: auto`` gives one section."""
 
@@ -172,8 +176,6 @@ def auto_elements(model: Model, nodes: Nodes) -> Model:
              if x.auto]
     if not autos and model.max_frequency_error is None:
         return model
-    from ._parse import DEFAULT_MAX_FREQUENCY_ERROR
-
     tolerance = model.max_frequency_error or DEFAULT_MAX_FREQUENCY_ERROR
     omega = 2.0 * math.pi * cutoff_hz(model, nodes)
     factors = {}

@@ -7,7 +7,6 @@ import warnings
 from pathlib import Path
 
 from ..errors import ModelError, ModelWarning
-from . import _files as files
 from . import _units as units
 from ._blanks import with_blanks
 from ._connectivity import layout_warnings
@@ -15,6 +14,8 @@ from ._discretise import auto_elements
 from ._origin import Origin
 from ._parameters import convert_groups, convert_ranges, convert_tuning
 from ._parse import explicit_units, model_from_dict
+from ._reading._files import parse_text, read
+from ._reading._lines import line_of
 from ._types import Model
 from ._validate import validate
 
@@ -25,9 +26,9 @@ def _line(data: dict, dotted_path: str | None) -> int | None:
     # only ASCII digits are list indices ("²".isdigit() holds, but int("²") fails)
     path = tuple(int(p) if p.isascii() and p.isdigit() else p for p in dotted_path.split("."))
     # Keys that are numbers in the file (sequence items) are ints; mapping keys stay strings.
-    line = files.line_of(data, path)
+    line = line_of(data, path)
     if line is None:
-        line = files.line_of(data, tuple(str(p) for p in path))
+        line = line_of(data, tuple(str(p) for p in path))
     return line
 
 
@@ -73,9 +74,9 @@ def load(path: str | Path) -> Model:
     ModelError
         One message naming the file, the key path, the line where known, and what is wrong.
     """
-    return from_data(files.read(path), source=str(path))
+    return from_data(read(path), source=str(path))
 
 
 def loads(text: str, *, format: str = "yaml", source: str = "<string>") -> Model:
     """As :func:`load`, from text in ``format`` (``"yaml"``, ``"toml"`` or ``"json"``)."""
-    return from_data(files.parse_text(text, "." + format, source=source), source=source)
+    return from_data(parse_text(text, "." + format, source=source), source=source)

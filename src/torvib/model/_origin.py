@@ -36,7 +36,7 @@ class Origin:
         """
         if not dotted_path or self.data is None:
             return None
-        from ._files import Mapping, Sequence
+        from ._reading._lines import Mapping, Sequence
 
         parts = dotted_path.split(".")
         node, line, i = self.data, None, 0

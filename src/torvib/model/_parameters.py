@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import ArgumentError, ModelError
-from . import _limits as limits
 from . import _units as units
+from ._reading import _limits as limits
 from ._types import Model, Variable
 
 FIELD_KINDS: dict[str, units.Kind] = {

@@ -9,14 +9,14 @@ from typing import TYPE_CHECKING
 
 from ..errors import ModelError
 from ._geometry import gear_radii
-from ._limits import (
+from ._nodes import Nodes, layout_key, number_nodes
+from ._reading._limits import (
     MAX_DOF,
     MAX_EXCITATION_LINES,
     MAX_HARMONICS,
     MAX_SECTION_ELEMENTS,
     short,
 )
-from ._nodes import Nodes, layout_key, number_nodes
 from ._types import GROUND, Model, SpeedRange, TorqueLoad, Variable
 
 if TYPE_CHECKING:

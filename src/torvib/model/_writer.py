@@ -26,10 +26,10 @@ from pathlib import Path
 from typing import Any, cast
 
 from ..errors import ArgumentError
-from . import _files as files
 from . import _units as units
 from ._parameters import FIELD_KINDS
-from ._safe_io import write_atomic
+from ._reading._files import read
+from ._reading._safe_io import write_atomic
 
 
 def _unit_of(written: object) -> str:
@@ -380,7 +380,7 @@ def _no_nulls(data):
 
 
 def _from_data(source, values, steps, suffix: str) -> str:
-    data = _plain(files.read(source))
+    data = _plain(read(source))
     for path, value in values.items():
         _set(data, path, value, steps.get(path))
     if suffix in (".yaml", ".yml"):
@@ -399,7 +399,7 @@ def written_values(source: str | Path, values: dict[str, float],
                    steps: dict[str, float] | None = None) -> dict[str, tuple[str, str]]:
     """Path -> (value as the file has it, tuned value as it will be written)."""
     steps = steps or {}
-    data = files.read(source)
+    data = read(source)
     out = {}
     for path, value in values.items():
         node = data
@@ -428,7 +428,7 @@ def model_text(source: str | Path, values: dict[str, float], *, suffix: str,
                             f".json")
     steps = steps or {}
     source = Path(source)
-    files.read(source)  # the source must still be a valid model file
+    read(source)  # the source must still be a valid model file
     own = source.suffix.lower()
     text = source.read_text(encoding="utf-8")
     if suffix in _YAML and own in _YAML:

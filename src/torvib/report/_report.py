@@ -406,8 +406,8 @@ def html_report(model: Model | str | Path, *, max_mode_shapes: int | None = None
     from datetime import UTC, datetime
 
     from .. import __version__
-    from ..model._files import read
     from ..model._load import from_data
+    from ..model._reading._files import read
 
     start = time.perf_counter()
     source = sha = None

@@ -3,8 +3,8 @@
 A model file is plain data of bounded size and shape, and every number lies in a range that
 keeps every matrix entry finite. The limits, checked before anything is allocated:
 
-- a model file of at most :data:`~torvib.model._safe_io.MAX_FILE_BYTES` (1 MB), read only if
-  it is a regular file with a model suffix;
+- a model file of at most :data:`~torvib.model._reading._safe_io.MAX_FILE_BYTES` (256 kB),
+  read only if it is a regular file with a model suffix;
 - data nested at most :data:`MAX_DEPTH` levels deep, holding at most :data:`MAX_VALUES`
   values once YAML aliases are expanded (an "alias bomb" is refused, never expanded), no list
   or mapping of more than :data:`MAX_ITEMS` entries, no text of more than
@@ -27,8 +27,9 @@ import math
 import re
 import reprlib
 
-from ..errors import ModelError
-from . import _units as units
+from ...errors import ModelError
+from .. import _units as units
+from ._lines import line_of
 
 MAX_DEPTH = 32
 """Deepest nesting of mappings and lists in a model file (the schema needs 6)."""
@@ -128,6 +129,13 @@ def short_text(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
+def describe(value: object) -> str:
+    """A value for a message: its type and a bounded ``repr`` ("nothing" for None)."""
+    if value is None:
+        return "nothing (an empty value)"
+    return f"{type(value).__name__} {short(value)}"
+
+
 def _where(path: tuple) -> str:
     return ".".join(short_text(p, 40) for p in path)
 
@@ -145,11 +153,9 @@ def check_data(data: object, *, source: str | None = None) -> None:
         expanded, a list or mapping of more than :data:`MAX_ITEMS` entries, a text longer
         than :data:`MAX_TEXT`, or data that contains itself.
     """
-    from . import _files as files
-
     def fail(message: str, path: tuple):
         raise ModelError(message, path=_where(path) or None, source=source,
-                         line=files.line_of(data, path))
+                         line=line_of(data, path))
 
     sizes: dict[int, int] = {}
     depths: dict[int, int] = {}
@@ -290,7 +296,7 @@ def whole(value: object, field: str, *, path: str) -> int:
         Not a number, not whole, not finite, or outside :data:`WHOLE_RANGES`.
     """
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ModelError(f"expected a whole number, got {_describe(value)}", path=path)
+        raise ModelError(f"expected a whole number, got {describe(value)}", path=path)
     if isinstance(value, float) and (not math.isfinite(value) or value != int(value)):
         raise ModelError(f"expected a whole number, got {short(value)}", path=path)
     low, high = WHOLE_RANGES.get(field, (-MAX_DOF, MAX_DOF))
@@ -306,15 +312,9 @@ def whole(value: object, field: str, *, path: str) -> int:
 def plain(value: object, field: str, *, path: str) -> float:
     """A plain number (an order, a weight): finite, positive range checked, no unit."""
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ModelError(f"expected a number, got {_describe(value)}", path=path)
+        raise ModelError(f"expected a number, got {describe(value)}", path=path)
     if isinstance(value, int) and abs(value) > MAX_NUMBER:
         raise ModelError(f"the number {short(value)} is beyond the range torvib reads",
                          path=path)
     low, high = PLAIN_RANGES.get(field, (0.0, MAX_NUMBER))
     return check_magnitude(float(value), low, high, field.replace("_", " "), path)
-
-
-def _describe(value: object) -> str:
-    if value is None:
-        return "nothing (an empty value)"
-    return f"{type(value).__name__} {short(value)}"

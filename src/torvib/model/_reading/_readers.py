@@ -1,44 +1,44 @@
 """Readers of plain data at the input boundary: a mapping, its keys, a value with its unit,
-a whole number, a name; each reports a problem with its key path.
+a whole number, a name, node references, a speed-dependent torque; each reports a problem
+with its key path.
 
-Shared by the model's parser (:mod:`torvib.model._parse`) and the transient section's
-(:mod:`torvib.model._transient`), so that every section gets the same bounds (text length,
-number range: :mod:`torvib.model._limits`), the same hints (a decimal comma) and the same
-plausibility warnings.
+Shared by every section parser (:mod:`torvib.model._sections`), so that every section gets
+the same bounds (text length, number range: :mod:`torvib.model._reading._limits`), the same
+hints (a decimal comma) and the same plausibility warnings.
 """
 
 from __future__ import annotations
 
+import math
 import re
 import warnings
 from collections.abc import Callable
 from typing import Any, TypeVar, overload
 
-from ..errors import ModelError
+from ...errors import ModelError
+from .. import _units as units
+from .._types import SpeedTorque
 from . import _limits as limits
-from . import _units as units
+from ._limits import describe
 
 Path = tuple
 T = TypeVar("T")
 
 
 def dotted(path: Path) -> str:
+    """A key path as text: ``("shafts", "input", 2)`` -> ``"shafts.input.2"``."""
     return ".".join(str(p) for p in path)
 
 
 def as_mapping(data: object, path: Path, *, what: str = "a mapping of keys") -> dict:
+    """``data`` where it is a mapping (``what`` names the mapping expected in the message)."""
     if not isinstance(data, dict):
         raise ModelError(f"expected {what}, got {describe(data)}", path=dotted(path))
     return data
 
 
-def describe(value: object) -> str:
-    if value is None:
-        return "nothing (an empty value)"
-    return f"{type(value).__name__} {limits.short(value)}"  # bounded: aliases, long texts
-
-
 def check_keys(data: dict, path: Path, *, required: tuple = (), optional: tuple = ()) -> None:
+    """Refuse a key that is neither ``required`` nor ``optional``, and a missing required one."""
     allowed = set(required) | set(optional)
     for key in data:
         if key not in allowed:
@@ -60,7 +60,7 @@ def check_keys(data: dict, path: Path, *, required: tuple = (), optional: tuple 
 
 def plausible_quantity(value: object, kind: units.Kind, *, key: str, where: str) -> float:
     """``value`` (with a unit, or a plain SI number) as a checked SI float
-    (:func:`torvib.model._limits.quantity`), with a warning where it is implausible for
+    (:func:`torvib.model._reading._limits.quantity`), with a warning where it is implausible for
     ``key`` (:func:`torvib.model._units.plausibility`); ``where`` is its key path."""
     number = limits.quantity(value, kind, path=where)
     warning = units.plausibility(value, number, kind, key=key, path=where)
@@ -147,3 +147,88 @@ def number_at(data: dict, key: str, path: Path, default: float | None = None) ->
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ModelError(f"expected a number, got {describe(value)}", path=dotted((*path, key)))
     return float(value)
+
+
+def finite_at(data: dict, key: str, path: Path, default: Any = None) -> Any:
+    """A finite plain number at ``key`` as a float (``default`` where the key is absent);
+    a number YAML 1.1 read as text (``1e6``) is taken as the number."""
+    if key not in data:
+        return default
+    value = data[key]
+    if isinstance(value, str):  # YAML 1.1 reads 1e6 as text
+        try:
+            value = float(value)
+        except ValueError:
+            pass
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ModelError(f"expected a number, got {describe(value)}",
+                         path=dotted((*path, key)))
+    return float(value)
+
+
+def quantities_at(data: dict, key: str, kind: units.Kind, path: Path, *, least: int = 1,
+                  most: int | None = None) -> tuple[float, ...]:
+    """The list at ``key`` of ``least`` to ``most`` values of ``kind``, each a checked SI
+    float (:func:`torvib.model._reading._limits.quantity`)."""
+    raw = data[key]
+    if not isinstance(raw, list) or len(raw) < least:
+        raise ModelError(f"expected a list of {least} or more values, got {describe(raw)}",
+                         path=dotted((*path, key)))
+    if most is not None and len(raw) > most:
+        raise ModelError(f"{len(raw)} values: at most {most} are read here",
+                         path=dotted((*path, key)))
+    return tuple(limits.quantity(v, kind, path=dotted((*path, key, i)))
+                 for i, v in enumerate(raw))
+
+
+def node_refs(value: object, path: Path) -> tuple[str, ...]:
+    """One node reference or a list of them (``'input.8'``, ``'motor'``), stripped."""
+    items = value if isinstance(value, list) else [value]
+    out = []
+    for i, item in enumerate(items):
+        if isinstance(item, bool) or not isinstance(item, str):
+            where = (*path, i) if isinstance(value, list) else path
+            raise ModelError(f"expected a node reference such as 'input.8' or 'motor', "
+                             f"got {describe(item)}", path=dotted(where))
+        out.append(item.strip())
+    if not out:
+        raise ModelError("expected at least one node", path=dotted(path))
+    return tuple(out)
+
+
+def node_at(data: dict, key: str, path: Path) -> str:
+    """The one node reference at ``key``: a text that is not empty, stripped."""
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, str) or not value.strip():
+        raise ModelError(f"expected a node reference such as 'input.8' or 'motor', got "
+                         f"{describe(value)}", path=dotted((*path, key)))
+    return value.strip()
+
+
+def speed_torque(data: object, path: Path) -> SpeedTorque:
+    """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
+    table ``{speeds: [...], values: [...]}`` (a load's torque, a resisting torque)."""
+    if not isinstance(data, dict):
+        return SpeedTorque(value=limits.quantity(data, units.TORQUE, path=dotted(path)))
+    if "speeds" in data or "values" in data:
+        check_keys(data, path, required=("speeds", "values"))
+        lists = {}
+        for key, kind in (("speeds", units.SPEED), ("values", units.TORQUE)):
+            raw = data[key]
+            if not isinstance(raw, list) or len(raw) < 2:
+                raise ModelError(f"expected a list of two or more {key}, got {describe(raw)}",
+                                 path=dotted((*path, key)))
+            lists[key] = tuple(limits.quantity(v, kind, path=dotted((*path, key, i)))
+                               for i, v in enumerate(raw))
+        if len(lists["speeds"]) != len(lists["values"]):
+            raise ModelError(f"{len(lists['speeds'])} speeds but {len(lists['values'])} "
+                             f"values: the table needs one torque per speed",
+                             path=dotted((*path, "values")))
+        return SpeedTorque(speeds_rpm=lists["speeds"], values=lists["values"])
+    check_keys(data, path, required=("value",), optional=("at_speed", "exponent"))
+    if "exponent" in data and "at_speed" not in data:
+        raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
+                         path=dotted((*path, "at_speed")))
+    return SpeedTorque(value=quantity_at(data, "value", units.TORQUE, path),
+                       at_speed_rpm=quantity_at(data, "at_speed", units.SPEED, path),
+                       exponent=float(number_at(data, "exponent", path, 0.0) or 0.0))

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
-from ..errors import ModelError
+from ...errors import ModelError
 
 MODEL_SUFFIXES = (".yaml", ".yml", ".toml", ".json")
 

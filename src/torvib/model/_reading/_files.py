@@ -1,6 +1,7 @@
 """Reading model files (YAML, TOML, JSON) into plain data, with the line of every key.
 
-Only the syntax is handled here; :mod:`torvib.model._parse` turns the data into a :class:`Model`.
+Only the syntax is handled here; :func:`torvib.model_from_dict` turns the data into a
+:class:`~torvib.model.Model`.
 """
 
 from __future__ import annotations
@@ -10,21 +11,10 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ..errors import ModelError
+from ...errors import ModelError
 from ._limits import MAX_DEPTH, check_data, short_text
+from ._lines import Mapping, Sequence
 from ._safe_io import read_model_text
-
-
-class Mapping(dict):
-    """A dict that remembers the 1-based line of each key (YAML and JSON)."""
-
-    lines: dict
-
-
-class Sequence(list):
-    """A list that remembers the 1-based line of each item (YAML and JSON)."""
-
-    lines: list
 
 
 def _construct_mapping(loader, node) -> Mapping:
@@ -227,19 +217,3 @@ def _read_yaml(text: str, *, c_parser: bool = True):
         ) from None
     except yaml.YAMLError as exc:
         raise ModelError(f"malformed YAML: {exc}") from None
-
-
-def line_of(data: object, path: tuple) -> int | None:
-    """The line of the deepest key of ``path`` that the data remembers, if any."""
-    line = None
-    node = data
-    for key in path:
-        if isinstance(node, Mapping) and key in node:
-            line = node.lines.get(key, line)
-            node = node[key]
-        elif isinstance(node, Sequence) and isinstance(key, int) and 0 <= key < len(node):
-            line = node.lines[key]
-            node = node[key]
-        else:
-            break
-    return line
