@@ -126,7 +126,7 @@ def test_sample_limit_at_its_edge_and_an_infinite_duration_override():
     # the limit counts duration / output step: 500,000 s at 0.5 s is exactly 1e6 samples
     # (kept, binary-exact), one step more is beyond; an infinite duration= is no duration
     from torvib.model._reading._limits import MAX_TRANSIENT_SAMPLES
-    from torvib.model._transient import check_samples
+    from torvib.model._validation._transient import check_samples
 
     check_samples(MAX_TRANSIENT_SAMPLES * 0.5, 0.5, path="transient.duration")
     with pytest.raises(torvib.ModelError, match="output samples") as info:

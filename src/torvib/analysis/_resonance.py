@@ -34,7 +34,7 @@ from ..fe._assembly import System, assemble
 from ..model._origin import located
 from ..model._records import Tabular
 from ..model._types import Model
-from ..model._validate import margin_problem
+from ..model._validation._values import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
 from ._modal import DENSE_LIMIT, SPARSE_DEFAULT_MODES, Modes, max_modes, modal

@@ -20,8 +20,8 @@ from ..fe._kinematics import kinematics
 from ..model._geometry import shear_stress_factor
 from ..model._origin import located
 from ..model._refs import ElementRef
-from ..model._transient import check_samples
 from ..model._types import Model
+from ..model._validation._transient import check_samples
 from ._fatigue import allowable_events, cycles, damage
 from ._reduce import dominant_omega, equivalent_viscous, prepare, reduce
 from ._result import ElementPeak, Transient, TransientCheck

@@ -36,7 +36,7 @@ from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._parameters import Parameter, check_start, resolve, with_values
 from ..model._types import Model, Variable
-from ..model._validate import variable_problem
+from ..model._validation._values import variable_problem
 from ._problem import Gaps, Problem, exclusion_gaps
 from ._results import Change, Tuning, Uncleared
 
