@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import torvib
-from torvib.model import _parameters as catalogue
+from torvib.model._parameters import _catalogue as catalogue
 from torvib.model._parameters import parameters, with_values
 from torvib.sensitivities import _clusters as clusters
 from torvib.sensitivities import _derivatives as derivatives

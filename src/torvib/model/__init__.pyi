@@ -3,7 +3,9 @@
 
 from ._load import load, loads
 from ._nodes import Nodes
-from ._parameters import Parameter, parameters, resolve, with_values
+from ._parameters._catalogue import parameters, resolve
+from ._parameters._parameter import Parameter
+from ._parameters._values import with_values
 from ._parse import model_from_dict
 from ._types._model import Model
 from ._types._operation import (
