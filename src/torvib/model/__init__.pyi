@@ -45,7 +45,7 @@ from ._types._transient import (
 )
 from ._units._kinds import Kind
 from ._validate import validate
-from ._writer import model_text, write_model
+from ._writer._text import model_text, write_model
 
 __all__ = [
     "GROUND",
