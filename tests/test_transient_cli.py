@@ -96,7 +96,7 @@ BAD = [
     ("endless duration", "duration: 10 s", "duration: 1e300 s", "transient.duration",
      "output samples, more than torvib keeps (1,000,000)"),
     # the transient section reads its values with the model's own bounded readers
-    # (model/_reading.py): a 401-digit integer was an OverflowError traceback
+    # (model/_reading/_readers.py): a 401-digit integer was an OverflowError traceback
     ("huge integer", "duration: 10 s", "duration: 1" + "0" * 400, "transient.duration",
      "beyond the range torvib reads"),
     # a torque beyond any drivetrain's (1e12 N*m): refused on loading, where it stands (a

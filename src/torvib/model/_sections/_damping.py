@@ -19,7 +19,8 @@ def damping(data: dict) -> Damping:
 def _damping(data, path: Path) -> Damping:
     data = as_mapping(data, path)
     check_keys(data, path, optional=("modal", "rayleigh"))
-    modal, modes = None, {}
+    modal: float | None = None
+    modes: dict[int, float] = {}
     if data.get("modal") is not None:
         modal, modes = _modal(data["modal"], (*path, "modal"))
     a = b = 0.0
@@ -38,7 +39,7 @@ def _modal(raw: object, where: Path) -> tuple[float | None, dict[int, float]]:
         return limits.quantity(raw, units.FRACTION, path=dotted(where)), {}
     check_keys(raw, where, optional=("default", "modes"))
     modal = quantity_at(raw, "default", units.FRACTION, where)
-    modes = {}
+    modes: dict[int, float] = {}
     if raw.get("modes") is not None:
         table = as_mapping(raw["modes"], (*where, "modes"),
                            what="a mapping of mode numbers to damping ratios")

@@ -65,7 +65,7 @@ class SpeedTorque:
         """T [N m] at a speed or an array of speeds [rpm] (the sign of n is ignored)."""
         n = np.abs(np.asarray(speed_rpm, dtype=float))
         if self.speeds_rpm is not None:
-            assert self.values is not None  # a table has values (model/_parse.py, _validate.py)
+            assert self.values is not None  # a table has values (its reader and checks)
             return np.asarray(np.interp(n, self.speeds_rpm, self.values))
         if self.at_speed_rpm is None or self.exponent == 0:
             return np.full_like(n, self.value)

@@ -6,7 +6,7 @@ import math
 
 from ...errors import ModelError
 from .._nodes import Nodes
-from .._types import Model, SpeedTorque, TorqueLoad
+from .._types import Model, TorqueLoad
 from ._values import check_positive
 
 
@@ -47,7 +47,7 @@ def _ground_gear(model: Model, ref: str) -> str | None:
     return None
 
 
-def _torque(torque: SpeedTorque, path: str) -> None:
+def _torque(torque, path: str) -> None:
     if torque.speeds_rpm is not None:
         for i, (n, t) in enumerate(zip(torque.speeds_rpm, torque.values, strict=True)):
             check_positive(n, f"{path}.speeds.{i}", "speed", allow_zero=True)
