@@ -41,8 +41,8 @@ _SPRING_DAMPING = ("loss_factor", "relative_damping", "damping", "rated_vibrator
 
 def _spring(data, path: Path) -> Spring:
     data = as_mapping(data, path)
-    check_keys(data, path, required=("between",), optional=("stiffness", "rigid", *_SPRING_DAMPING,
-                                                          "rated_torque"))
+    check_keys(data, path, required=("between",),
+               optional=("stiffness", "rigid", *_SPRING_DAMPING, "rated_torque"))
     rigid = data.get("rigid", False)
     if not isinstance(rigid, bool):
         raise ModelError(f"expected true or false, got {describe(rigid)}",

@@ -16,7 +16,8 @@ GROUND = "ground"
 class Material:
     """Shaft material: shear modulus G [Pa] and density rho [kg/m^3].
 
-    ``loss_factor`` eta: hysteretic damping, shaft elements get k (1 + i eta) (dynamics.md 1);
+    ``loss_factor`` eta: hysteretic damping, shaft elements get k (1 + i eta)
+    (dynamics.md section 1);
     ``allowable_shear_stress`` [Pa]: the vibratory shear stress amplitude limit of shafts of
     this material (None: no check).
     ``fatigue``: its S-N curve in shear for the transient fatigue check (None: no check).
@@ -83,7 +84,7 @@ class Disk:
 class Spring:
     """A torsional spring k [N m/rad] between two nodes; the second may be ``"ground"``.
 
-    Damping (dynamics.md 1): ``loss_factor`` eta or ``relative_damping`` psi (coupling
+    Damping (dynamics.md section 1): ``loss_factor`` eta or ``relative_damping`` psi (coupling
     catalogues, eta = psi / (2 pi)), not both: hysteretic, k (1 + i eta); ``damping``
     [N m s/rad]: a viscous damper in parallel. ``rated_vibratory_torque`` [N m] is the
     continuous vibratory torque rating T_KW (None: no check); ``rated_torque`` [N m] the peak

@@ -25,7 +25,7 @@ class Fatigue:
     """An S-N curve in shear (Basquin) with Goodman's mean-stress correction.
 
     N = cycles (stress_amplitude / tau_a,eq)^exponent with tau_a,eq = tau_a / (1 - |tau_m| /
-    ultimate_strength) (dynamics.md 6); stresses in Pa.
+    ultimate_strength) (dynamics.md section 6); stresses in Pa.
     """
 
     stress_amplitude: float
@@ -60,7 +60,7 @@ class Motor:
     """The driving torque of a transient run, at node ``at`` (default: operation.driver).
 
     ``kind`` ``"synchronous"``: asynchronous start, T = T_avg(s) + T_p(s) sin(psi) with
-    psi = 2 (omega_line t - p phi_motor) (dynamics.md 5); ``"induction"``: T_avg(s) only;
+    psi = 2 (omega_line t - p phi_motor) (dynamics.md section 5); ``"induction"``: T_avg(s) only;
     ``"table"``: T(t) from ``times`` [s] and ``torques`` [N m], linear.
 
     In a ``running`` start a synchronous motor runs in synchronism: it gives the static

@@ -11,6 +11,8 @@ from ._values import check_positive
 
 
 def check_loads(model: Model, nodes: Nodes) -> None:
+    """Each load: a torque at a node with a degree of freedom, or a transmission error of
+    a mesh, and its amplitudes."""
     for name, load in model.loads.items():
         path = f"loads.{name}"
         if isinstance(load, TorqueLoad):

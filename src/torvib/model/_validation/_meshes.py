@@ -14,6 +14,8 @@ _RATIO_TOLERANCE = 0.01
 
 
 def check_meshes(model: Model) -> None:
+    """Each mesh: teeth, radii or module, angles, stiffness, damping, internal teeth and
+    pitch radii that match the teeth."""
     for name, mesh in model.gear_meshes.items():
         path = f"gear_meshes.{name}"
         for role in ("pinion", "wheel"):

@@ -15,6 +15,8 @@ limit (an SCF of 1e300 gave stresses of 1e300 MPa)."""
 
 
 def check_shafts(model: Model) -> None:
+    """Materials (modulus, density, damping, stress limit) and shaft sections (lengths,
+    diameters, stress concentration)."""
     for m_name, material in model.materials.items():
         check_positive(material.shear_modulus, f"materials.{m_name}.shear_modulus", "shear modulus")
         check_positive(material.density, f"materials.{m_name}.density", "density")
@@ -41,6 +43,7 @@ def check_shafts(model: Model) -> None:
 
 
 def check_discrete(model: Model) -> None:
+    """Disks (inertia, damping), springs (stiffness or rigid, damping, rating), dampers."""
     for name, disk in model.disks.items():
         check_positive(disk.inertia, f"disks.{name}.inertia", "inertia (a node with no inertia "
                        "makes the mass matrix singular)")

@@ -10,6 +10,7 @@ from ._values import check_positive
 
 
 def check_speeds(model: Model) -> None:
+    """The operating speed or speed range."""
     op = model.operation
     if op is None:
         return
@@ -24,6 +25,7 @@ def check_speeds(model: Model) -> None:
 
 
 def check_power(model: Model, nodes: Nodes) -> None:
+    """The power, the shares ``absorbed`` at their nodes, and a reaction for a free train."""
     op = model.operation
     if op is None:
         return

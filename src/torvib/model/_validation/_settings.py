@@ -11,6 +11,8 @@ from ._values import check_damping_ratio, check_margin, check_positive, variable
 
 
 def check_resonance(model: Model) -> None:
+    """The resonance section: harmonics, margin, running orders, excitations, orders,
+    cut-off, the count of excitation lines and the ranges."""
     spec = model.resonance
     if (isinstance(spec.mesh_harmonics, bool) or not isinstance(spec.mesh_harmonics, int)
             or not 1 <= spec.mesh_harmonics <= MAX_HARMONICS):
@@ -59,6 +61,7 @@ def _excitation_count(model: Model) -> None:
 
 
 def check_tuning(model: Model) -> None:
+    """The tuning section: each variable a parameter with good bounds, modes, margin."""
     spec = model.tuning
     known = {p.path for p in parameters(model)} if spec.vary else set()
     for path, v in spec.vary.items():
@@ -78,6 +81,7 @@ def check_tuning(model: Model) -> None:
 
 
 def check_damping(model: Model) -> None:
+    """The damping section: modal ratios in [0, 1), Rayleigh factors zero or more."""
     spec = model.damping
     if spec.modal is not None:
         check_damping_ratio(spec.modal, "damping.modal" if not spec.modal_modes
