@@ -96,7 +96,7 @@ BAD = [
     ("endless duration", "duration: 10 s", "duration: 1e300 s", "transient.duration",
      "output samples, more than torvib keeps (1,000,000)"),
     # the transient section reads its values with the model's own bounded readers
-    # (model/_reading.py): a 401-digit integer was an OverflowError traceback
+    # (model/_reading/_readers.py): a 401-digit integer was an OverflowError traceback
     ("huge integer", "duration: 10 s", "duration: 1" + "0" * 400, "transient.duration",
      "beyond the range torvib reads"),
     # a torque beyond any drivetrain's (1e12 N*m): refused on loading, where it stands (a
@@ -125,8 +125,8 @@ def test_bad_input(tmp_path, capsys, case):
 def test_sample_limit_at_its_edge_and_an_infinite_duration_override():
     # the limit counts duration / output step: 500,000 s at 0.5 s is exactly 1e6 samples
     # (kept, binary-exact), one step more is beyond; an infinite duration= is no duration
-    from torvib.model._limits import MAX_TRANSIENT_SAMPLES
-    from torvib.model._transient import check_samples
+    from torvib.model._reading._limits import MAX_TRANSIENT_SAMPLES
+    from torvib.model._validation._transient import check_samples
 
     check_samples(MAX_TRANSIENT_SAMPLES * 0.5, 0.5, path="transient.duration")
     with pytest.raises(torvib.ModelError, match="output samples") as info:

@@ -19,7 +19,7 @@ from ..errors import ArgumentError, ModelError
 from ..fe._assembly import System, assemble
 from ..model._origin import located
 from ..model._types import Model
-from ..model._validate import margin_problem
+from ..model._validation._values import margin_problem
 from ._bands import FrequencyBands, fixed_bands, frequency_bands
 from ._excitations import Excitations, excitations
 from ._margins import above_cutoff, default_max_frequency_hz, passes, separation_margin

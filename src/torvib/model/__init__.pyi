@@ -3,9 +3,38 @@
 
 from ._load import load, loads
 from ._nodes import Nodes
-from ._parameters import Parameter, parameters, resolve, with_values
+from ._parameters._catalogue import parameters, resolve
+from ._parameters._parameter import Parameter
+from ._parameters._values import with_values
 from ._parse import model_from_dict
-from ._transient import (
+from ._types._model import Model
+from ._types._operation import (
+    Operation,
+    SpeedRange,
+    SpeedTorque,
+    TorqueLoad,
+    TransmissionError,
+)
+from ._types._parts import (
+    GROUND,
+    Damper,
+    Disk,
+    Gear,
+    GearMesh,
+    Material,
+    Section,
+    Shaft,
+    Spring,
+)
+from ._types._settings import (
+    Damping,
+    Excitation,
+    Order,
+    ResonanceSpec,
+    TuningSpec,
+    Variable,
+)
+from ._types._transient import (
     Fatigue,
     GroundGears,
     Motor,
@@ -14,32 +43,9 @@ from ._transient import (
     TransientEvent,
     TransientSpec,
 )
-from ._types import (
-    GROUND,
-    Damper,
-    Damping,
-    Disk,
-    Excitation,
-    Gear,
-    GearMesh,
-    Material,
-    Model,
-    Operation,
-    Order,
-    ResonanceSpec,
-    Section,
-    Shaft,
-    SpeedRange,
-    SpeedTorque,
-    Spring,
-    TorqueLoad,
-    TransmissionError,
-    TuningSpec,
-    Variable,
-)
-from ._units import Kind
+from ._units._kinds import Kind
 from ._validate import validate
-from ._writer import model_text, write_model
+from ._writer._text import model_text, write_model
 
 __all__ = [
     "GROUND",
