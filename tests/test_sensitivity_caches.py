@@ -17,12 +17,13 @@ from torvib.model import _parameters as catalogue
 from torvib.model._parameters import parameters, with_values
 from torvib.sensitivities import _clusters as clusters
 from torvib.sensitivities import _derivatives as derivatives
+from torvib.sensitivities import _planned as planned
 
 
 def _cold(function, *args, **kwargs):
     """``function`` with the sensitivity caches emptied first (the uncached path)."""
     catalogue._CATALOGUES.clear()
-    derivatives._PLANS.clear()
+    planned._PLANS.clear()
     clusters._bookkeeping.cache_clear()
     return function(*args, **kwargs)
 
