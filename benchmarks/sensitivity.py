@@ -32,7 +32,8 @@ import numpy as np
 
 import torvib
 from torvib.model._parameters import parameters
-from torvib.sensitivities._analytic import relative_difference, sensitivity
+from torvib.sensitivities._analytic import sensitivity
+from torvib.sensitivities._compare import relative_difference
 from torvib.sensitivities._derivatives import parameter_derivatives
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

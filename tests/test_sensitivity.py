@@ -7,11 +7,8 @@ from numpy.testing import assert_allclose
 
 import torvib
 from torvib import Disk, Material, Model, Section, Shaft, Spring
-from torvib.sensitivities._analytic import (
-    relative_difference,
-    sensitivity,
-    step_study,
-)
+from torvib.sensitivities._analytic import sensitivity
+from torvib.sensitivities._compare import relative_difference, step_study
 
 from .conftest import EXAMPLES
 from .test_sensitivity_models import random_geared_chain

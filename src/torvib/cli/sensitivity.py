@@ -12,7 +12,6 @@ import numpy as np
 from .common import mode_list, note, out, positive_int, save_pages, write_json
 
 if TYPE_CHECKING:
-    from ..analysis import Modes
     from ..model import Model, Parameter
     from ..sensitivities import Sensitivity, StepStudy
 
@@ -189,74 +188,10 @@ def sensitivity_json(result: Sensitivity, top: int | None) -> dict[str, Any]:
     }
 
 
-STEP_GRID = 10.0 ** -np.arange(2.0, 6.01, 0.5)
-"""Relative steps --compare chooses from (1e-2 .. 1e-6)."""
-
-TRUNCATION = 1e3
-"""Coefficient C of the truncation error C h^2 (central) or C h (forward) of a relative
-sensitivity; of the order the examples show where modes veer (1e3 on the mill)."""
-
-
-def _noise(modes, analytic) -> np.ndarray:
-    """Relative round-off e_i of each row's frequency: (eps / 2) lambda_max / lambda_i."""
-    lam = modes.eigenvalues[analytic.numbers - 1]
-    top = float(np.max(modes.eigenvalues)) if len(modes.eigenvalues) else 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(lam > 0, np.maximum(1e-14, 1.1e-16 * top / lam), np.inf)
-
-
-def scaled_steps(modes: Modes, analytic: Sensitivity, method: str,
-                 options: dict[str, Any]) -> tuple[Any, np.ndarray]:
-    """Finite differences with steps that suit each parameter's scale.
-
-    A difference of f_i over a relative step h has a round-off of e_i / (h |S_ij|) relative
-    to S_ij (e_i from the conditioning, :func:`_noise`) and a truncation of about C h^2
-    (central) or C h (forward), :data:`TRUNCATION`. Every value is first taken at the
-    default step; a parameter whose values there drown in round-off (e / step above a tenth
-    of max(|S|, floor)) is differenced again with the step that balances the two for its
-    worst such mode, rounded to :data:`STEP_GRID`, and those values are taken from it: a
-    stiff spring of an ill-conditioned model gets a larger step, a well-conditioned model
-    keeps the default. Returns the sensitivities (an object with ``relative`` and
-    ``below_round_off``: values whose round-off still exceeds a tenth at the step used, which
-    the summary leaves out) and the step of each parameter (the larger one where used).
-    """
-    from types import SimpleNamespace
-
-    from ..sensitivities._analytic import SENSITIVITY_FLOOR, sensitivity
-    from ..sensitivities._options import DEFAULT_STEP
-
-    default = DEFAULT_STEP[method]
-    noise = _noise(modes, analytic)[:, None]
-    size = np.maximum(np.abs(analytic.relative), SENSITIVITY_FLOOR)
-    flexible = ~analytic.rigid[:, None] & ~analytic.unresolved[:, None]
-    order, factor = (2.0, 1.0) if method == "forward" else (3.0, 2.0)
-
-    def drowned(step):
-        return flexible & (noise / (step * size) > 0.1)
-
-    relative = sensitivity(modes, method=method, step=default, **options).relative.copy()
-    steps = np.full(len(analytic.names), default)
-    noisy = drowned(steps[None, :])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        best = np.where(noisy, (noise / (factor * TRUNCATION * size)) ** (1.0 / order), 0.0)
-    best = best.max(axis=0, initial=0.0)
-    grid = np.sort(STEP_GRID)
-    larger = grid[np.minimum(np.searchsorted(grid, best), len(grid) - 1)]
-    for h in np.unique(larger[larger > default]):
-        columns = np.flatnonzero(larger == h)
-        part = sensitivity(modes, method=method, step=float(h),
-                           **{**options, "parameters": [analytic.names[j] for j in columns]})
-        rows = noisy[:, columns]
-        relative[:, columns] = np.where(rows, part.relative, relative[:, columns])
-        steps[columns] = h
-    below = drowned(steps[None, :])
-    return SimpleNamespace(relative=relative, method=method, below_round_off=below), steps
-
-
 def compare(analytic: Sensitivity, others: dict[str, Sensitivity],
             top: int) -> tuple[str, list[dict[str, Any]]]:
     """Table and JSON rows of analytic against numerical relative sensitivities."""
-    from ..sensitivities._analytic import SENSITIVITY_FLOOR, relative_difference
+    from ..sensitivities._compare import SENSITIVITY_FLOOR, relative_difference
 
     diffs = {m: relative_difference(r.relative, analytic.relative) for m, r in others.items()}
     noisy = {m: getattr(r, "below_round_off", np.zeros(analytic.relative.shape, dtype=bool))
@@ -360,7 +295,9 @@ def _modes(args, system):
 
 def run_sensitivity(args: argparse.Namespace) -> int:
     from .. import assemble, load
-    from ..sensitivities._analytic import choose_parameters, sensitivity
+    from ..sensitivities._analytic import sensitivity
+    from ..sensitivities._selection import choose_parameters
+    from ..sensitivities._steps import scaled_steps
 
     model = load(args.model)
     chosen = choose_parameters(model, args.parameters)
@@ -384,7 +321,8 @@ def run_sensitivity(args: argparse.Namespace) -> int:
         others, steps = {}, {}
         for m in methods:
             if args.step is None and m != "complex-step":
-                others[m], steps[m] = scaled_steps(modes, analytic, m, options)
+                others[m] = scaled_steps(analytic, method=m)
+                steps[m] = others[m].steps
             else:
                 others[m] = result if m == result.method else sensitivity(
                     modes, method=m, step=args.step, **options)
@@ -420,7 +358,7 @@ def run_sensitivity(args: argparse.Namespace) -> int:
 def _study(result, args):
     """The step study for the first chosen flexible mode and its first (or largest) parameter."""
     from ..errors import ArgumentError
-    from ..sensitivities._analytic import step_study
+    from ..sensitivities._compare import step_study
 
     flexible = [int(n) for i, n in enumerate(result.numbers) if not result.rigid[i]]
     if not flexible:

@@ -22,226 +22,28 @@ mode shapes that the modes continue into. For a pair split by a gap much smaller
 design change, this is what the frequencies do; the simple formula holds only for changes
 small against the gap. Clustered modes are flagged in the result.
 
-Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`.
+Numerical methods (paper eq. 18-19 and the complex step) are in :mod:`._numerical`, the
+result in :mod:`._result`, the choice of parameters and modes in :mod:`._selection`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis._modal import Modes
 from ..errors import ArgumentError
 from ..model._origin import located
-from ..model._parameters import Parameter, ParameterColumns, parameters, resolve
-from ..model._records import Tabular
-from ..model._types import Model
 from . import _numerical as numerical
-from ._clusters import (
-    Cluster,
-    cluster_pairs,
-    eigenspace_derivatives,
-    find_clusters,
-)
+from ._clusters import Cluster, cluster_pairs, eigenspace_derivatives
 from ._derivatives import frequency_derivatives, parameter_derivatives
 from ._options import CLUSTER_TOL, DEFAULT_STEP, METHODS
+from ._result import Sensitivity
+from ._selection import Needed, choose_modes, choose_parameters, needed_modes
 
 
-@dataclass(frozen=True, eq=False)
-class Sensitivity(ParameterColumns, Tabular):
-    """Sensitivities of chosen modes to chosen parameters.
-
-    Attributes
-    ----------
-    modes : Modes
-        The reference modal solution.
-    numbers : numpy.ndarray
-        1-based mode numbers of the rows.
-    parameters : tuple of Parameter
-        The parameters of the columns (path, value [SI], kind).
-    derivatives : numpy.ndarray
-        ``n_modes x n_parameters``: d f / d p [Hz per SI unit of p] (eq. 24).
-    clusters : tuple of Cluster
-        Clusters holding at least one of the rows.
-    method : str
-        ``"analytic"``, ``"forward"``, ``"central"`` or ``"complex-step"``.
-    step : float or None
-        Relative step of a numerical method.
-    cluster_tol : float
-        Relative frequency gap used to find clusters.
-    """
-
-    modes: Modes
-    numbers: np.ndarray
-    parameters: tuple[Parameter, ...]
-    derivatives: np.ndarray
-    clusters: tuple[Cluster, ...]
-    method: str
-    step: float | None
-    cluster_tol: float
-
-    def __repr__(self) -> str:
-        return self.short_repr()
-
-    def summary(self) -> str:
-        return (f"{len(self.numbers)} modes x {len(self.parameters)} parameters, "
-                f"{self.method}")
-
-    def records(self) -> list[dict]:
-        """One row a (mode, parameter), each mode's largest |relative| first."""
-        out = []
-        for row, number in enumerate(self.numbers):
-            for j in self.ranked(int(number)):
-                p = self.parameters[j]
-                out.append({"mode": int(number), "frequency_hz": float(self.frequencies_hz[row]),
-                            "parameter": p.path, "value": p.value, "unit": p.unit,
-                            "display": p.text(), "derivative": float(self.derivatives[row, j]),
-                            "relative": float(self.relative[row, j])})
-        return out
-
-    @property
-    def units(self) -> tuple[str, ...]:
-        return tuple(p.unit for p in self.parameters)
-
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        return self.modes.frequencies_hz[self.numbers - 1]
-
-    @property
-    def rigid(self) -> np.ndarray:
-        return self.modes.rigid[self.numbers - 1]
-
-    @property
-    def eigenvalue_derivatives(self) -> np.ndarray:
-        """d lambda / d p = 8 pi^2 f d f / d p [rad^2/s^2 per SI unit] (eq. 23)."""
-        return 8.0 * np.pi**2 * self.frequencies_hz[:, None] * self.derivatives
-
-    @property
-    def unresolved(self) -> np.ndarray:
-        """True for rows whose mode is lost in the solver's round-off (no sensitivity: 0)."""
-        return self.modes.unresolved[self.numbers - 1]
-
-    @property
-    def relative(self) -> np.ndarray:
-        """S = (d f / d p) p / f (eq. 25); 0 for rigid-body modes and modes lost in
-        round-off."""
-        none = self.rigid | self.unresolved
-        f = np.where(none, 1.0, self.frequencies_hz)
-        return np.where(none[:, None], 0.0, self.derivatives * self.values / f[:, None])
-
-    @property
-    def clustered(self) -> np.ndarray:
-        """True for rows whose mode is in a cluster."""
-        inside = {n for c in self.clusters for n in c.numbers}
-        return np.array([int(n) in inside for n in self.numbers], dtype=bool)
-
-    def cluster_of(self, number: int) -> Cluster | None:
-        """The cluster holding mode ``number`` (1-based), if any."""
-        return next((c for c in self.clusters if number in c.numbers), None)
-
-    def row(self, number: int) -> int:
-        """Row index of mode ``number`` (1-based)."""
-        hits = np.flatnonzero(self.numbers == number)
-        if not len(hits):
-            raise ArgumentError(f"mode {number} is not in this result (modes: "
-                                f"{', '.join(map(str, self.numbers.tolist()))})")
-        return int(hits[0])
-
-    def ranked(self, number: int, *, top: int | None = None) -> np.ndarray:
-        """Parameter indices of mode ``number``, largest |relative sensitivity| first (equal
-        ones, to 1e-9, by name)."""
-        from ..analysis._modal import ranked_by_share
-
-        order = np.array(ranked_by_share(np.abs(self.relative[self.row(number)]), self.names),
-                         dtype=np.intp)
-        return order[:top]
-
-    def rotated_shapes(self, number: int, parameter: int) -> np.ndarray:
-        """Mode shapes of the cluster of ``number`` rotated for parameter index ``parameter``.
-
-        Returns ``n_dof x m`` (mass-normalised), column k belonging to the k-th derivative.
-        """
-        cluster = self.cluster_of(number)
-        if cluster is None or cluster.rotations is None:
-            raise ArgumentError(f"mode {number} has no rotated shapes: it is not in a cluster, "
-                             f"or the method is not analytic")
-        shapes = self.modes.shapes[:, np.array(cluster.numbers) - 1]
-        return shapes @ cluster.rotations[parameter]
-
-
-def choose_parameters(model: Model, names: Sequence[str] | None) -> tuple[Parameter, ...]:
-    """Parameters by full or short path (default all), duplicates dropped.
-
-    Raises
-    ------
-    ArgumentError
-        A name that is no parameter of the model, or an ambiguous short name.
-    """
-    if names is None:
-        return parameters(model)
-    chosen = [resolve(model, name) for name in names]
-    return tuple({p.path: p for p in chosen}.values())
-
-
-def choose_modes(modes: Modes, numbers: Sequence[int] | None) -> np.ndarray:
-    """0-based indices of 1-based mode numbers, in the order given.
-
-    The default is every mode; for a partial solution (the lowest modes of a large model)
-    every mode but the highest, whose upper neighbour, and so whether it is in a cluster,
-    is unknown.
-
-    Raises
-    ------
-    ArgumentError
-        A mode number outside 1..n, or the highest mode of a partial solution.
-    """
-    n = len(modes.eigenvalues)
-    partial = n < modes.system.n_free
-    if numbers is None:
-        return np.arange(n - 1 if partial else n)
-    index = []
-    for number in numbers:
-        if not 1 <= int(number) <= n:
-            raise ArgumentError(f"mode {number} does not exist: the modes are numbered 1..{n}")
-        if partial and int(number) == n:
-            raise ArgumentError(f"mode {n} is the highest of the {n} modes computed: whether it "
-                             f"has a close neighbour is unknown; compute more modes")
-        if int(number) - 1 not in index:
-            index.append(int(number) - 1)
-    return np.array(index, dtype=np.intp)
-
-
-@dataclass(frozen=True, eq=False)
-class _Plan:
-    """Which modes a computation needs: the rows plus the clusters they belong to."""
-
-    needed: np.ndarray
-    groups: tuple[np.ndarray, ...]
-
-
-def _plan(modes: Modes, index: np.ndarray, tol: float) -> _Plan:
-    wanted = np.zeros(len(modes.eigenvalues), dtype=bool)
-    wanted[index] = True
-    found = find_clusters(modes, tol=tol)
-    if found and not wanted.all():
-        hit = np.logical_or.reduceat(wanted[np.concatenate(found)],
-                                     np.cumsum([0] + [len(g) for g in found[:-1]]))
-        found = tuple(g for g, h in zip(found, hit.tolist(), strict=True) if h)
-    groups = found
-    top = len(modes.eigenvalues) - 1
-    for g in groups:
-        if top < modes.system.n_free - 1 and top in g:  # (a full solution has no such top)
-            raise ArgumentError(f"the cluster of modes {', '.join(str(i + 1) for i in g)} "
-                             f"reaches the highest mode computed and may go on: compute "
-                             f"more modes")
-    if groups:
-        wanted[np.concatenate(groups)] = True
-    return _Plan(np.flatnonzero(wanted), groups)
-
-
-def _analytic(modes: Modes, chosen, plan: _Plan):
+def _analytic(modes: Modes, chosen, plan: Needed):
     """d f / d p of the needed modes, and the rotations of each cluster."""
     derivs = parameter_derivatives(modes.system, chosen)
     first, second = cluster_pairs(plan.groups)
@@ -301,7 +103,7 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         raise ArgumentError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     chosen = choose_parameters(modes.system.model, parameters)
     index = choose_modes(modes, numbers)
-    plan = _plan(modes, index, cluster_tol)
+    plan = needed_modes(modes, index, cluster_tol)
     rotations = [None] * len(plan.groups)
     if method == "analytic":
         step = None
@@ -322,92 +124,3 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
                   for g, r in zip(plan.groups, rotations, strict=True))
     return Sensitivity(modes=modes, numbers=index + 1, parameters=chosen, derivatives=df[index],
                        clusters=found, method=method, step=step, cluster_tol=cluster_tol)
-
-
-SENSITIVITY_FLOOR = 1e-6
-"""Relative sensitivities below this count as zero when two methods are compared."""
-
-STUDY_STEPS = 10.0 ** -np.arange(1, 13)
-"""Relative steps of :func:`step_study`: 1e-1 .. 1e-12."""
-
-
-def relative_difference(other: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """|S_other - S_ref| / max(|S_ref|, :data:`SENSITIVITY_FLOOR`) for relative sensitivities.
-
-    The floor keeps a sensitivity that is zero by theory (a helix angle whose radii follow
-    the module) from turning round-off into a huge ratio.
-    """
-    return np.abs(other - reference) / np.maximum(np.abs(reference), SENSITIVITY_FLOOR)
-
-
-@dataclass(frozen=True, eq=False)
-class StepStudy:
-    """Finite differences and the complex step against the analytic value over many steps.
-
-    Attributes
-    ----------
-    number : int
-        1-based mode number.
-    parameter : Parameter
-    frequency_hz : float
-    clustered : bool
-        The mode is in a cluster (derivatives are the eigenspace ones).
-    analytic : float
-        Relative sensitivity S (eq. 25) from eq. 23-24.
-    steps : numpy.ndarray
-        Relative steps Delta p / |p|.
-    forward, central, complex_step : numpy.ndarray
-        Relative sensitivities from each method at each step.
-    """
-
-    number: int
-    parameter: Parameter
-    frequency_hz: float
-    clustered: bool
-    analytic: float
-    steps: np.ndarray
-    forward: np.ndarray
-    central: np.ndarray
-    complex_step: np.ndarray
-
-    def error(self, method: str) -> np.ndarray:
-        """:func:`relative_difference` of ``"forward"``, ``"central"`` or ``"complex-step"``."""
-        values = getattr(self, method.replace("-", "_"))
-        return relative_difference(values, np.full_like(values, self.analytic))
-
-
-@located
-def step_study(modes: Modes, *, number: int, parameter: str,
-               steps: Sequence[float] | None = None,
-               cluster_tol: float = CLUSTER_TOL) -> StepStudy:
-    """The paper's "proper selection of Delta p": numerical against analytic sensitivities.
-
-    Parameters
-    ----------
-    modes
-        Reference modal solution.
-    number
-        1-based mode number.
-    parameter
-        Full or short parameter path.
-    steps
-        Relative steps; default :data:`STUDY_STEPS`.
-    cluster_tol
-        As in :func:`sensitivity`.
-    """
-    relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
-
-    def relative(method: str, step: float | None = None) -> tuple[float, Sensitivity]:
-        result = sensitivity(modes, parameters=[parameter], numbers=[number], method=method,
-                             step=step, cluster_tol=cluster_tol)
-        return float(result.relative[0, 0]), result
-
-    analytic, reference = relative("analytic")
-    runs = {method: np.array([relative(method, float(s))[0] for s in relative_steps])
-            for method in ("forward", "central", "complex-step")}
-    return StepStudy(number=int(reference.numbers[0]), parameter=reference.parameters[0],
-                     frequency_hz=float(reference.frequencies_hz[0]),
-                     clustered=bool(reference.clustered[0]), analytic=analytic,
-                     steps=relative_steps,
-                     forward=runs["forward"], central=runs["central"],
-                     complex_step=runs["complex-step"])

@@ -23,10 +23,10 @@ from ..analysis._modal import DENSE_LIMIT, Modes
 from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._parameters import Parameter, ParameterColumns
-from ._analytic import choose_modes, choose_parameters
 from ._clusters import find_clusters
 from ._derivatives import parameter_derivatives
 from ._options import CLUSTER_TOL
+from ._selection import choose_modes, choose_parameters
 
 
 @dataclass(frozen=True, eq=False)
