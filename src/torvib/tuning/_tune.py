@@ -19,11 +19,15 @@ exact analytic gradients df_i/dx_j = p_j0 df_i/dp_j (:func:`torvib.sensitivity`)
 candidate is then re-analysed exactly (:func:`torvib.resonance`), discrete steps are
 honoured by rounding and a further exact check, and the verdict comes from that exact
 re-analysis only, with the modes of the tuned model paired to the original ones by shape (MAC).
+
+Here: the candidates, their verdict and the phases of the search. The set-up (variables, the
+original check, the modes to clear) is in :mod:`._setup`, the smooth sub-problems in
+:mod:`._problem`, the rounding of values to steps and file digits in :mod:`._rounding`, the
+reasons for a mode left in a band in :mod:`._reasons`.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -32,58 +36,19 @@ import numpy as np
 
 from ..analysis._pairing import paired_mac
 from ..analysis._resonance import Resonance, resonance
-from ..errors import ArgumentError, ModelError
+from ..errors import ModelError
 from ..model._origin import located
-from ..model._parameters import Parameter, check_start, resolve, with_values
+from ..model._parameters import with_values
 from ..model._types import Model, Variable
-from ..model._validate import variable_problem
-from ._problem import Gaps, Problem, exclusion_gaps
+from ._problem import Gaps
+from ._reasons import explain
 from ._results import Change, Tuning, Uncleared
-
-TOUCHED_MIN = 0.2
-"""Below this share of a mode's energy in the elements that the allowed parameters touch, the
-mode is reported as one that no allowed parameter can move."""
+from ._rounding import as_written, roundings
+from ._setup import Setup, set_up
 
 MAX_STARTS = 16
 """Most side choices (smooth sub-problems) solved; the cheapest by a first-order estimate go
 first."""
-
-MAX_ROUNDINGS = 64
-"""Most floor/ceil combinations tried when discrete steps are rounded."""
-
-
-def _variables(model: Model, vary: Mapping[str, Variable] | None):
-    """(Parameter, Variable) pairs of the ``vary`` argument, else of the model's
-    ``tuning.vary`` (a bad entry of the model is a ModelError at its key path, a bad
-    argument an ArgumentError)."""
-    from_model = vary is None
-    spec = model.tuning.vary if vary is None else vary
-
-    def fault(message: str, name: str) -> Exception:
-        if from_model:
-            return ModelError(message, path=f"tuning.vary.{name}")
-        return ArgumentError(f"vary {name}: {message}")
-
-    if not spec:
-        message = "nothing to vary: give --vary PARAMETER=LOW:HIGH or a 'tuning.vary' section"
-        raise ModelError(message, path="tuning.vary") if from_model else ArgumentError(message)
-    out = []
-    for name, v in spec.items():
-        parameter = resolve(model, name, path=f"tuning.vary.{name}" if from_model else None)
-        problem = variable_problem(v)
-        if problem is not None:
-            raise fault(problem[1], f"{name}.{problem[0]}")
-        if parameter.value == 0:
-            raise fault("a parameter at 0 has no relative change", name)
-        try:
-            check_start(parameter, v.low, v.high, path=f"tuning.vary.{name}")
-        except ModelError as exc:
-            if from_model:
-                raise
-            raise fault(exc.message, name) from None
-        out.append((parameter, v))
-    return out
-
 
 MAC_CLEARED = 0.8
 """The least MAC between a chosen mode and its tuned counterpart for the mode to count as
@@ -112,25 +77,7 @@ class _Candidate:
                 -self.worst_target_margin if violations else 0.0, self.objective)
 
 
-@dataclass(frozen=True, eq=False)
-class _Setup:
-    """What every phase of a tuning shares: the model, its variables, the original check,
-    the chosen modes, the cut-off kept for the re-analyses, the sub-problems, the report."""
-
-    model: Model
-    variables: tuple[tuple[Parameter, Variable], ...]
-    before: Resonance
-    targets: tuple[int, ...]
-    cutoff: float
-    problem: Problem
-    report: Callable[[str], None]
-
-    @property
-    def separation(self) -> float:
-        return self.before.separation_margin
-
-
-def _judge(setup: _Setup, result: Resonance, values: np.ndarray,
+def _judge(setup: Setup, result: Resonance, values: np.ndarray,
            choice: dict[int, str] | None = None) -> _Candidate:
     """The verdict on one exactly re-analysed candidate, against the original modes (MAC)."""
     before, targets, separation = setup.before, setup.targets, setup.separation
@@ -156,73 +103,6 @@ def _judge(setup: _Setup, result: Resonance, values: np.ndarray,
                       choice or {})
 
 
-def _roundings(values: np.ndarray, variables) -> list[np.ndarray]:
-    """Floor/ceil combinations of the stepped variables (within bounds)."""
-    options = []
-    for value, (_, v) in zip(values, variables, strict=True):
-        if v.step is None:
-            options.append([value])
-            continue
-        lo = math.ceil(v.low / v.step - 1e-9) * v.step
-        hi = math.floor(v.high / v.step + 1e-9) * v.step
-        down = min(max(math.floor(value / v.step + 1e-9) * v.step, lo), hi)
-        up = min(max(math.ceil(value / v.step - 1e-9) * v.step, lo), hi)
-        nearest_first = [down, up] if abs(down - value) <= abs(up - value) else [up, down]
-        options.append(nearest_first if down != up else [down])
-    combos = list(itertools.islice(itertools.product(*options), MAX_ROUNDINGS))
-    return [np.array(c) for c in combos]
-
-
-def _clean(values: np.ndarray, variables) -> np.ndarray:
-    """Values as written to a model file (6 significant digits, which the file's own unit
-    keeps where it is a power of ten of SI: mm, GPa, N/(mm*um)...): the verdict is then about
-    exactly the model that the tuned file holds. A value on a bound keeps the bound (the
-    rounding never leaves the bounds)."""
-    out = []
-    for value, (_, v) in zip(values, variables, strict=True):
-        # within the rounding (and the solver's tolerance) of a bound: the bound itself
-        near = 1e-6 * (v.high - v.low) + 5e-6 * abs(value)
-        if v.step is None and not (value <= v.low + near or value >= v.high - near):
-            value = float(f"{value:.6g}")
-        out.append(min(max(v.low, value), v.high) if v.step is None else value)
-        if v.step is None and value <= v.low + near:
-            out[-1] = v.low
-        elif v.step is None and value >= v.high - near:
-            out[-1] = v.high
-    return np.array(out)
-
-
-def _explain(setup: _Setup, number: int) -> str:
-    """Why a chosen mode was left in a band: its energy lies elsewhere, the bounds are too
-    tight (which ones), or clearing it pushes another mode into a band."""
-    problem, variables = setup.problem, setup.variables
-    modes = problem.initial_modes
-    share = problem.touched_energy(number)
-    if share < TOUCHED_MIN:
-        holders = ", ".join(f"{name} {100 * x:.0f}%" for name, x in modes.dominant(number))
-        return (f"the allowed parameters can hardly move it: the elements they touch hold "
-                f"only {100 * share:.0f}% of its energy, which sits in {holders}")
-    f0 = float(modes.frequencies_hz[number - 1])
-    lo, hi = problem.gaps.interval_containing(f0) or (f0, f0)
-    need_down, need_up = lo / f0 - 1, hi / f0 - 1
-    least, most = problem.first_order_reach(number)
-    if least > need_down and most < need_up:
-        row = problem.initial_relative[problem.row_of(number)]
-        limiting = []
-        for j in np.argsort(-np.abs(row))[:3]:
-            parameter, v = variables[j]
-            if abs(row[j]) < 1e-3:
-                continue
-            limiting.append(f"{parameter.path} (relative sensitivity {row[j]:+.3f}, "
-                            f"{v.low:g}..{v.high:g} {parameter.unit})")
-        return (f"the bounds are too tight: leaving the band needs {100 * need_down:+.1f}% or "
-                f"{100 * need_up:+.1f}% of its frequency, the allowed parameters within their "
-                f"bounds give {100 * least:+.1f}%..{100 * most:+.1f}% (first order); the "
-                f"bounds that limit it: " + "; ".join(limiting))
-    return ("it can leave its band only by pushing another checked mode into one (or its "
-            "neighbour holds it: modes veer rather than cross)")
-
-
 def _ambiguous(candidate: _Candidate, number: int) -> str:
     """The reason a mode is not cleared where its pairing is ambiguous (else '')."""
     value = float(candidate.pairing_mac[number - 1])
@@ -233,15 +113,15 @@ def _ambiguous(candidate: _Candidate, number: int) -> str:
             f"{value:.2f}, below {MAC_CLEARED:g}, so it may have turned into another mode")
 
 
-def _solve(setup: _Setup, choices: list[dict[int, str]], tag: str) -> list[_Candidate]:
+def _solve(setup: Setup, choices: list[dict[int, str]], tag: str) -> list[_Candidate]:
     """Solve the sub-problem of each side choice, round to the steps, re-analyse exactly."""
     problem, out = setup.problem, []
     for k, choice in enumerate(choices, start=1):
         setup.report(f"{tag} {k}/{len(choices)}: "
                      + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
         values = problem.solve(choice)
-        for rounded in _roundings(values, setup.variables):
-            rounded = _clean(rounded, setup.variables)
+        for rounded in roundings(values, setup.variables):
+            rounded = as_written(rounded, setup.variables)
             tuned = with_values(setup.model, dict(zip(problem.paths, rounded, strict=True)))
             try:
                 result = resonance(tuned, margin=setup.separation, max_frequency_hz=setup.cutoff)
@@ -256,36 +136,7 @@ def _solve(setup: _Setup, choices: list[dict[int, str]], tag: str) -> list[_Cand
     return out
 
 
-def _setup(model: Model, vary: Mapping[str, Variable] | None, modes: Sequence[int] | None,
-           margin: float | None, progress: Callable[[str], None] | None) -> _Setup:
-    """Phase 0: the variables, the exact check of the original model, the chosen modes."""
-    report = progress or (lambda _text: None)
-    variables = tuple(_variables(model, vary))
-    margin = margin if margin is not None else model.tuning.margin
-    before = resonance(model, margin=margin)
-    checked = {c.mode for c in before.checks}
-    targets = tuple(modes if modes is not None else
-                    model.tuning.modes if model.tuning.modes is not None else
-                    [c.mode for c in before.violations])
-    for number in targets:
-        if number not in checked:
-            message = (f"mode {number} is not checked by the resonance analysis (a rigid-body "
-                       f"mode, above the cut-off {before.max_frequency_hz:.1f} Hz, or no such "
-                       f"mode); checked modes: {', '.join(map(str, sorted(checked)))}")
-            if modes is None:
-                raise ModelError(message, path="tuning.modes")
-            raise ArgumentError(message)
-    # Modes pushed just above the default cut-off stay in the tuned model's table (there is
-    # no band above it, so this cannot add violations); a cut-off the user set is kept.
-    cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
-    problem = Problem(model, variables, before, exclusion_gaps(before), targets)
-    report(f"{len(variables)} parameter(s), {len(targets)} mode(s) to clear "
-           f"({', '.join(map(str, targets)) or 'none'}), margin "
-           f"{100 * before.separation_margin:g} %")
-    return _Setup(model, variables, before, targets, cutoff, problem, report)
-
-
-def _alone(setup: _Setup) -> list[_Candidate]:
+def _alone(setup: Setup) -> list[_Candidate]:
     """Phase 1: each violating chosen mode alone, each side it can reach: which modes can be
     cleared at all, and how."""
     problem = setup.problem
@@ -304,13 +155,13 @@ def _clearable_sides(alone: list[_Candidate]) -> dict[int, list[str]]:
     return sides
 
 
-def _together(setup: _Setup, sides: dict[int, list[str]]) -> list[_Candidate]:
+def _together(setup: Setup, sides: dict[int, list[str]]) -> list[_Candidate]:
     """Phase 2: the clearable modes together, over the sides that worked alone."""
     choices = setup.problem.side_choices({n: tuple(v) for n, v in sides.items()})
     return _solve(setup, choices[:MAX_STARTS], "together")
 
 
-def _one_by_one(setup: _Setup, sides: dict[int, list[str]],
+def _one_by_one(setup: Setup, sides: dict[int, list[str]],
                 alone: list[_Candidate]) -> list[_Candidate]:
     """Phase 3, where the modes conflict: add them one by one, cheapest first, keeping each
     that can join the others without a new violation."""
@@ -335,7 +186,7 @@ def _margin_after(candidate: _Candidate, number: int) -> float:
     return check.margin if check is not None else math.inf
 
 
-def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
+def _outcome(setup: Setup, candidates: list[_Candidate]) -> Tuning:
     """The best candidate (:attr:`_Candidate.rank`) as the result, with reasons for the modes
     it leaves in a band."""
     best = min(candidates, key=lambda c: c.rank)
@@ -346,7 +197,7 @@ def _outcome(setup: _Setup, candidates: list[_Candidate]) -> Tuning:
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
                   _margin_after(best, number),
-                  _ambiguous(best, number) or _explain(setup, number))
+                  _ambiguous(best, number) or explain(setup, number))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     setup.report("feasible" if feasible else "not feasible: best compromise kept")
@@ -391,7 +242,7 @@ def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
     ArgumentError
         A bad ``vary`` or ``modes`` argument.
     """
-    setup = _setup(model, vary, modes, margin, progress)
+    setup = set_up(model, vary, modes, margin, progress)
     candidates = [_judge(setup, setup.before, setup.problem.initial_values)]
     alone = _alone(setup)
     candidates += alone
