@@ -1,4 +1,4 @@
-"""Sensitivity of eigenfrequencies to design parameters (theory.md 6, paper eq. 15-25).
+"""Sensitivity of eigenfrequencies to design parameters (theory.md section 6, paper eq. 15-25).
 
 Analytic (paper eq. 23-25), for a simple eigenvalue and a mass-normalised mode v::
 
@@ -63,34 +63,58 @@ def _analytic(modes: Modes, chosen, plan: Needed):
     return frequency_derivatives(modes, dlam), rotations
 
 
+def _numerical(modes: Modes, chosen, plan: Needed, method: str,
+               step: float | None) -> tuple[np.ndarray, float]:
+    """d f / d p of the needed modes by a numerical method, and the relative step used."""
+    step = DEFAULT_STEP[method] if step is None else float(step)
+    if not 0 < step < 1:  # also NaN and inf; a relative step of 1 would reach p = 0
+        raise ArgumentError(f"the relative step must lie between 0 and 1 (e.g. "
+                            f"{DEFAULT_STEP[method]:g}), not {step:g}")
+    if method == "complex-step":
+        return numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step), step
+    return numerical.finite_differences(modes, chosen, plan.groups, step=step,
+                                        scheme=method), step
+
+
 @located
 def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
                 numbers: Sequence[int] | None = None, method: str = "analytic",
                 step: float | None = None, cluster_tol: float = CLUSTER_TOL) -> Sensitivity:
     """Sensitivities of eigenfrequencies to design parameters.
 
+    Analytic by default: d lambda / dp = v^T (dK/dp - lambda dM/dp) v with dK/dp and dM/dp
+    exact at element level, df/dp = (d lambda / dp) / (8 pi^2 f) and S = (p/f) df/dp (paper
+    eq. 23-25, theory.md section 6); for a cluster of close modes the derivatives over its
+    eigenspace (paper ref. [13]): the eigenvalues of V^T (dK/dp - lambda dM/dp) V, ascending.
+    Numerical methods re-solve the model (finite differences) or solve it at a complex
+    parameter value (complex step).
+
     Parameters
     ----------
-    modes
+    modes : Modes
         Modal solution of the reference model (:func:`torvib.modal`).
-    parameters
+    parameters : sequence of str, optional
         Full or short parameter paths (``gear_meshes.stage_1.face_width``,
         ``stage_1.face_width``); default every parameter of the model.
-    numbers
+    numbers : sequence of int, optional
         1-based mode numbers; default every mode of ``modes`` (of a partial solution all
-        but the highest, see :func:`choose_modes`).
-    method
+        but the highest, whose upper neighbour is unknown).
+    method : str
         ``"analytic"`` (eq. 23-25), ``"forward"`` (eq. 18), ``"central"`` differences, or
         ``"complex-step"`` (see :mod:`torvib.sensitivities._numerical`).
-    step
-        Relative step of a numerical method; default :data:`DEFAULT_STEP`.
-    cluster_tol
-        Relative frequency gap below which modes form a cluster (module docstring); 0 turns
-        cluster treatment off (then only exactly equal frequencies cluster).
+    step : float, optional
+        Relative step Delta p / |p| of a numerical method [-]; default 1e-6 forward, 1e-4
+        central, 1e-20 complex step.
+    cluster_tol : float
+        Relative frequency gap [-] below which modes form a cluster; 0 turns cluster
+        treatment off (then only exactly equal frequencies cluster).
 
     Returns
     -------
     Sensitivity
+        ``derivatives`` df/dp [Hz per SI unit of p] and ``relative`` S [-], one row a mode
+        (``numbers``) and one column a parameter (``parameters``); the ``clusters`` the
+        rows belong to, with their rotated shapes (analytic method).
 
     Raises
     ------
@@ -98,26 +122,28 @@ def sensitivity(modes: Modes, *, parameters: Sequence[str] | None = None,
         An unknown or ambiguous parameter, a mode number that does not exist, a cluster
         that reaches the highest mode of a partial solution, an unknown method or a step
         that is not positive.
+
+    Examples
+    --------
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> sens = torvib.sensitivity(modes, numbers=[1],
+    ...                           parameters=["pencoflex.stiffness", "steel.density"])
+    >>> print(f"mode 1: {sens.frequencies_hz[0]:.3f} Hz")
+    mode 1: 7.146 Hz
+    >>> [round(float(s), 4) for s in sens.relative[0]]
+    [0.1721, -0.0008]
     """
     if method not in METHODS:
         raise ArgumentError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     chosen = choose_parameters(modes.system.model, parameters)
     index = choose_modes(modes, numbers)
     plan = needed_modes(modes, index, cluster_tol)
-    rotations = [None] * len(plan.groups)
+    rotations: list = [None] * len(plan.groups)
     if method == "analytic":
         step = None
         df, rotations = _analytic(modes, chosen, plan)
     else:
-        step = DEFAULT_STEP[method] if step is None else float(step)
-        if not 0 < step < 1:  # also NaN and inf; a relative step of 1 would reach p = 0
-            raise ArgumentError(f"the relative step must lie between 0 and 1 (e.g. "
-                                f"{DEFAULT_STEP[method]:g}), not {step:g}")
-        if method == "complex-step":
-            df = numerical.complex_step(modes, chosen, plan.needed, plan.groups, step=step)
-        else:
-            df = numerical.finite_differences(modes, chosen, plan.groups, step=step,
-                                              scheme=method)
+        df, step = _numerical(modes, chosen, plan, method, step)
     # a mode lost in round-off has a frequency without a digit, and so no derivative
     df = np.where(modes.unresolved[:, None], 0.0, df)
     found = tuple(Cluster(tuple(int(i) + 1 for i in g), r)

@@ -1,7 +1,8 @@
 """Clusters of repeated and close eigenvalues, and the derivatives over their eigenspace.
 
 Modes whose frequencies lie within a relative gap ``tol`` (f_{i+1} - f_i <= tol f_{i+1},
-chained) form a cluster (theory.md 6, paper ref. [13]); see :mod:`torvib.sensitivities._analytic`.
+chained) form a cluster (theory.md section 6, paper ref. [13]); see
+:mod:`torvib.sensitivities._analytic`.
 """
 
 from __future__ import annotations
@@ -40,6 +41,31 @@ def find_clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[np.ndarray
 
     Neighbouring flexible modes i < i+1 belong together where f_{i+1} - f_i <= tol f_{i+1};
     groups chain. Rigid-body modes are left out (their derivative is 0 in any case).
+
+    Parameters
+    ----------
+    modes : Modes
+        A modal solution (:func:`torvib.modal`).
+    tol : float
+        Relative frequency gap [-]; 0 groups exactly equal frequencies only.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        One array of ascending 0-based mode indices per cluster, in frequency order.
+
+    Raises
+    ------
+    ArgumentError
+        A negative ``tol``.
+
+    Examples
+    --------
+    The mill's modes 20 and 21 (0-based 19 and 20) are 2e-5 apart:
+
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> torvib.find_clusters(modes)[0].tolist()
+    [19, 20]
     """
     if tol < 0:
         raise ArgumentError(f"the cluster tolerance must be 0 or more, not {tol}")
@@ -51,7 +77,29 @@ def find_clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[np.ndarray
 
 
 def clusters(modes: Modes, *, tol: float = CLUSTER_TOL) -> tuple[tuple[int, ...], ...]:
-    """Clusters of repeated or close eigenvalues, as tuples of 1-based mode numbers."""
+    """Clusters of repeated or close eigenvalues, as tuples of 1-based mode numbers.
+
+    As :func:`find_clusters`: neighbouring flexible modes belong together where
+    f_{i+1} - f_i <= tol f_{i+1}, chained.
+
+    Parameters
+    ----------
+    modes : Modes
+        A modal solution (:func:`torvib.modal`).
+    tol : float
+        Relative frequency gap [-]; 0 groups exactly equal frequencies only.
+
+    Returns
+    -------
+    tuple of tuple of int
+        The 1-based mode numbers of each cluster, ascending, in frequency order.
+
+    Examples
+    --------
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> torvib.clusters(modes)[0]
+    (20, 21)
+    """
     return tuple(tuple(int(i) + 1 for i in g) for g in find_clusters(modes, tol=tol))
 
 
@@ -121,7 +169,7 @@ def cluster_pairs(groups: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]
 
 def eigenspace_derivatives(groups: Sequence[np.ndarray], dk: np.ndarray, dm: np.ndarray,
                            lam: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Derivatives of repeated eigenvalues over their eigenspaces (theory.md 6).
+    """Derivatives of repeated eigenvalues over their eigenspaces (theory.md section 6).
 
     Parameters
     ----------

@@ -29,8 +29,26 @@ STUDY_STEPS = 10.0 ** -np.arange(1, 13)
 def relative_difference(other: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """|S_other - S_ref| / max(|S_ref|, :data:`SENSITIVITY_FLOOR`) for relative sensitivities.
 
-    The floor keeps a sensitivity that is zero by theory (a helix angle whose radii follow
-    the module) from turning round-off into a huge ratio.
+    The floor (1e-6) keeps a sensitivity that is zero by theory (a helix angle whose radii
+    follow the module) from turning round-off into a huge ratio.
+
+    Parameters
+    ----------
+    other : numpy.ndarray
+        Relative sensitivities S [-] to compare (e.g. a numerical method's).
+    reference : numpy.ndarray
+        Reference relative sensitivities S_ref [-] (e.g. the analytic ones), same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        The relative differences [-], element by element.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> torvib.relative_difference(np.array([0.101, 0.0]), np.array([0.1, 1e-9])).round(6)
+    array([0.01 , 0.001])
     """
     return np.abs(other - reference) / np.maximum(np.abs(reference), SENSITIVITY_FLOOR)
 
@@ -77,18 +95,42 @@ def step_study(modes: Modes, *, number: int, parameter: str,
                cluster_tol: float = CLUSTER_TOL) -> StepStudy:
     """The paper's "proper selection of Delta p": numerical against analytic sensitivities.
 
+    The relative sensitivity of one mode to one parameter by forward and central differences
+    and by the complex step at each relative step, beside the analytic value: where
+    truncation (large steps) and round-off (small steps) meet, the differences are best.
+
     Parameters
     ----------
-    modes
-        Reference modal solution.
-    number
+    modes : Modes
+        Reference modal solution (:func:`torvib.modal`).
+    number : int
         1-based mode number.
-    parameter
-        Full or short parameter path.
-    steps
-        Relative steps; default :data:`STUDY_STEPS`.
-    cluster_tol
-        As in :func:`sensitivity`.
+    parameter : str
+        Full or short parameter path (``stage_1.face_width``).
+    steps : sequence of float, optional
+        Relative steps Delta p / |p| [-]; default 1e-1 .. 1e-12 (:data:`STUDY_STEPS`).
+    cluster_tol : float
+        Relative frequency gap [-] below which modes form a cluster, as in
+        :func:`torvib.sensitivity`.
+
+    Returns
+    -------
+    StepStudy
+        The analytic relative sensitivity S [-] (``analytic``), the ``steps``, and the values
+        of each method at each step (``forward``, ``central``, ``complex_step``);
+        :meth:`StepStudy.error` gives their relative differences from the analytic one.
+
+    Examples
+    --------
+    The complex step's error falls as h^2 (it subtracts nothing):
+
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> study = torvib.step_study(modes, number=1, parameter="pencoflex.stiffness",
+    ...                           steps=[1e-2, 1e-4])
+    >>> round(study.analytic, 4)
+    0.1721
+    >>> [f"{e:.1e}" for e in study.error("complex-step")]
+    ['4.4e-05', '4.4e-09']
     """
     relative_steps = STUDY_STEPS if steps is None else np.asarray(steps, dtype=float)
 

@@ -1,4 +1,4 @@
-"""Element-level parameter derivatives dK/dp and dM/dp (theory.md 2-4, paper eq. 23).
+"""Element-level parameter derivatives dK/dp and dM/dp (theory.md sections 2-4, paper eq. 23).
 
 A design parameter touches a few elements only: a section's diameter one shaft section, a
 material every section made of it, a face width one gear mesh. Every triplet of the assembly
@@ -115,7 +115,7 @@ def parameter_derivatives(system: System,
                           chosen: Sequence[Parameter] | None = None) -> ParameterDerivatives:
     """dK/dp and dM/dp of an assembled model for the chosen parameters (default all).
 
-    Every triplet value of K and M is differentiated in closed form (theory.md 2-4): a
+    Every triplet value of K and M is differentiated in closed form (theory.md sections 2-4): a
     triplet's derivative is its value times the logarithmic derivative of its element's
     coefficient by the parameter; element blocks that a parameter does not touch are left
     out of the sparse result.

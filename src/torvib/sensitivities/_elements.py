@@ -1,11 +1,12 @@
-"""Logarithmic derivatives of the element coefficients by one design parameter (theory.md 2-4).
+"""Logarithmic derivatives of the element coefficients by one design parameter.
 
 A parameter path (``shafts.input.sections.2.outer_diameter``) is read once, by
 :func:`parameter_site`, into the element it names and its field. Each kind of element then
-has its closed form: a shaft section's k_e = G Jp n / L and m_e = rho Jp L / (6 n), a
-material's G and rho (every section made of it), a disk's inertia, a spring's stiffness, and
-a gear mesh, whose entries s_ab c r_a r_b hold the pitch radii to different powers (so a mesh
-parameter is differentiated entry by entry: :func:`mesh_log_derivatives`).
+has its closed form (the elements of theory.md sections 2-4): a shaft section's
+k_e = G Jp n / L and m_e = rho Jp L / (6 n), a material's G and rho (every section made of
+it), a disk's inertia, a spring's stiffness, and a gear mesh, whose entries s_ab c r_a r_b
+hold the pitch radii to different powers (so a mesh parameter is differentiated entry by
+entry: :func:`mesh_log_derivatives`).
 """
 
 from __future__ import annotations
@@ -118,7 +119,7 @@ def mesh_fields(meshes: tuple[tuple[int, str, str], ...]) -> dict:
 def mesh_log_derivatives(model: Model, fields: dict,
                          values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(d ln c, [d ln r_p, d ln r_w]) of every mesh parameter of ``fields``
-    (:func:`mesh_fields`), c = k_G cos^2(alpha) cos^2(beta) (theory.md 4).
+    (:func:`mesh_fields`), c = k_G cos^2(alpha) cos^2(beta) (theory.md section 4).
 
     ``values`` holds the parameter values, indexed by ``fields["param"]``.
     """

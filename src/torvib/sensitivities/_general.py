@@ -22,7 +22,7 @@ from ._triplets import by_parameter, element_index, mesh_triplets, pair_triplets
 
 def _mesh_entries(model: Model, parameter: Parameter, triplets) -> list[float]:
     """Derivatives of a mesh's triplets: entry (a, b) is s_ab c r_a r_b, so its d ln is
-    d ln c + d ln r_a + d ln r_b (theory.md 4)."""
+    d ln c + d ln r_a + d ln r_b (theory.md section 4)."""
     site = parameter_site(parameter.path)
     fields = mesh_fields(((0, site.name, site.field),))
     d_c_all, d_r_all = mesh_log_derivatives(model, fields, np.array([parameter.value]))

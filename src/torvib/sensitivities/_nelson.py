@@ -84,29 +84,9 @@ def _solve_reduced(system, lam: float, keep: np.ndarray, rhs: np.ndarray) -> np.
     return splu(a).solve(rhs)
 
 
-@located
-def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
-                      cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
-    """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.
-
-    Parameters
-    ----------
-    modes
-        Modal solution of the reference model.
-    number
-        1-based mode number of a flexible mode with a simple eigenvalue.
-    parameters
-        Full or short parameter paths; default all. Memory is n_dof x P.
-    cluster_tol
-        A mode in a cluster (:func:`torvib.find_clusters`) is refused: its
-        shape is not defined on its own. ``cluster_tol=0`` forces the simple formula for a
-        close but distinct pair (dv grows like 1 / gap).
-
-    Raises
-    ------
-    ArgumentError
-        Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
-    """
+def _simple_mode(modes: Modes, number: int, cluster_tol: float) -> int:
+    """The 0-based index of mode ``number``, a flexible mode outside every cluster of a model
+    without rigid joints (else the error :func:`shape_sensitivity` raises)."""
     if modes.system.constrained:
         raise ModelError("mode-shape sensitivities (Nelson) are not available for a model "
                          "with rigid joints", path="springs")
@@ -120,6 +100,55 @@ def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | 
                 f"mode {number} is in a cluster with modes "
                 f"{', '.join(str(i + 1) for i in group if i != index)} (relative gap within "
                 f"{cluster_tol:g}): its shape is not defined on its own")
+    return index
+
+
+@located
+def shape_sensitivity(modes: Modes, number: int, *, parameters: Sequence[str] | None = None,
+                      cluster_tol: float = CLUSTER_TOL) -> ShapeSensitivity:
+    """dv/dp of mode ``number`` (1-based) for the chosen parameters, by Nelson's method.
+
+    Solves (K - lambda M) dv = -F with the row and column of the largest entry of v
+    deleted, and adds the multiple of v that keeps v^T M v = 1 (module docstring); one
+    factorisation serves all parameters.
+
+    Parameters
+    ----------
+    modes : Modes
+        Modal solution of the reference model (:func:`torvib.modal`).
+    number : int
+        1-based mode number of a flexible mode with a simple eigenvalue.
+    parameters : sequence of str, optional
+        Full or short parameter paths; default all. Memory is n_dof x P.
+    cluster_tol : float
+        Relative frequency gap [-]: a mode in a cluster (:func:`torvib.find_clusters`) is
+        refused, its shape is not defined on its own. ``cluster_tol=0`` forces the simple
+        formula for a close but distinct pair (dv grows like 1 / gap).
+
+    Returns
+    -------
+    ShapeSensitivity
+        ``derivatives`` dv/dp (``n_dof x P``) [(kg m^2)^-1/2 per SI unit of p],
+        ``eigenvalue_derivatives`` d lambda / dp [rad^2/s^2 per SI unit], and ``change``,
+        the mass norm of p dv/dp [-]: the relative change of the shape per relative change
+        of each parameter.
+
+    Raises
+    ------
+    ArgumentError
+        Unknown parameter or mode number, a rigid-body mode or a mode in a cluster.
+    ModelError
+        A model with rigid joints.
+
+    Examples
+    --------
+    >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
+    >>> shape = torvib.shape_sensitivity(modes, 3,
+    ...                                  parameters=["pencoflex.stiffness", "steel.density"])
+    >>> [round(float(c), 3) for c in shape.change]
+    [0.131, 0.076]
+    """
+    index = _simple_mode(modes, number, cluster_tol)
     chosen = choose_parameters(modes.system.model, parameters)
     system = modes.system
     derivs = parameter_derivatives(system, chosen)

@@ -60,23 +60,37 @@ def finite_differences(modes: Modes, chosen: Sequence[Parameter],
                        scheme: str) -> np.ndarray:
     """d f / d p of every mode by forward (eq. 18) or central differences.
 
+    Each parameter p is moved by Delta p = step |p| (or ``step`` where p = 0); the model is
+    re-assembled and re-solved and its modes are paired with the reference by shape (MAC);
+    within a cluster the frequencies are sorted (module docstring).
+
     Parameters
     ----------
-    modes
-        Reference solution.
-    chosen
-        Parameters (:class:`torvib.Parameter`).
-    groups
-        Clusters as arrays of 0-based mode indices.
-    step
-        Relative step.
-    scheme
+    modes : Modes
+        Reference modal solution (:func:`torvib.modal`).
+    chosen : sequence of Parameter
+        The parameters (:func:`torvib.parameters`, :func:`torvib.resolve`).
+    groups : sequence of numpy.ndarray
+        Clusters as arrays of 0-based mode indices (:func:`torvib.find_clusters`).
+    step : float
+        Relative step Delta p / |p| [-].
+    scheme : str
         ``"forward"`` or ``"central"``.
 
     Returns
     -------
     numpy.ndarray
-        ``n_modes x P`` [Hz per SI unit]; 0 for rigid-body modes.
+        ``n_modes x P``: d f / d p [Hz per SI unit of p]; 0 for rigid-body modes.
+
+    Examples
+    --------
+    >>> model = torvib.load("examples/mill-side-drive.yaml")
+    >>> modes = torvib.modal(torvib.assemble(model))
+    >>> chosen = [torvib.resolve(model, "pencoflex.stiffness")]
+    >>> df = torvib.finite_differences(modes, chosen, torvib.find_clusters(modes), step=1e-4,
+    ...                                scheme="central")
+    >>> print(f"{df[0, 0]:.4g} Hz per N m/rad")
+    4.918e-07 Hz per N m/rad
     """
     model = modes.system.model
     f0 = modes.frequencies_hz
@@ -159,7 +173,41 @@ def complex_step(modes: Modes, chosen: Sequence[Parameter], needed: np.ndarray,
                  groups: Sequence[np.ndarray], *, step: float) -> np.ndarray:
     """d f / d p of the ``needed`` modes (0-based) by the complex step.
 
-    Returns ``n_modes x P`` [Hz per SI unit]; rows not needed and rigid-body modes are 0.
+    Each parameter p is set to p + i h (h = step |p|, or ``step`` where p = 0); the complex
+    eigenvalue of each simple mode is found by Newton's method from the real eigenpair and
+    d lambda / d p = Im(lambda) / h, with no subtraction, so h can be tiny. A cluster's
+    derivatives are the eigenvalues of its projected matrix (module docstring).
+
+    Parameters
+    ----------
+    modes : Modes
+        Reference modal solution (:func:`torvib.modal`).
+    chosen : sequence of Parameter
+        The parameters (:func:`torvib.parameters`, :func:`torvib.resolve`).
+    needed : numpy.ndarray
+        0-based indices of the simple modes wanted.
+    groups : sequence of numpy.ndarray
+        Clusters as arrays of 0-based mode indices (:func:`torvib.find_clusters`).
+    step : float
+        Relative imaginary step h / |p| [-] (1e-20 is the default of
+        :func:`torvib.sensitivity`).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n_modes x P``: d f / d p [Hz per SI unit of p]; 0 for rows neither needed nor in a
+        cluster, and for rigid-body modes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> model = torvib.load("examples/mill-side-drive.yaml")
+    >>> modes = torvib.modal(torvib.assemble(model))
+    >>> chosen = [torvib.resolve(model, "pencoflex.stiffness")]
+    >>> df = torvib.complex_step(modes, chosen, np.array([0]), torvib.find_clusters(modes),
+    ...                          step=1e-20)
+    >>> print(f"{df[0, 0]:.4g} Hz per N m/rad")
+    4.918e-07 Hz per N m/rad
     """
     system = modes.system
     lam, shapes = modes.eigenvalues, modes.shapes

@@ -192,7 +192,8 @@ def planned_derivatives(system: System, chosen: tuple[Parameter, ...]) -> tuple[
     g_m[plan.m_inverse] = 1.0 / values[plan.pair_param[plan.m_inverse]]
     if plan.sections:
         pairs, g_k[pairs], g_m[pairs] = _section_log_derivatives(system, plan.sections)
-    # a mesh entry (a, b) is s_ab c r_a r_b: d ln = d ln c + d ln r_a + d ln r_b (theory.md 4)
+    # a mesh entry (a, b) is s_ab c r_a r_b: d ln = d ln c + d ln r_a + d ln r_b
+    # (theory.md section 4)
     d_c, d_r = mesh_log_derivatives(system.model, plan.mesh_fields, values)
     e = plan.mesh_of_entry
     n_pairs_k = len(plan.k_triplets) - len(e)

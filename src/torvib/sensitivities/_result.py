@@ -1,7 +1,7 @@
 """The result of :func:`torvib.sensitivity`: df/dp of chosen modes by chosen parameters.
 
 Relative sensitivities S = (d f / d p) p / f (paper eq. 25), the clusters of close modes and
-their rotated shapes, and the ranking of parameters per mode (theory.md 6).
+their rotated shapes, and the ranking of parameters per mode (theory.md section 6).
 """
 
 from __future__ import annotations

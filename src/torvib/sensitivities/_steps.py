@@ -133,7 +133,7 @@ def scaled_steps(analytic: Sensitivity, *, method: str = "central") -> ScaledSte
 
     Examples
     --------
-    A helix angle whose pitch radii follow the module has S = 0 by theory (theory.md 4):
+    A helix angle whose pitch radii follow the module has S = 0 by theory (theory.md section 4):
     at the default step 1e-4 its difference is round-off only, so it gets a larger step.
 
     >>> modes = torvib.modal(torvib.assemble(torvib.load("examples/mill-side-drive.yaml")))
@@ -151,6 +151,12 @@ def scaled_steps(analytic: Sensitivity, *, method: str = "central") -> ScaledSte
     if analytic.method != "analytic":
         raise ArgumentError(f"the reference must be analytic sensitivities, not "
                             f"{analytic.method!r} ones")
+    return _differenced(analytic, method)
+
+
+def _differenced(analytic: Sensitivity, method: str) -> ScaledSteps:
+    """:func:`scaled_steps`: every value at the default step, then the drowned ones again at
+    the larger step of their parameter."""
     modes, names = analytic.modes, list(analytic.names)
     options = {"numbers": analytic.numbers.tolist(), "cluster_tol": analytic.cluster_tol}
     default = DEFAULT_STEP[method]

@@ -1,4 +1,4 @@
-"""The smooth sub-problems of tuning: gaps between exclusion bands, constraints, SLSQP.
+"""The smooth sub-problems of tuning: a mode in each gap, constraints, SLSQP.
 
 Used by :func:`torvib.tune`; see :mod:`torvib.tuning._tune` for the formulation.
 """
@@ -8,7 +8,6 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -20,6 +19,7 @@ from ..fe._assembly import assemble
 from ..model._parameters import Parameter, with_values
 from ..model._types import Model, Variable
 from ..sensitivities._analytic import sensitivity
+from ._gaps import Gaps
 
 INSIDE = 1e-4
 """Relative distance kept from a band edge (a mode exactly on an edge fails the check): a
@@ -28,50 +28,6 @@ unambiguously (10.01 %, not 10.00 %)."""
 
 ABOVE_CUTOFF = 3
 """Modes just above the cut-off that are kept above it (they must not fall into a band)."""
-
-
-@dataclass(frozen=True, eq=False)
-class Gaps:
-    """Closed exclusion intervals [f_lo (1 - m), f_hi (1 + m)], merged and sorted [Hz].
-
-    Compares by identity (it holds an array).
-    """
-
-    intervals: np.ndarray
-
-    def interval_containing(self, f: float) -> tuple[float, float] | None:
-        for lo, hi in self.intervals:
-            if lo <= f <= hi:
-                return float(lo), float(hi)
-        return None
-
-    def gap_of(self, f: float) -> tuple[float, float]:
-        """The open gap (L, U) holding f (f outside every interval)."""
-        below = [hi for lo, hi in self.intervals if hi < f]
-        above = [lo for lo, hi in self.intervals if lo > f]
-        return (max(below) if below else 0.0), (min(above) if above else math.inf)
-
-    def neighbours(self, interval: tuple[float, float]) -> dict[str, tuple[float, float]]:
-        """The gaps just below and just above an interval."""
-        lo, hi = interval
-        below = [h for _, h in self.intervals if h < lo]
-        above = [low for low, _ in self.intervals if low > hi]
-        return {"down": (max(below) if below else 0.0, lo),
-                "up": (hi, min(above) if above else math.inf)}
-
-
-def exclusion_gaps(result: Resonance) -> Gaps:
-    """Merged exclusion intervals of a resonance result's excitations and margin."""
-    m = result.separation_margin
-    exc = result.excitations
-    raw = sorted(zip(exc.low_hz * (1 - m), exc.high_hz * (1 + m), strict=True))
-    merged: list[list[float]] = []
-    for lo, hi in raw:
-        if merged and lo <= merged[-1][1]:
-            merged[-1][1] = max(merged[-1][1], hi)
-        else:
-            merged.append([lo, hi])
-    return Gaps(np.array(merged).reshape(-1, 2))
 
 
 class Problem:

@@ -12,7 +12,8 @@ from ..errors import ArgumentError, ModelError
 from ..model._parameters import Parameter, check_start, resolve
 from ..model._types import Model, Variable
 from ..model._validate import variable_problem
-from ._problem import Problem, exclusion_gaps
+from ._gaps import exclusion_gaps
+from ._problem import Problem
 
 
 def variables_of(model: Model, vary: Mapping[str, Variable] | None):

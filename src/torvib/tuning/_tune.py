@@ -40,7 +40,7 @@ from ..errors import ModelError
 from ..model._origin import located
 from ..model._parameters import with_values
 from ..model._types import Model, Variable
-from ._problem import Gaps
+from ._gaps import Gaps
 from ._reasons import explain
 from ._results import Change, Tuning, Uncleared
 from ._rounding import as_written, roundings
@@ -216,24 +216,34 @@ def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
          progress: Callable[[str], None] | None = None) -> Tuning:
     """Change the allowed parameters so that the chosen modes clear the separation margin.
 
+    The smallest weighted relative change sum_j w_j x_j^2 (x_j = (p_j - p_j0) / p_j0) within
+    the bounds, found by SLSQP with analytic gradients for each choice of side (below or
+    above its band) of the modes to clear; the verdict comes from an exact re-analysis of
+    the tuned model (module docstring, docs/tuning.md).
+
     Parameters
     ----------
-    model
+    model : Model
         The drivetrain, with its ``operation`` and ``resonance`` settings.
-    vary
-        Full or short parameter path -> :class:`~torvib.Variable` (bounds in SI); default
-        the model's ``tuning.vary``.
-    modes
+    vary : mapping of str to Variable, optional
+        Full or short parameter path -> :class:`~torvib.Variable` (bounds and step in the
+        parameter's SI unit); default the model's ``tuning.vary``.
+    modes : sequence of int, optional
         1-based modes that must clear the margin; default the model's ``tuning.modes``, else
         every checked mode that violates it.
-    margin
-        Separation margin (fraction); default ``tuning.margin``, else the resonance section's.
-    progress
+    margin : float, optional
+        Separation margin [fraction, 0.1 = 10 %]; default ``tuning.margin``, else the
+        resonance section's.
+    progress : callable, optional
         Called with a line of text at each step (the library itself never prints).
 
     Returns
     -------
     Tuning
+        ``feasible`` (every chosen mode cleared, no other pushed into a band), the tuned
+        ``model``, the ``changes`` (initial and tuned value of each parameter [SI]), the
+        resonance checks ``before`` and ``after`` with the pairing of their modes (MAC), and
+        the modes left ``uncleared`` with the reason.
 
     Raises
     ------
@@ -241,6 +251,26 @@ def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
         A bad ``tuning`` section of the model (a key path names it).
     ArgumentError
         A bad ``vary`` or ``modes`` argument.
+
+    Examples
+    --------
+    Two inertias on a spring, their mode (104.8 Hz) 5 % above a 100 Hz excitation: the
+    spring is stiffened until the mode clears the 10 % margin.
+
+    >>> from torvib import Disk, Excitation, Model, Operation, ResonanceSpec, Spring, Variable
+    >>> model = Model(name="pair", disks={"a": Disk(inertia=2.0), "b": Disk(inertia=3.0)},
+    ...               springs={"k": Spring(between=("a", "b"), stiffness=5.2e5)},
+    ...               operation=Operation(driver="a", speed_rpm=60.0),
+    ...               resonance=ResonanceSpec(separation_margin=0.1,
+    ...                                       frequencies={"exc": Excitation(100.0)}))
+    >>> tuned = torvib.tune(model, vary={"k.stiffness": Variable(2e5, 1e6)})
+    >>> tuned.feasible
+    True
+    >>> change = tuned.changes[0]
+    >>> print(f"{change.path}: {change.relative:+.1%}")
+    springs.k.stiffness: +10.3%
+    >>> print(f"{tuned.after.checks[0].frequency_hz:.2f} Hz")
+    110.01 Hz
     """
     setup = set_up(model, vary, modes, margin, progress)
     candidates = [_judge(setup, setup.before, setup.problem.initial_values)]
