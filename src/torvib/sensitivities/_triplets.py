@@ -23,7 +23,8 @@ def element_index(system: System) -> dict[str, int]:
     return {name: e for e, name in enumerate(system.layout.names)}
 
 
-def mesh_triplets(system: System, index: dict[str, int], name: str):
+def mesh_triplets(system: System, index: dict[str, int],
+                  name: str) -> tuple[range, list[bool], list[bool], list[float]]:
     """A mesh's K triplets: their range, whether row and column are the wheel, values."""
     layout = system.layout
     start, stop = layout.k.span[index[name]]

@@ -9,14 +9,21 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 
 import numpy as np
+
+from ..model._parameters import Parameter
+from ..model._types import Variable
+
+Variables = Sequence[tuple[Parameter, Variable]]
+"""The tuning's (parameter, variable) pairs."""
 
 MAX_ROUNDINGS = 64
 """Most floor/ceil combinations tried when discrete steps are rounded."""
 
 
-def roundings(values: np.ndarray, variables) -> list[np.ndarray]:
+def roundings(values: np.ndarray, variables: Variables) -> list[np.ndarray]:
     """Floor/ceil combinations of the stepped variables (within bounds)."""
     options = []
     for value, (_, v) in zip(values, variables, strict=True):
@@ -33,7 +40,7 @@ def roundings(values: np.ndarray, variables) -> list[np.ndarray]:
     return [np.array(c) for c in combos]
 
 
-def as_written(values: np.ndarray, variables) -> np.ndarray:
+def as_written(values: np.ndarray, variables: Variables) -> np.ndarray:
     """Values as written to a model file (6 significant digits, which the file's own unit
     keeps where it is a power of ten of SI: mm, GPa, N/(mm*um)...): the verdict is then about
     exactly the model that the tuned file holds. A value on a bound keeps the bound (the

@@ -16,7 +16,8 @@ from ._gaps import exclusion_gaps
 from ._problem import Problem
 
 
-def variables_of(model: Model, vary: Mapping[str, Variable] | None):
+def variables_of(model: Model,
+                 vary: Mapping[str, Variable] | None) -> list[tuple[Parameter, Variable]]:
     """(Parameter, Variable) pairs of the ``vary`` argument, else of the model's
     ``tuning.vary`` (a bad entry of the model is a ModelError at its key path, a bad
     argument an ArgumentError)."""
