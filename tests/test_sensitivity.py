@@ -266,3 +266,36 @@ def test_partial_solution_leaves_out_its_highest_mode(mill_model):
 def test_relative_difference_floor():
     assert_allclose(relative_difference(np.array([1.1, 1e-9]), np.array([1.0, 0.0])),
                     [0.1, 1e-3])
+
+
+def test_scaled_steps_keep_the_default_where_round_off_is_small(mill_modes):
+    """A stiff spring's frequency derivative is well above round-off at the default step;
+    a helix angle whose radii follow the module has S = 0, so its difference is round-off
+    alone and is taken again at a larger step of the grid (docs/sensitivity.md)."""
+    from torvib.sensitivities._steps import STEP_GRID
+
+    analytic = sensitivity(mill_modes, numbers=[1, 2, 3],
+                           parameters=["pencoflex.stiffness", "stage_1.helix_angle"])
+    for method, default in (("central", 1e-4), ("forward", 1e-6)):
+        result = torvib.scaled_steps(analytic, method=method)
+        assert result.method == method and result.default_step == default
+        assert result.names == analytic.names
+        np.testing.assert_array_equal(result.numbers, analytic.numbers)
+        assert result.steps[0] == default and result.steps[1] in STEP_GRID
+        assert result.enlarged.tolist() == [False, True]
+        assert not result.below_round_off[:, 0].any()  # (a zero S may stay below it)
+        # the stiffness at the default step is exactly what sensitivity() gives there
+        plain = sensitivity(mill_modes, numbers=[1, 2, 3], parameters=["pencoflex.stiffness"],
+                            method=method)
+        np.testing.assert_array_equal(result.relative[:, 0], plain.relative[:, 0])
+    assert_allclose(result.relative[:, 0], analytic.relative[:, 0], rtol=1e-3)
+
+
+def test_scaled_steps_refuse_other_methods_and_numerical_references(mill_modes):
+    analytic = sensitivity(mill_modes, numbers=[1], parameters=["pencoflex.stiffness"])
+    with pytest.raises(torvib.ArgumentError, match="method must be one of forward, central"):
+        torvib.scaled_steps(analytic, method="complex-step")
+    numeric = sensitivity(mill_modes, numbers=[1], parameters=["pencoflex.stiffness"],
+                          method="central")
+    with pytest.raises(torvib.ArgumentError, match="must be analytic"):
+        torvib.scaled_steps(numeric)

@@ -84,3 +84,19 @@ def test_quadratic_forms_match_dense_matrices(mill_model, mill_modes):
                         atol=1e-12 * np.abs(dm).max())
         assert_allclose(dkv[j], k @ v[:, 0], rtol=1e-12, atol=1e-12 * np.abs(dkv).max())
         assert_allclose(dmv[j], m @ v[:, 0], rtol=1e-12, atol=1e-12 * np.abs(dmv).max())
+
+
+@pytest.mark.parametrize(("path", "site"), [
+    ("shafts.input.sections.2.outer_diameter", ("shafts", "input", 2, "outer_diameter")),
+    ("shafts.input.sections.10.length", ("shafts", "input", 10, "length")),
+    ("materials.steel.shear_modulus", ("materials", "steel", None, "shear_modulus")),
+    ("gear_meshes.stage_1.pinion.radius", ("gear_meshes", "stage_1", None, "pinion.radius")),
+    ("disks.motor.inertia", ("disks", "motor", None, "inertia")),
+])
+def test_a_parameter_path_is_read_once_into_its_site(path, site):
+    from torvib.sensitivities._elements import parameter_site
+
+    found = parameter_site(path)
+    assert (found.group, found.name, found.section, found.field) == site
+    if found.group == "shafts":
+        assert found.element.label == path.rpartition(".")[0].removeprefix("shafts.")
