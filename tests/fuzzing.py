@@ -8,6 +8,12 @@ near-massless disks and extreme stiffnesses. Outcomes: ``ok`` (exit 0 or 1 with 
 numbers in the output), ``error`` (a ModelError: one line, exit 2), ``usage`` (argparse),
 and the bugs: ``traceback`` (any other exception), ``non-finite`` (nan or inf printed),
 ``multi-line`` (an error message of several lines), ``timeout``, ``memory``.
+
+The tests' verdict never depends on the speed of the machine: they run without a time limit
+(``timeout`` is for benchmarks/fuzz.py, which hunts slow runs and reports their times), with
+fixed seeds, on mutants whose work is bounded by their size (:func:`within_work_bound`).
+A 20 s limit in the tests failed on a loaded machine: the examples' own forced response takes
+some 4 s, a mutant with a 10,000-element section 5-9 s even without other load.
 """
 
 from __future__ import annotations
@@ -264,8 +270,12 @@ def _alarm(signum, frame):
 _NON_FINITE = re.compile(r"(?<![A-Za-z_'])(nan|inf|-inf)(?![A-Za-z_'])", re.IGNORECASE)
 
 
-def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
-    """Run ``torvib argv`` in-process through the unguarded core; classify what happens."""
+def run_command(argv: list[str], *, timeout: float | None = None) -> Outcome:
+    """Run ``torvib argv`` in-process through the unguarded core; classify what happens.
+
+    ``timeout`` [s]: a run still going then ends as ``timeout`` (benchmarks/fuzz.py); None,
+    as in the tests, sets no limit, so that the outcome is the same on any machine.
+    """
     import numpy as np
 
     from torvib.errors import ArgumentError, ModelError
@@ -273,8 +283,10 @@ def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
 
     stdout, stderr = io.StringIO(), io.StringIO()
     start = time.perf_counter()
-    previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, timeout)
+    previous = signal.getsignal(signal.SIGALRM)
+    if timeout is not None:
+        signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, timeout)
     try:
         with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
             try:
@@ -307,8 +319,9 @@ def run_command(argv: list[str], *, timeout: float = 20.0) -> Outcome:
         return Outcome("traceback", f"{type(exc).__name__} at {where}: {exc}"[:300],
                        time.perf_counter() - start)
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        if timeout is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
 
 
 COMMANDS = {
@@ -333,9 +346,10 @@ DYNAMICS_EXAMPLES = [p for p in EXAMPLES
                      if {"transient", "loads"} & set(load_example(p))]
 
 
-def run_mutant(folder: Path, name: str, text: str, suffix: str, *, timeout: float = 20.0,
-               commands=COMMANDS) -> dict[str, Outcome]:
-    """Write a mutant into ``folder`` and run it through every command."""
+def run_mutant(folder: Path, name: str, text: str, suffix: str, *,
+               timeout: float | None = None, commands=COMMANDS) -> dict[str, Outcome]:
+    """Write a mutant into ``folder`` and run it through every command (``timeout`` as for
+    :func:`run_command`)."""
     model = folder / f"{name}{suffix}"
     model.write_text(text, encoding="utf-8")
     out = {}
@@ -347,3 +361,32 @@ def run_mutant(folder: Path, name: str, text: str, suffix: str, *, timeout: floa
 
 def finite(value) -> bool:
     return not isinstance(value, float) or math.isfinite(value)
+
+
+
+MAX_FUZZ_ELEMENTS = 1_000
+"""The tests' bound on the work of a mutant: at most this many shaft finite elements (the
+examples have some 50). Every analysis costs with the size of the train, and the library
+accepts 10,000 elements per section and 100,000 degrees of freedom: such trains are
+benchmarks/fuzz.py's to run. A mutant that the library refuses does no work."""
+
+
+def finite_elements(text: str, suffix: str) -> int:
+    """The shaft finite elements of the model a mutant file holds, read as the command line
+    reads it (0 where it is not a valid model: it ends in its error before any analysis)."""
+    import warnings
+
+    import torvib
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            model = torvib.loads(text, format=suffix.lstrip("."))
+    except Exception:  # noqa: BLE001 - a mutant that does not load does no work
+        return 0
+    return sum(shaft.n_elements for shaft in model.shafts.values())
+
+
+def within_work_bound(text: str, suffix: str) -> bool:
+    """Whether a mutant's work lies within the tests' bound (:data:`MAX_FUZZ_ELEMENTS`)."""
+    return finite_elements(text, suffix) <= MAX_FUZZ_ELEMENTS

@@ -3,8 +3,11 @@ audit does (keys deleted and renamed, wrong types, NaN, +-inf, 0, negatives, 1e+
 integers, garbage units, Unicode, dangling references), run through check, modal, resonance
 and sensitivity. Every outcome is exit 0 with finite numbers, or exit 2 with one line.
 
-A bounded number of examples runs here (a few seconds); benchmarks/fuzz.py runs thousands.
-Every reproducer found goes into tests/corpus/ (test_corpus.py).
+A bounded number of examples runs here, the same on every run and machine: drawn from a
+fixed seed (derandomize), each mutant within a bound on its work (its size, at most
+fuzzing.MAX_FUZZ_ELEMENTS shaft elements) and judged by its outcome alone, never by the time
+it took (a time limit failed on a loaded machine). benchmarks/fuzz.py runs thousands, with a
+time limit. Every reproducer found goes into tests/corpus/ (test_corpus.py).
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from __future__ import annotations
 import json
 import random
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from .fuzzing import (
@@ -32,8 +35,10 @@ from .fuzzing import (
     mutate,
     run_mutant,
     scale,
+    within_work_bound,
 )
 
+# derandomize: the examples come from a seed fixed by the test itself (no database, no clock)
 FAST = settings(max_examples=12, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
@@ -120,6 +125,7 @@ def assert_clean(outcomes: dict, text: str) -> None:
 def test_generated_models_run_cleanly(tmp_path_factory, data, suffix):
     folder = tmp_path_factory.mktemp("gen")
     text, suffix = dump(data, suffix)
+    assume(within_work_bound(text, suffix))
     outcomes = run_mutant(folder, "model", text, suffix)
     assert_clean(outcomes, text)
     assert outcomes["check"].kind == "ok", outcomes["check"]  # a valid model is valid
@@ -130,6 +136,7 @@ def test_generated_models_run_cleanly(tmp_path_factory, data, suffix):
 def test_mutated_models_end_cleanly(tmp_path_factory, data, suffix):
     folder = tmp_path_factory.mktemp("mut")
     text, suffix = dump(data, suffix)
+    assume(within_work_bound(text, suffix))
     assert_clean(run_mutant(folder, "model", text, suffix), text)
 
 
@@ -139,6 +146,7 @@ def test_mutated_examples_end_cleanly(tmp_path_factory, seed, example):
     folder = tmp_path_factory.mktemp("ex")
     data, _ = mutate(load_example(example), random.Random(seed))
     text, suffix = dump(data, example.suffix)
+    assume(within_work_bound(text, suffix))
     assert_clean(run_mutant(folder, "model", text, suffix), text)
 
 
@@ -157,4 +165,5 @@ def test_mutated_dynamics_end_cleanly(tmp_path_factory, seed, example, how):
     folder = tmp_path_factory.mktemp("dyn")
     data, _ = mutator(load_example(example), random.Random(seed), under=under)
     text, suffix = dump(data, example.suffix)
+    assume(within_work_bound(text, suffix))
     assert_clean(run_mutant(folder, "model", text, suffix, commands=DYNAMICS_COMMANDS), text)
