@@ -368,7 +368,10 @@ MAX_FUZZ_ELEMENTS = 1_000
 """The tests' bound on the work of a mutant: at most this many shaft finite elements (the
 examples have some 50). Every analysis costs with the size of the train, and the library
 accepts 10,000 elements per section and 100,000 degrees of freedom: such trains are
-benchmarks/fuzz.py's to run. A mutant that the library refuses does no work."""
+benchmarks/fuzz.py's to run. A mutant that the library refuses does no work. The bound also
+keeps every mutant below the dense eigensolver's limit (1,500 degrees of freedom): the sparse
+one starts from a random vector (SciPy's ``eigsh`` without ``v0``), so its round-off differs
+from run to run."""
 
 
 def finite_elements(text: str, suffix: str) -> int:

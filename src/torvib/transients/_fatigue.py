@@ -5,14 +5,18 @@ counts 0.5). Each cycle of range 2 tau_a about the mean tau_m is corrected for i
 Goodman, tau_a,eq = tau_a / (1 - |tau_m| / tau_u), and lasts N = N_ref (tau_ref /
 tau_a,eq)^m cycles (Basquin, no endurance limit: every cycle counts, the safe side). Miner
 sums the damage D = sum n_i / N_i; the allowable number of events is 1 / (D S) with S the
-safety factor.
+safety factor. A shaft section's stress history is SCF (D/2) / Jp times its torque
+(:func:`shaft_fatigue`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..model._geometry import shear_stress_factor
+from ..model._refs import ElementRef
 from ..model._transient import Fatigue
+from ..model._types import Model
 
 
 def turning_points(values: np.ndarray) -> np.ndarray:
@@ -74,3 +78,25 @@ def allowable_events(damage_per_event: float, safety: float = 1.0) -> float:
     if damage_per_event <= 0:
         return float("inf")
     return 1.0 / (damage_per_event * safety)
+
+
+def shaft_fatigue(model: Model, name: str, kind: str, block: np.ndarray, safety: float,
+                  ) -> tuple[float | None, float | None, float | None]:
+    """(largest stress [Pa], damage per event, allowable events) of an element's torque
+    rows ``block`` [N m] (one column per finite element): all None but for a shaft
+    section, damage and events None without an S-N curve (events also where no cycle does
+    damage); ``safety`` the factor S on the events."""
+    if kind != "shaft section":
+        return None, None, None
+    ref = ElementRef.parse(name)
+    shaft, section = ref.shaft(model), ref.shaft_section(model)
+    if shaft is None or section is None:
+        return None, None, None
+    per_torque = shear_stress_factor(section)
+    stress = per_torque * float(np.max(np.abs(block)))
+    curve = model.materials[shaft.material].fatigue
+    if curve is None:
+        return stress, None, None
+    worst = max(damage(cycles(per_torque * block[:, j]), curve) for j in range(block.shape[1]))
+    allowed = allowable_events(worst, safety) if worst > 0 else None
+    return stress, float(worst), None if allowed is None else float(allowed)

@@ -1,17 +1,20 @@
 """The torques acting in a transient run, as functions of time and of the nodes' motion.
 
 Every source acts at one DOF (a "forced node"); the integrator evaluates all of them at once
-from the angles and speeds of the forced nodes (dynamics.md 5):
+from the angles and speeds of the forced nodes (dynamics.md 5). Each is a named record with
+its node's position ``slot`` among the forced DOFs:
 
 - the motor at its node: a synchronous motor's asynchronous start T_avg(s) + T_p(s) sin(psi),
   psi = 2 (omega_line t - p phi_motor) (so that dpsi/dt = 2 s omega_line); an induction
   motor's T_avg(s); a time table T(t); in a ``running`` start of a synchronous motor, the
   static torque plus the synchronous stiffness and damping against the rotating field;
-- resisting torques -sign(n) T(|n|) (the sign smoothed over a small band around standstill);
-- events: steps, ramps, short circuits T_base sum_h a_h exp(-t'/tau) sin(h omega_line t'),
-  trips (the motor switched off);
-- the forced-response loads in the time domain: an order load T(n) cos(order phi_node + phase)
-  follows the node's angle through a run-up, a fixed-frequency load T(n) cos(omega t + phase).
+- :class:`ResistingSource`: -sign(n) T(|n|) (the sign smoothed over a small band around
+  standstill);
+- events: :class:`StepSource` (steps and ramps), :class:`FaultSource` (short circuits
+  T_base sum_h a_h exp(-t'/tau) sin(h omega_line t')), trips (the motor switched off);
+- :class:`LoadSource`: the forced-response loads in the time domain: an order load
+  T(n) cos(order phi_node + phase) follows the node's angle through a run-up, a
+  fixed-frequency load T(n) cos(omega t + phase).
 """
 
 from __future__ import annotations
@@ -19,12 +22,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
-from ..model._transient import Motor, SlipTable, TransientSpec
+from ..model._transient import Motor, TransientSpec
 from ..model._types import Model, SpeedTorque, TorqueLoad
+from ._laws import interpolation, slip_function, speed_function
 
 RPM = np.pi / 30.0
 """rad/s per rpm."""
@@ -34,83 +37,109 @@ SIGN_BAND = 1e-3
 reference speed: below it the torque grows linearly with speed (no stick-slip jump)."""
 
 
-def _interp(xs: list, ys: list):
-    """Linear interpolation over increasing ``xs``, held at the ends (plain floats: a scalar
-    np.interp costs more than the whole search over a short table)."""
-    import bisect
+@dataclass(frozen=True, slots=True)
+class ResistingSource:
+    """A resisting torque -sign(n) T(|n|) at forced DOF ``slot``, its sign smoothed
+    linearly over |n| < ``band_rpm`` [rpm]."""
 
-    last = len(xs) - 1
+    slot: int
+    torque: SpeedTorque
+    band_rpm: float
+    law: Callable[[float], float] = field(init=False, repr=False, compare=False)
 
-    def at(x: float) -> float:
-        if x <= xs[0]:
-            return ys[0]
-        if x >= xs[last]:
-            return ys[last]
-        i = bisect.bisect_right(xs, x)
-        x0, x1 = xs[i - 1], xs[i]
-        return ys[i - 1] + (ys[i] - ys[i - 1]) * (x - x0) / (x1 - x0)
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "law", speed_function(self.torque))
 
-    return at
-
-
-def speed_function(torque: SpeedTorque) -> Callable[[float], float]:
-    """A fast scalar form T(|n|) [N m] of a :class:`~torvib.model.SpeedTorque` (n in rpm)."""
-    if torque.speeds_rpm is not None and torque.values is not None:
-        table = _interp([float(x) for x in torque.speeds_rpm], [float(y) for y in torque.values])
-        return lambda n: table(abs(n))
-    assert torque.value is not None
-    value = float(torque.value)
-    if torque.at_speed_rpm is None or torque.exponent == 0:
-        return lambda n: value
-    at, exponent = float(torque.at_speed_rpm), float(torque.exponent)
-    return lambda n: value * (abs(n) / at) ** exponent
+    def opposing(self, n_rpm: float) -> float:
+        """The magnitude [N m] it opposes the node's motion with at speed ``n_rpm``."""
+        return self.law(n_rpm) * min(max(n_rpm / self.band_rpm, -1.0), 1.0)
 
 
-def slip_function(table: SlipTable) -> Callable[[float], float]:
-    """A fast scalar form of :meth:`~torvib.model.SlipTable.at`."""
-    order = np.argsort(table.slip)
-    s_tab = np.asarray(table.slip, dtype=float)[order]
-    t_tab = np.asarray(table.torque, dtype=float)[order]
-    slope = (t_tab[1] - t_tab[0]) / (s_tab[1] - s_tab[0])
-    low, first = float(s_tab[0]), float(t_tab[0])
-    lookup = _interp(s_tab.tolist(), t_tab.tolist())
+@dataclass(frozen=True, slots=True)
+class StepSource:
+    """A torque ``torque`` [N m] at forced DOF ``slot`` from ``start`` [s], reached at once
+    (``rise`` 0, a step) or linearly over ``rise`` [s] (a ramp)."""
 
-    def at(s: float) -> float:
-        if s < low:
-            return first + slope * (s - low)
-        return lookup(s)
+    slot: int
+    start: float
+    torque: float
+    rise: float
 
-    return at
+    def at(self, t: float) -> float:
+        """Its torque [N m] at a time ``t`` >= ``start``."""
+        return self.torque * (min((t - self.start) / self.rise, 1.0) if self.rise else 1.0)
+
+
+@dataclass(frozen=True, slots=True)
+class FaultSource:
+    """A short circuit at forced DOF ``slot`` from ``start`` [s]: ``base`` [N m] times
+    sum_h a_h sin(h omega_line t') decaying as exp(-t'/``time_constant``), t' = t - start,
+    h = 1, 2, ... over ``amplitudes``; ``omega_line`` [rad/s]."""
+
+    slot: int
+    start: float
+    base: float
+    omega_line: float
+    amplitudes: tuple[float, ...]
+    time_constant: float
+
+    def at(self, t: float) -> float:
+        """Its torque [N m] at a time ``t`` >= ``start``."""
+        tp = t - self.start
+        decay = math.exp(-tp / self.time_constant)
+        return self.base * decay * sum(a * math.sin((h + 1) * self.omega_line * tp)
+                                       for h, a in enumerate(self.amplitudes))
+
+
+@dataclass(frozen=True, slots=True)
+class LoadSource:
+    """A harmonic torque load of the model's ``loads`` section at forced DOF ``slot``."""
+
+    slot: int
+    load: TorqueLoad
+    amplitude: Callable[[float], float] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "amplitude", speed_function(self.load.torque))
+
+    def at(self, t: float, phi: float, omega: float) -> float:
+        """Its torque [N m] at time ``t`` [s], node angle ``phi`` [rad], speed ``omega``
+        [rad/s]."""
+        load = self.load
+        amplitude = self.amplitude(omega / RPM)
+        if load.frequency_hz is not None:
+            angle = 2 * math.pi * load.frequency_hz * t
+        else:
+            assert load.order is not None  # validation: a frequency or an order
+            angle = load.order * phi
+        return amplitude * math.cos(angle + load.phase)
 
 
 @dataclass(frozen=True, eq=False)
 class Sources:
     """All torques of a run, evaluated at the forced DOFs ``dofs``.
 
-    ``local[i]`` is the position in ``dofs`` of source i's node. ``reference_rpm`` per forced
-    DOF is its speed when the driver turns at its reference speed (for the sign band).
+    ``reference_rpm`` per forced DOF is its speed when the driver turns at its reference
+    speed (for the sign band); ``motor_slot`` the motor's position in ``dofs``.
     """
 
-    spec: TransientSpec
     dofs: np.ndarray
-    motor_slot: int | None
-    motor: Motor | None
-    synchronous_rpm: float | None
     reference_rpm: np.ndarray
-    resisting: list = field(default_factory=list)      # (slot, SpeedTorque)
-    steps: list = field(default_factory=list)          # (slot, start, torque, rise or 0)
-    faults: list = field(default_factory=list)         # (slot, start, base, omega, amps, tau)
-    loads: list = field(default_factory=list)          # (slot, TorqueLoad)
-    load_names: tuple = ()
+    motor: Motor | None = None
+    motor_slot: int | None = None
+    synchronous_rpm: float | None = None
+    resisting: tuple[ResistingSource, ...] = ()
+    steps: tuple[StepSource, ...] = ()
+    faults: tuple[FaultSource, ...] = ()
+    loads: tuple[LoadSource, ...] = ()
+    load_names: tuple[str, ...] = ()
     trip_time: float | None = None
     running: bool = False
     static_motor_torque: float = 0.0
     motor_angle0: float = 0.0
-    _average: Any = field(default=None, init=False)
-    _pulsating: Any = field(default=None, init=False)
-    _table: Any = field(default=None, init=False)
-    _resisting_fn: list = field(default_factory=list, init=False)
-    _load_fn: list = field(default_factory=list, init=False)
+    _average: Callable[[float], float] | None = field(default=None, init=False)
+    _pulsating: Callable[[float], float] | None = field(default=None, init=False)
+    _table: Callable[[float], float] | None = field(default=None, init=False)
 
     def __post_init__(self) -> None:
         m = self.motor
@@ -120,18 +149,13 @@ class Sources:
                 object.__setattr__(self, "_pulsating", slip_function(m.pulsating_torque))
         if m is not None and m.kind == "table":
             assert m.times is not None and m.torques is not None
-            object.__setattr__(self, "_table", _interp(list(m.times), list(m.torques)))
-        self._resisting_fn.extend((slot, speed_function(t),
-                                   SIGN_BAND * float(self.reference_rpm[slot]))
-                                  for slot, t in self.resisting)
-        self._load_fn.extend((slot, speed_function(load.torque), load)
-                             for slot, load in self.loads)
+            object.__setattr__(self, "_table", interpolation(list(m.times), list(m.torques)))
 
     @property
     def breakpoints(self) -> list[float]:
         """Times where a torque jumps or changes its law (the integrator restarts there)."""
-        times = [s[1] for s in self.steps] + [s[1] + s[3] for s in self.steps if s[3]]
-        times += [f[1] for f in self.faults]
+        times = [s.start for s in self.steps] + [s.start + s.rise for s in self.steps if s.rise]
+        times += [f.start for f in self.faults]
         if self.trip_time is not None:
             times.append(self.trip_time)
         if self.motor is not None and self.motor.times is not None:
@@ -145,18 +169,19 @@ class Sources:
         if m is not None and m.kind == "synchronous" and m.pulsating_torque is not None \
                 and m.line_frequency_hz is not None and not self.running:
             f = max(f, 2.0 * m.line_frequency_hz)
-        for _, _, _, omega, amps, _ in self.faults:
-            f = max(f, len(amps) * omega / (2 * np.pi))
-        for slot, load in self.loads:
+        for fault in self.faults:
+            f = max(f, len(fault.amplitudes) * fault.omega_line / (2 * np.pi))
+        for source in self.loads:
+            load = source.load
             if load.frequency_hz is not None:
                 f = max(f, load.frequency_hz)
             elif load.order is not None:
-                ratio = self.reference_rpm[slot] / max(self.reference_rpm[self.motor_slot or 0],
-                                                       1e-300)
+                ratio = self.reference_rpm[source.slot] / max(
+                    self.reference_rpm[self.motor_slot or 0], 1e-300)
                 f = max(f, load.order * abs(ratio) * max_driver_rpm / 60.0)
-        for _, _, _, rise in self.steps:
-            if rise:
-                f = max(f, 1.0 / rise)
+        for step in self.steps:
+            if step.rise:
+                f = max(f, 1.0 / step.rise)
         return f
 
     def motor_torque(self, t: float, phi: float, omega: float) -> float:
@@ -165,6 +190,7 @@ class Sources:
         if m is None or (self.trip_time is not None and t >= self.trip_time):
             return 0.0
         if m.kind == "table":
+            assert self._table is not None
             return self._table(t)
         assert self.synchronous_rpm is not None and m.line_frequency_hz is not None
         assert m.pole_pairs is not None
@@ -173,6 +199,7 @@ class Sources:
             lag = omega_sync * t - (phi - self.motor_angle0)
             return (self.static_motor_torque + m.synchronous_stiffness * lag
                     + m.synchronous_damping * (omega_sync - omega))
+        assert self._average is not None  # validation: a starting motor has average_torque
         slip = 1.0 - omega / omega_sync
         torque = self._average(slip)
         if self._pulsating is not None:
@@ -183,31 +210,22 @@ class Sources:
 
     def torques(self, t: float, phi: np.ndarray, omega: np.ndarray) -> np.ndarray:
         """Torques [N m] at the forced DOFs for their angles [rad] and speeds [rad/s]."""
-        phi = phi.tolist()
-        omega = omega.tolist()
-        out = [0.0] * len(phi)
+        angles: list[float] = phi.tolist()
+        speeds: list[float] = omega.tolist()
+        out = [0.0] * len(angles)
         if self.motor_slot is not None:
-            out[self.motor_slot] += self.motor_torque(t, phi[self.motor_slot],
-                                                      omega[self.motor_slot])
-        for slot, torque, band in self._resisting_fn:
-            n = omega[slot] / RPM
-            out[slot] -= torque(n) * min(max(n / band, -1.0), 1.0)
-        for slot, start, value, rise in self.steps:
-            if t >= start:
-                out[slot] += value * (min((t - start) / rise, 1.0) if rise else 1.0)
-        for slot, start, base, omega_line, amps, tau in self.faults:
-            if t >= start:
-                tp = t - start
-                decay = math.exp(-tp / tau)
-                out[slot] += base * decay * sum(a * math.sin((h + 1) * omega_line * tp)
-                                                for h, a in enumerate(amps))
-        for slot, torque, load in self._load_fn:
-            amplitude = torque(omega[slot] / RPM)
-            if load.frequency_hz is not None:
-                angle = 2 * math.pi * load.frequency_hz * t
-            else:
-                angle = load.order * phi[slot]
-            out[slot] += amplitude * math.cos(angle + load.phase)
+            slot = self.motor_slot
+            out[slot] += self.motor_torque(t, angles[slot], speeds[slot])
+        for resisting in self.resisting:
+            out[resisting.slot] -= resisting.opposing(speeds[resisting.slot] / RPM)
+        for step in self.steps:
+            if t >= step.start:
+                out[step.slot] += step.at(t)
+        for fault in self.faults:
+            if t >= fault.start:
+                out[fault.slot] += fault.at(t)
+        for load in self.loads:
+            out[load.slot] += load.at(t, angles[load.slot], speeds[load.slot])
         return np.array(out)
 
 
@@ -236,6 +254,27 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
         motor_slot = slot(at)
     resisting = [(slot(resolve(r.at, f"transient.resisting.{name}.at")), r.torque)
                  for name, r in spec.resisting.items()]
+    steps, faults, trip = _events(spec, resolve, slot, ratio)
+    loads, names = [], []
+    for name, load in model.loads.items():
+        if isinstance(load, TorqueLoad) and (spec.loads is None or name in spec.loads):
+            loads.append(LoadSource(slot(resolve(load.at, f"loads.{name}.at")), load))
+            names.append(name)
+    index = np.array(dofs, dtype=np.intp)
+    ref = np.abs(ratio[index]) * reference_rpm if len(index) else np.zeros(0)
+    ref = np.where(np.isfinite(ref) & (ref > 0), ref, max(reference_rpm, 1.0))
+    return Sources(dofs=index, reference_rpm=ref, motor=motor, motor_slot=motor_slot,
+                   synchronous_rpm=None if motor is None else motor.synchronous_rpm,
+                   resisting=tuple(ResistingSource(s, torque, SIGN_BAND * float(ref[s]))
+                                   for s, torque in resisting),
+                   steps=tuple(steps), faults=tuple(faults), loads=tuple(loads),
+                   load_names=tuple(names), trip_time=trip, running=spec.start == "running")
+
+
+def _events(spec: TransientSpec, resolve: Callable[[str, str], int],
+            slot: Callable[[int], int], ratio: np.ndarray,
+            ) -> tuple[list[StepSource], list[FaultSource], float | None]:
+    """The steps and ramps, the short circuits and the earliest trip of ``spec.events``."""
     steps, faults, trip = [], [], None
     for name, e in spec.events.items():
         if e.kind == "trip":
@@ -247,22 +286,13 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
         # an event's torque is positive in its node's running direction
         sense = -1.0 if np.isfinite(ratio[dof]) and ratio[dof] < 0 else 1.0
         if e.kind in ("step", "ramp"):
-            assert e.torque is not None
-            steps.append((s, e.start, sense * e.torque, e.rise if e.kind == "ramp" else 0.0))
+            rise = e.rise if e.kind == "ramp" else 0.0
+            assert e.torque is not None and rise is not None  # validation: a ramp's rise
+            steps.append(StepSource(s, e.start, sense * e.torque, rise))
         else:
             assert e.base is not None and e.line_frequency_hz is not None
-            faults.append((s, e.start, sense * e.base, 2 * np.pi * e.line_frequency_hz,
-                           e.amplitudes, e.time_constant))
-    loads, names = [], []
-    for name, load in model.loads.items():
-        if isinstance(load, TorqueLoad) and (spec.loads is None or name in spec.loads):
-            loads.append((slot(resolve(load.at, f"loads.{name}.at")), load))
-            names.append(name)
-    index = np.array(dofs, dtype=np.intp)
-    ref = np.abs(ratio[index]) * reference_rpm if len(index) else np.zeros(0)
-    ref = np.where(np.isfinite(ref) & (ref > 0), ref, max(reference_rpm, 1.0))
-    return Sources(spec=spec, dofs=index, motor_slot=motor_slot, motor=motor,
-                   synchronous_rpm=None if motor is None else motor.synchronous_rpm,
-                   reference_rpm=ref, resisting=resisting, steps=steps, faults=faults,
-                   loads=loads, load_names=tuple(names), trip_time=trip,
-                   running=spec.start == "running")
+            assert e.time_constant is not None
+            faults.append(FaultSource(s, e.start, sense * e.base,
+                                      2 * np.pi * e.line_frequency_hz, e.amplitudes,
+                                      e.time_constant))
+    return steps, faults, trip
