@@ -45,7 +45,7 @@ class Equations:
         """The number of integrated modes."""
         return len(self.values)
 
-    def angles(self, t, states: np.ndarray) -> np.ndarray:
+    def angles(self, t: float | np.ndarray, states: np.ndarray) -> np.ndarray:
         """The modal coordinates q of states at times t (the drift added back)."""
         return states[..., :self.r] + np.multiply.outer(t, self.drift)
 
