@@ -148,3 +148,20 @@ def test_solver_is_chosen_by_size():
     large = torvib.modal(torvib.assemble(long_chain(3000, free=False)))
     assert small.solver == "dense" and len(small.eigenvalues) == 51
     assert large.solver == "sparse" and len(large.eigenvalues) == SPARSE_DEFAULT_MODES
+
+
+def test_the_sparse_solver_repeats_itself(mill_model):
+    # Invariant: the same model gives the same digits on every run (ARPACK's own start
+    # vector is random; torvib seeds it), and agrees with the dense solve to round-off.
+    import torvib
+
+    system = torvib.assemble(mill_model)
+    first = torvib.modal(system, n_modes=12, solver="sparse")
+    again = torvib.modal(system, n_modes=12, solver="sparse")
+    np.testing.assert_array_equal(first.frequencies_hz, again.frequencies_hz)
+    np.testing.assert_array_equal(first.shapes, again.shapes)
+    dense = torvib.modal(system, solver="dense").frequencies_hz
+    # Both solvers have an absolute eigenvalue error of about n eps lambda_max, so f_i keeps
+    # a relative error of about (n eps / 2) lambda_max / lambda_i (analysis/_conditioning).
+    bound = len(dense) * np.finfo(float).eps * (dense[-1] / dense[:12]) ** 2
+    assert np.all(np.abs(first.frequencies_hz / dense[:12] - 1) <= bound)

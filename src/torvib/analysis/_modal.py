@@ -213,6 +213,10 @@ def _eigh_small(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return values, lower_inverse.T @ y
 
 
+SPARSE_START_SEED = 20261218
+"""Seed of the sparse eigensolver's start vector (repeatable runs)."""
+
+
 def _sparse(system: System, n_modes: int):
     from scipy.sparse.linalg import eigsh
 
@@ -224,7 +228,12 @@ def _sparse(system: System, n_modes: int):
         k, m = system.reduce(k), system.reduce(m)
     diag_ratio = k.diagonal() / m.diagonal()
     sigma = -1e-12 * float(np.max(diag_ratio))
-    values, vectors = eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=sigma, which="LM")
+    # A start vector from a seeded generator: the same model gives the same digits on every
+    # run (ARPACK's own start is random), and a generic vector has a part along every mode
+    # (a vector of ones would be the rigid-body mode of a chain, orthogonal to the rest).
+    start = np.random.default_rng(SPARSE_START_SEED).uniform(-1.0, 1.0, k.shape[0])
+    values, vectors = eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=sigma, which="LM",
+                            v0=start)
     order = np.argsort(values)
     return values[order], vectors[:, order]
 
