@@ -64,7 +64,7 @@ def chain(n_dof: int, *, modal: bool = True):
 
 def example(count: int) -> None:
     import torvib
-    from torvib.forced._response import Engine
+    from torvib.forced._engine import Engine
 
     model = torvib.load(EXAMPLE)
     speeds = np.linspace(500.0, 1100.0, count)

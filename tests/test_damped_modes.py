@@ -17,7 +17,8 @@ import pytest
 import scipy.linalg
 
 import torvib
-from torvib.analysis import _damped, modal_damping
+from torvib.analysis import modal_damping
+from torvib.analysis._state_space import state_space
 from torvib.fe import damping_matrices
 
 EXAMPLE = "examples/mill-side-drive.yaml"
@@ -88,8 +89,7 @@ def test_classical_damping_decouples_into_one_quadratic_a_mode():
     model = _classical_chain()
     modes = torvib.modal(torvib.assemble(model))
     matrices = damping_matrices(modes.system)
-    c, h = _damped._projected(modes.shapes, modes.system, matrices, modal_damping(modes))
-    assert _damped._decoupled(c, h)
+    assert state_space(modes, matrices, modal_damping(modes)).classical
     d = torvib.damped_modes(modes, matrices=matrices)
     # closed form of each mode (dynamics.md 1): 2 zeta omega = a + b omega^2 + 2 zeta_m omega
     # viscous, eta omega^2 hysteretic; lambda^2 + c_r lambda + omega^2 (1 + i eta) = 0
@@ -103,8 +103,8 @@ def test_classical_damping_decouples_into_one_quadratic_a_mode():
 def test_a_non_classical_model_is_not_taken_for_a_classical_one():
     modes = torvib.modal(torvib.assemble(torvib.load(EXAMPLE)))
     matrices = damping_matrices(modes.system)
-    c, h = _damped._projected(modes.shapes, modes.system, matrices, modal_damping(modes))
-    assert not _damped._decoupled(c, h)  # the pencoflex coupling's damping is local
+    # the pencoflex coupling's damping is local
+    assert not state_space(modes, matrices, modal_damping(modes)).classical
 
 
 def test_single_inertia_on_a_damped_spring():

@@ -12,7 +12,7 @@ from torvib import ModelError, ModelWarning
 from torvib.analysis import modal_damping
 from torvib.fe import damping_matrices
 from torvib.forced._combine import multiples, waveform_peak
-from torvib.forced._response import Engine
+from torvib.forced._engine import Engine
 
 J, K = 2.0, 8.0e5                 # one inertia on a spring to the frame
 F_N = math.sqrt(K / J) / (2 * math.pi)
@@ -378,7 +378,7 @@ def test_an_ill_conditioned_state_space_falls_back_to_lu(monkeypatch):
     # Past CONDITION_LIMIT the expansion is replaced by LU on the same (modal) matrices; with
     # the limit at zero every basis is "ill-conditioned": the result must still be the dense
     # direct solve's, and the solver line must say so
-    import torvib.forced._solve as solve
+    import torvib.forced._expansion as solve
 
     model = torvib.load(Path(__file__).parent.parent / "examples" / "propeller-drive.yaml")
     speeds = (150.0, 600.0, 11)

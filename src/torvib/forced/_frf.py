@@ -1,5 +1,5 @@
 """Frequency response functions: every node's receptance and every element's torque per
-unit harmonic torque at one node (dynamics.md 2)."""
+unit harmonic torque at one node (dynamics.md section 2)."""
 
 from __future__ import annotations
 
@@ -11,52 +11,88 @@ from ..errors import ModelError
 from ..fe._assembly import System
 from ..model._origin import located
 from ..model._types import Model
-from ._response import Engine, _system
+from ._engine import Engine
+from ._inputs import exact_resonance, linear_grid, system_of
 from ._results import FrequencyResponse
+
+
+def _frequencies(frequencies_hz: Any) -> np.ndarray:
+    """The frequencies [Hz] of an array or a grid ``(low, high, n)``, those at or below 0 Hz
+    left out (omega = 0 is the static problem, singular for a free train: no vibration)."""
+    grid = linear_grid(frequencies_hz, what="frequencies")
+    f = np.atleast_1d(np.asarray(frequencies_hz if grid is None else grid, dtype=float))
+    if np.any(f <= 0) or not np.all(np.isfinite(f)):
+        f = f[f > 0]
+        if not len(f):
+            raise ValueError("frequencies must be above 0 Hz")
+    return f
 
 
 @located
 def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
         method: str = "auto", n_modes: int | None = None) -> FrequencyResponse:
-    """Receptance x / T [rad/(N m)] of every DOF and element torque per unit torque, for a
-    unit harmonic torque at ``node``, at ``frequencies_hz`` (an array, or ``(low, high, n)``).
+    """Receptance and element torques per unit harmonic torque at one node.
 
-    Z(omega) x = e_node is solved as in :func:`torvib.response` (same damping, same
-    solvers). Receptance reciprocity holds: Z is complex symmetric.
+    Solves Z(omega) x = e_node, Z = K + i H + i omega C - omega^2 M, as :func:`torvib.response`
+    does (same damping, same solvers, each solution checked by its residual; dynamics.md
+    section 2). Receptance reciprocity holds: Z is complex symmetric.
+
+    Parameters
+    ----------
+    system_or_model : System or Model
+        A model (assembled here) or an assembled system.
+    node : str
+        The node the unit torque acts on (a disk, or ``shaft.i``).
+    frequencies_hz : array_like or tuple
+        Frequencies [Hz]: an array, or ``(low, high, n)``; those at or below 0 Hz are left
+        out.
+    method : str
+        The solver, as in :func:`torvib.response`.
+    n_modes : int, optional
+        Undamped modes to compute (modal damping, modal superposition).
+
+    Returns
+    -------
+    FrequencyResponse
+        The complex receptance x / T [rad/(N m)] of every DOF at every frequency, each
+        element's largest torque per unit torque [-], the solver and its worst residual.
 
     Raises
     ------
     ModelError
-        ``node`` names no node of the model.
+        ``node`` names no node of the model; an exact resonance of an undamped model.
+
+    Examples
+    --------
+    One inertia J = 2 kg m^2 on a spring k = 8e5 N m/rad with loss factor 0.05: at its
+    natural frequency k |x| / T = 1 / eta.
+
+    >>> import math
+    >>> model = torvib.model_from_dict({"name": "one", "disks": {"j": {"inertia": 2.0}},
+    ...     "springs": {"k": {"between": ["j", "ground"], "stiffness": 8e5,
+    ...                       "loss_factor": 0.05}}})
+    >>> f_n = math.sqrt(8e5 / 2.0) / (2 * math.pi)
+    >>> h = torvib.frf(model, "j", [f_n])
+    >>> round(8e5 * abs(h.receptance[0, 0]), 6)
+    20.0
     """
-    system = _system(system_or_model)
+    system = system_of(system_or_model)
     dof = system.nodes.resolve(node, path="--frf")
-    if isinstance(frequencies_hz, tuple) and len(frequencies_hz) == 3:
-        low, high, count = frequencies_hz
-        if not (0 <= low < high and int(count) >= 2):
-            raise ValueError(f"frequencies (low, high, n) need 0 <= low < high and n >= 2, "
-                             f"got {frequencies_hz}")
-        frequencies_hz = np.linspace(float(low), float(high), int(count))
-    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-    if np.any(f <= 0) or not np.all(np.isfinite(f)):
-        # omega = 0 is the static problem, singular for a free train: not a vibration
-        f = f[f > 0]
-        if not len(f):
-            raise ValueError("frequencies must be above 0 Hz")
+    f = _frequencies(frequencies_hz)
     engine = Engine(system, method=method, n_modes=n_modes, need_loads=False)
     omega = 2 * np.pi * f
     loads = np.zeros((system.n_dof, len(f)), dtype=complex)
     loads[dof] = 1.0
-    hit = engine.resonant(omega) if engine.undamped else None
+    hit = exact_resonance(omega, engine.modes) if engine.undamped else None
     if hit is not None:
         raise ModelError(f"exact resonance without damping: {f[hit[0]]:.6g} Hz is the natural "
                          f"frequency of mode {hit[1]}; the undamped receptance is infinite",
                          path="--frequencies")
-    x = engine.solver.solve(omega, loads)
-    rows = np.abs(engine.rows.torques(x, omega))
-    torque = engine.per_element(rows)
+    x = engine.solve(omega, loads)
+    torque = engine.per_element(np.abs(engine.rows.torques(x, omega)))
     names = tuple(system.element_names[e] for e in engine.elements)
     kinds = tuple(system.layout.kinds[e] for e in engine.elements)
     return FrequencyResponse(input=node, frequencies_hz=f, labels=system.dof_labels,
                              receptance=x, element_names=names, element_kinds=kinds,
-                             torque_per_unit_torque=torque, solver=engine.solver_text)
+                             torque_per_unit_torque=torque, solver=engine.solver_text,
+                             residual_max=engine.log.residual_max)

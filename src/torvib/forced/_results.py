@@ -129,7 +129,12 @@ class Response:
     crossings : tuple of ResonanceCrossing
     static : StaticTorques or None
     solver : str
-        How Z(omega) x = F was solved.
+        How Z(omega) x = F was solved (and where frequencies were re-solved by a direct LU
+        because their residual exceeded 1e-10, how many).
+    residual_max : float
+        The worst relative residual ||Z x - F|| / ||F|| [-] of all solutions the response
+        took (its backward error: the relative error of a torque is at most about
+        cond(Z) times it).
     damping : str
         The damping in the model, and how modes not computed are treated under modal damping.
     undamped : bool
@@ -149,6 +154,7 @@ class Response:
     damping: str
     undamped: bool
     refined: bool
+    residual_max: float = float("nan")
 
     def element(self, name: str) -> ElementResponse:
         """The response of the element ``name``."""
@@ -179,6 +185,9 @@ class FrequencyResponse:
     torque_per_unit_torque : numpy.ndarray
         ``n_elements x n_freq``: largest |T| over each element's rows per unit torque [-].
     solver : str
+        How Z(omega) x = F was solved (as :attr:`Response.solver`).
+    residual_max : float
+        The worst relative residual ||Z x - F|| / ||F|| [-] over the frequencies.
     """
 
     input: str
@@ -189,3 +198,4 @@ class FrequencyResponse:
     element_kinds: tuple[str, ...]
     torque_per_unit_torque: np.ndarray
     solver: str
+    residual_max: float = float("nan")
