@@ -206,23 +206,41 @@ dampers: {d: {between: [a, c], coefficient: 30}}
     assert a.torque_per_unit_torque == pytest.approx(b.torque_per_unit_torque, rel=1e-8)
 
 
+def _dense_matrices(system):
+    """K, M, C (with the modal damping), H of a model, dense, for the independent checks."""
+    k, m = system.dense()
+    c, h = damping_matrices(system).dense()
+    if system.model.damping.has_modal:
+        c = c + modal_damping(torvib.modal(system)).matrix()
+    return k, m, c, h
+
+
 def test_power_in_equals_power_dissipated():
-    # (1/2) Re(conj(F)^T i omega x) = (1/2) omega^2 x^H C x + (1/2) omega x^H H x
+    # (1/2) Re(conj(F)^T i omega x) = (1/2) omega^2 x^H C x + (1/2) omega x^H H x for the
+    # exact x. For a computed x with residual rho = Z x - F (K, M, C, H real symmetric, so
+    # x^H A x is real): Im(x^H Z x) = x^H H x + omega x^H C x = Im(x^H F) + Im(x^H rho), so
+    # p_out - p_in = (omega / 2) Im(x^H rho), at most (omega / 2) ||x|| ||rho|| with
+    # ||rho|| <= r ||F|| and r the reported residual_max (a bound on the relative error of
+    # the power of the order cond(Z) r, sharper); plus the round-off of evaluating p_out here.
     model = _damped_model()
     system = torvib.assemble(model)
-    d = damping_matrices(system)
-    modes = torvib.modal(system)
-    c, h = d.dense()
-    c = c + modal_damping(modes).matrix()
+    k, m, c, h = _dense_matrices(system)
     f = np.array([3.0, 17.0, 55.0, 140.0])
     result = torvib.frf(system, "s.3", f)
+    r = result.residual_max
+    assert 0 <= r <= 1e-10  # the solver's check: above, the frequency is solved again
     i = system.nodes.resolve("s.3", path="")
+    eps = np.finfo(float).eps
     for col, freq in enumerate(f):
         w = 2 * math.pi * freq
         x = result.receptance[:, col]
         p_in = 0.5 * (1j * w * x[i]).real
         p_out = 0.5 * w**2 * (x.conj() @ c @ x).real + 0.5 * w * (x.conj() @ h @ x).real
-        assert p_in == pytest.approx(p_out, rel=1e-9)
+        bound = 0.5 * w * np.linalg.norm(x) * r * 1.0  # ||F|| = 1: a unit torque
+        ax = np.abs(x)
+        rounding = 4 * len(x) * eps * (0.5 * w**2 * ax @ np.abs(c) @ ax
+                                       + 0.5 * w * ax @ np.abs(h) @ ax + abs(p_in))
+        assert abs(p_in - p_out) <= bound + rounding
         assert p_in > 0
 
 

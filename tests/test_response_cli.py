@@ -71,6 +71,9 @@ def test_mill_table_and_json(tmp_path, capsys):
     assert "state space" in text and "modal 1.5 %" in text
     assert "checks: 19 passed, 0 failed" in text
     data = json.loads(target.read_text())
+    # the worst residual ||Z x - F|| / ||F|| of the solutions, within the solver's check
+    assert 0 <= data["residual_max"] <= 1e-10
+    assert f"  residual: {data['residual_max']:.1e} (largest ||Z x - F|| / ||F||)" in text
     assert data["speeds_rpm"] == [990.0]
     kinds = {e["kind"] for e in data["elements"]}
     assert kinds == {"shaft section", "spring", "gear mesh"}
@@ -119,6 +122,7 @@ def test_frf_json_and_plot(tmp_path):
                  "--json", str(target), "--plot", str(plot)]) == 0
     data = json.loads(target.read_text())
     assert data["input"] == "motor" and len(data["frequencies_hz"]) == 50
+    assert 0 <= data["residual_max"] <= 1e-10
     assert {"label", "receptance"} <= set(data["nodes"][0])
     assert {"name", "kind", "torque_per_unit_torque"} <= set(data["elements"][0])
     assert plot.stat().st_size > 10_000

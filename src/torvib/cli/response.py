@@ -96,6 +96,11 @@ def _check_text(e, checks: dict) -> str:
             + ("no reversal ok" if c.ok else "torque reversal FAIL"))
 
 
+def _residual_line(result: Response | FrequencyResponse) -> str:
+    """The worst relative residual of the solutions (their backward error)."""
+    return f"  residual: {result.residual_max:.1e} (largest ||Z x - F|| / ||F||)"
+
+
 def response_table(result: Response, *, top: int | None = None) -> str:
     speeds = result.speeds_rpm
     where = (f"at {speeds[0]:g} rpm" if len(speeds) == 1 else
@@ -103,6 +108,7 @@ def response_table(result: Response, *, top: int | None = None) -> str:
              + (", maxima refined)" if result.refined else ")"))
     lines = [f"{result.model}: forced response {where}",
              f"  solver: {result.solver}",
+             _residual_line(result),
              f"  damping: {result.damping}"]
     if result.undamped:
         lines.append("  UNDAMPED: the model has no damping; the response is undamped")
@@ -148,6 +154,7 @@ def response_json(result: Response) -> dict[str, Any]:
         "model": result.model,
         "speeds_rpm": _floats(result.speeds_rpm),
         "solver": result.solver,
+        "residual_max": _opt(result.residual_max),
         "damping": result.damping,
         "undamped": result.undamped,
         "refined": result.refined,
@@ -183,6 +190,7 @@ def frf_json(result: FrequencyResponse) -> dict[str, Any]:
         "input": result.input,
         "frequencies_hz": _floats(result.frequencies_hz),
         "solver": result.solver,
+        "residual_max": _opt(result.residual_max),
         "nodes": [{"label": label, "receptance": _floats(np.abs(result.receptance[i])),
                    "phase_deg": _floats(np.degrees(np.angle(result.receptance[i])))}
                   for i, label in enumerate(result.labels)],
@@ -196,7 +204,7 @@ def frf_json(result: FrequencyResponse) -> dict[str, Any]:
 def frf_table(result: FrequencyResponse, *, top: int | None = None) -> str:
     f = result.frequencies_hz
     lines = [f"frequency response to a unit torque at {result.input}, {f[0]:g}..{f[-1]:g} Hz "
-             f"({len(f)} frequencies)", f"  solver: {result.solver}",
+             f"({len(f)} frequencies)", f"  solver: {result.solver}", _residual_line(result),
              "  element                      peak |T/T_in|  at Hz"]
     order = np.argsort(-result.torque_per_unit_torque.max(axis=1))
     for i in order[:top] if top else order:

@@ -23,7 +23,9 @@ def system_of(system_or_model: System | Model, damped: DampedModes | None = None
     joints: the response solves the full matrices, so they are refused, never ignored."""
     if damped is not None:
         own = damped.modes.system
-        if system_or_model is not own and system_or_model is not own.model:
+        model = (system_or_model if isinstance(system_or_model, Model)
+                 else system_or_model.model)
+        if model is not own.model:
             raise ArgumentError("damped: the damped modes of another model (give "
                                 "torvib.damped_modes of this model's modes)")
         system = own

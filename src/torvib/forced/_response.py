@@ -74,9 +74,8 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
              damped: DampedModes | None = None) -> Response:
     """Steady-state vibratory torque and stress in every element over the driver speeds.
 
-    Solves Z(omega) x = F, Z = K + i H + i omega C - omega^2 M, for every excitation of the
-    model's ``loads`` at every speed (dynamics.md sections 2, 3); each solution is checked by
-    its residual ||Z x - F|| / ||F|| and re-solved by a direct LU where that exceeds 1e-10.
+    Solves Z(omega) x = F, Z = K + i H + i omega C - omega^2 M, for every excitation at every
+    speed (dynamics.md sections 2, 3), each solution checked by its residual.
 
     Parameters
     ----------
@@ -138,10 +137,8 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     on_grid = np.searchsorted(union, grid)
     element_peak = engine.element_peaks(amplitude[:, on_grid], grouped[:, on_grid])
     engine.remember(union, element_amp)
-    if refined:
-        best, best_at = refine_maxima(engine.at, union, element_amp)
-    else:
-        best, best_at = element_amp.max(axis=1), union[element_amp.argmax(axis=1)]
+    best, best_at = (refine_maxima(engine.at, union, element_amp) if refined else
+                     (element_amp.max(axis=1), union[element_amp.argmax(axis=1)]))
     static = _static(engine)
     elements = _elements(engine, best, best_at, element_amp[:, on_grid], element_peak, static)
     return Response(model=system.model.name, speeds_rpm=grid, elements=tuple(elements),
