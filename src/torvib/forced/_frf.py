@@ -73,8 +73,8 @@ def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
     ...                       "loss_factor": 0.05}}})
     >>> f_n = math.sqrt(8e5 / 2.0) / (2 * math.pi)
     >>> h = torvib.frf(model, "j", [f_n])
-    >>> round(8e5 * abs(h.receptance[0, 0]), 6)
-    20.0
+    >>> f"{8e5 * abs(h.receptance[0, 0]):.6g}", h.residual_max < 1e-10
+    ('20', True)
     """
     system = system_of(system_or_model)
     dof = system.nodes.resolve(node, path="--frf")

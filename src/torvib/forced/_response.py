@@ -121,8 +121,9 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     >>> r = torvib.response(torvib.load("examples/mill-side-drive.yaml"))
     >>> r.solver
     'exact expansion in all 2n complex modes of the damped state space'
-    >>> f"{r.element('pencoflex').max_torque_amplitude / 1e3:.3g} kN*m", r.passed
-    ('... kN*m', True)
+    >>> coupling = r.element("pencoflex")
+    >>> f"{coupling.max_torque_amplitude / 1e3:.3g} kN*m", f"{coupling.utilisation:.0%}"
+    ('4.14 kN*m', '21%')
     >>> r.residual_max < 1e-10
     True
     """
@@ -132,6 +133,19 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     grid, sweep = _speeds(system.model, speeds_rpm)
     union, found = _evaluated(engine, grid, sweep and refine)
     refined = bool(sweep and refine and not engine.undamped)
+    static = _static(engine)
+    elements = _elements(engine, *_sweep(engine, grid, union, refined), static)
+    return Response(model=system.model.name, speeds_rpm=grid, elements=tuple(elements),
+                    checks=tuple(element_checks(elements)), excitations=engine.excitations,
+                    crossings=tuple(found), static=static, solver=engine.solver_text,
+                    damping=engine.damping_text, undamped=engine.undamped, refined=refined,
+                    residual_max=engine.log.residual_max)
+
+
+def _sweep(engine: Engine, grid: np.ndarray, union: np.ndarray, refined: bool
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """(maximum of every element, the speed there, its amplitudes on the grid, its waveform
+    peaks on the grid or None) from the speeds ``union`` (the grid and the crossings)."""
     amplitude, grouped = engine.combine(engine.torques(union))
     element_amp = engine.per_element(amplitude)
     on_grid = np.searchsorted(union, grid)
@@ -139,13 +153,7 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     engine.remember(union, element_amp)
     best, best_at = (refine_maxima(engine.at, union, element_amp) if refined else
                      (element_amp.max(axis=1), union[element_amp.argmax(axis=1)]))
-    static = _static(engine)
-    elements = _elements(engine, best, best_at, element_amp[:, on_grid], element_peak, static)
-    return Response(model=system.model.name, speeds_rpm=grid, elements=tuple(elements),
-                    checks=tuple(element_checks(elements)), excitations=engine.excitations,
-                    crossings=tuple(found), static=static, solver=engine.solver_text,
-                    damping=engine.damping_text, undamped=engine.undamped, refined=refined,
-                    residual_max=engine.log.residual_max)
+    return best, best_at, element_amp[:, on_grid], element_peak
 
 
 def _static(engine: Engine) -> StaticTorques | None:

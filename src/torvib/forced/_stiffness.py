@@ -88,8 +88,10 @@ class DynamicStiffness:
         [rad/s]."""
         k, h, c, m = self._parts
         viscous = real_times(c, x)
-        if self.n_dof > DENSE_PRODUCTS and self.modal is not None:
-            viscous = viscous + self.modal.apply(x)
+        low_rank = self.low_rank
+        if self.n_dof > DENSE_PRODUCTS and low_rank is not None:  # U (w (U^T x))
+            u, w = low_rank
+            viscous = viscous + real_times(u, w[:, None] * real_times(u.T, x))
         return (real_times(k, x) + 1j * real_times(h, x) + (1j * omega) * viscous
                 - (omega * omega) * real_times(m, x))
 
