@@ -35,6 +35,7 @@ import numpy as np
 
 from ..fe._assembly import System
 from ..fe._damping import DampingMatrices
+from ..model._frozen import freeze_arrays
 from ._modal import Modes, modal
 from ._modal_damping import ModalDamping, dense_products
 
@@ -56,19 +57,18 @@ def complete_basis(modes: Modes) -> Modes:
     return modal(modes.system, solver="dense")
 
 
-def _products(basis: np.ndarray, system: System, matrices: DampingMatrices,
-              modal_part: ModalDamping | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(Phi^T K Phi, Phi^T C Phi, Phi^T H Phi), symmetric (up to round-off; kept so, which
-    keeps the classical test honest)."""
+def _projected(basis: np.ndarray, system: System, matrices: DampingMatrices,
+               modal_part: ModalDamping | None) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi^T C Phi, Phi^T H Phi), symmetric (up to round-off; kept so, which keeps the
+    classical test honest)."""
     if dense_products(system):
-        k = system.dense()[0]
         c, h = matrices.dense()
     else:
-        k, c, h = system.stiffness, matrices.viscous, matrices.hysteretic
-    k_q, c_q, h_q = (basis.T @ (a @ basis) for a in (k, c, h))
+        c, h = matrices.viscous, matrices.hysteretic
+    c_q, h_q = basis.T @ (c @ basis), basis.T @ (h @ basis)
     if modal_part is not None:
         c_q = c_q + basis.T @ modal_part.apply(basis)
-    return (k_q + k_q.T) / 2, (c_q + c_q.T) / 2, (h_q + h_q.T) / 2
+    return (c_q + c_q.T) / 2, (h_q + h_q.T) / 2
 
 
 def _diagonal(a: np.ndarray) -> bool:
@@ -90,9 +90,9 @@ class StateSpace:
         The viscous and hysteretic damping.
     modal : ModalDamping or None
         The modal damping.
-    stiffness, viscous, hysteretic : numpy.ndarray
-        Phi^T K Phi (zero in the rigid-body rows and columns), Phi^T C Phi (modal damping
-        included) and Phi^T H Phi, ``n_modes x n_modes``.
+    viscous, hysteretic : numpy.ndarray
+        Phi^T C Phi (modal damping included) and Phi^T H Phi (zero in the rigid-body rows
+        and columns), ``n_modes x n_modes``.
     free : numpy.ndarray of bool
         The free (undamped) rigid-body modes of the basis, split off the eigenproblem.
     """
@@ -100,10 +100,25 @@ class StateSpace:
     basis: Modes
     matrices: DampingMatrices
     modal: ModalDamping | None
-    stiffness: np.ndarray
     viscous: np.ndarray
     hysteretic: np.ndarray
     free: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self, "viscous", "hysteretic", "free")
+
+    @cached_property
+    def stiffness(self) -> np.ndarray:
+        """Phi^T K Phi, zero in the rigid-body rows and columns (module docstring); computed
+        on first use (the classical roots need only the eigenvalues)."""
+        system, shapes = self.basis.system, np.asarray(self.basis.shapes)
+        k = system.dense()[0] if dense_products(system) else system.stiffness
+        k_q = shapes.T @ (k @ shapes)
+        k_q = (k_q + k_q.T) / 2
+        rigid = np.asarray(self.basis.rigid)
+        k_q[rigid, :] = k_q[:, rigid] = 0.0  # K r = 0 exactly
+        k_q.flags.writeable = False
+        return k_q
 
     @property
     def complete(self) -> bool:
@@ -148,15 +163,12 @@ class StateSpace:
 
 def state_space(basis: Modes, matrices: DampingMatrices,
                 modal_part: ModalDamping | None) -> StateSpace:
-    """The damped state space on ``basis``: the projected matrices now, the eigen-solution
-    :attr:`StateSpace.eigen` on first use."""
-    system = basis.system
-    shapes = np.asarray(basis.shapes)
-    k_q, c_q, h_q = _products(shapes, system, matrices, modal_part)
+    """The damped state space on ``basis``: the projected damping now, Phi^T K Phi and the
+    eigen-solution :attr:`StateSpace.eigen` on first use."""
+    c_q, h_q = _projected(np.asarray(basis.shapes), basis.system, matrices, modal_part)
     rigid = np.asarray(basis.rigid)
-    k_q[rigid, :] = k_q[:, rigid] = 0.0  # K r = 0 exactly (module docstring)
-    h_q[rigid, :] = h_q[:, rigid] = 0.0  # H r = sum eta_e K_e r = 0 too
+    h_q[rigid, :] = h_q[:, rigid] = 0.0  # H r = sum eta_e K_e r = 0, as K r
     scale = max(float(np.abs(c_q).max(initial=0.0)), 1e-300)
     free = rigid & (np.abs(c_q).max(axis=0, initial=0.0) <= FREE_TOL * scale)
-    return StateSpace(basis=basis, matrices=matrices, modal=modal_part, stiffness=k_q,
-                      viscous=c_q, hysteretic=h_q, free=free)
+    return StateSpace(basis=basis, matrices=matrices, modal=modal_part, viscous=c_q,
+                      hysteretic=h_q, free=free)

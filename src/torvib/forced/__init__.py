@@ -1,5 +1,5 @@
 """Damped steady-state forced response: vibratory torque and stress in every element, checks
-against limits, frequency response functions (dynamics.md 2-4)."""
+against limits, frequency response functions (dynamics.md sections 2-4)."""
 
 import lazy_loader as _lazy
 

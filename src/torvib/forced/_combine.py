@@ -1,4 +1,4 @@
-"""Combining the harmonic torques of an element (dynamics.md 3).
+"""Combining the harmonic torques of an element (dynamics.md section 3).
 
 - Excitations whose frequency lines coincide (same fixed part and slope over speed: two
   meshes of one frequency, a torque and a mesh harmonic at the same order) add as complex

@@ -6,7 +6,7 @@ correction of its mesh's torque:
 
 - a torque at a node: F = T(n_node) e^{i phase} at that node, at a fixed frequency or at
   ``order`` times the node's speed (speeds of the node it acts on);
-- a transmission error e_h of mesh harmonic h (dynamics.md 2): the load
+- a transmission error e_h of mesh harmonic h (dynamics.md section 2): the load
   k e_h cos(alpha) cos(beta) (r_p, s r_w) on the pinion and wheel DOFs at
   f = h z_p |n_p| / 60, and the mesh's pinion torque k (1 + i eta) cos(alpha) cos(beta) r_p
   delta with delta = cos(alpha) cos(beta) (r_p phi_p + s r_w phi_w) - e: the torque row
