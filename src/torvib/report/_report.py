@@ -194,7 +194,8 @@ def mode_shapes_section(ctx: Context) -> Section:
 
 
 def interference_section(ctx: Context) -> Section | None:
-    from ..plot.resonance import campbell_diagram, frequency_chart
+    from ..plot.campbell import campbell_diagram
+    from ..plot.resonance import frequency_chart
 
     if ctx.resonance is None:
         return None
