@@ -214,7 +214,8 @@ def meshes(ax, system: System, lay: Lanes) -> list[Any]:
         p, w = system.layout.mesh_dofs[name]
         if p is not None and w is not None:
             above.append(_mesh_between(ax, name, mesh, p, w, lay, gear_w))
-        else:
+        else:  # one gear, its mate on the frame (validation rejects both on the frame)
             dof = p if p is not None else w
+            assert dof is not None
             above.append(_mesh_on_frame(ax, name, mesh, dof, lay, gear_w))
     return above

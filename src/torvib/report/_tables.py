@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..fe._elements import mesh_block, shaft_element
+from ..plot._excitations import margin_text
 
 if TYPE_CHECKING:
     from ..analysis import Excitations, Modes, Resonance
@@ -156,8 +157,7 @@ def margin_rows(result: Resonance) -> list[dict]:
         rows.append({"mode": c.mode, "frequency": cell(c.frequency_hz, band),
                      "excitation": c.nearest_excitation,
                      "excitation_hz": cell(c.excitation_hz, f"{c.excitation_hz:.3f}"),
-                     "margin": cell(c.margin, "inside" if c.margin == 0
-                                    else f"{100 * c.margin:+.1f} %"),
+                     "margin": cell(c.margin, margin_text(c.margin)),
                      "ok": c.ok,
                      "dominant": ", ".join(f"{n} {100 * s:.0f} %" for n, s in c.dominant
                                            if s >= 0.005)})
