@@ -122,6 +122,32 @@ def _start(system, part_of) -> int:
     return 0
 
 
+def _turned(raw_part, entry: int | None, x0: float) -> tuple[np.ndarray, bool]:
+    """(axis positions, flipped) of a part that starts at ``x0``, a shaft turned so that the
+    node it is entered at (``entry``) lies at its near end."""
+    _, kind, dofs, local = raw_part
+    length = float(local[-1])
+    flipped = False
+    if entry is not None and kind == "shaft":
+        flipped = bool(local[list(dofs).index(entry)] > 0.5 * length)
+    return x0 + (length - local if flipped else local), flipped
+
+
+def _exits(links, part_of, k: int, dofs, x, placed) -> list[tuple[float, Link, int]]:
+    """(axis position, link, DOF beyond) of the links from part ``k`` to parts not placed
+    yet, in order along the part's axis."""
+    out = []
+    for link in links:
+        for here, there in ((link.a, link.b), (link.b, link.a)):
+            if here is None or there is None or part_of[here] != k:
+                continue
+            if part_of[there] in placed or part_of[there] == k:
+                continue
+            out.append((float(x[list(dofs).index(here)]), link, there))
+    out.sort(key=lambda item: item[0])
+    return out
+
+
 def power_path(system: System) -> Train:
     """Lay the parts of a train out along its power path from the driver.
 
@@ -136,8 +162,7 @@ def power_path(system: System) -> Train:
         the end, flagged ``reached=False``.
     """
     raw = _parts(system)
-    n_dof = system.n_dof
-    part_of = np.zeros(n_dof, dtype=int)
+    part_of = np.zeros(system.n_dof, dtype=int)
     for k, (_, _, dofs, _) in enumerate(raw):
         part_of[dofs] = k
     links = _links(system)
@@ -148,27 +173,15 @@ def power_path(system: System) -> Train:
     branches = [0]
 
     def place(k: int, entry: int | None, x0: float, branch: int, via, parent, reached=True):
+        """Place part k, then depth first its children, each after this part's end; the
+        first child continues this branch, every further one starts a new branch."""
         name, kind, dofs, local = raw[k]
-        length = float(local[-1])
-        flipped = False
-        if entry is not None and kind == "shaft":
-            flipped = bool(local[list(dofs).index(entry)] > 0.5 * length)
-        x = x0 + (length - local if flipped else local)
+        x, flipped = _turned(raw[k], entry, x0)
         placed[k] = Part(name, kind, dofs, local, x, flipped, branch, via, parent, reached)
         order.append(k)
-        # children: links from this part to parts not placed yet, along the part's axis
-        out = []
-        for link in links:
-            for here, there in ((link.a, link.b), (link.b, link.a)):
-                if here is None or there is None or part_of[here] != k:
-                    continue
-                if part_of[there] in placed or part_of[there] == k:
-                    continue
-                out.append((float(x[list(dofs).index(here)]), link, there))
-        out.sort(key=lambda item: item[0])
         end = float(np.max(x))
         first = True
-        for _, link, there in out:
+        for _, link, there in _exits(links, part_of, k, dofs, x, placed):
             child = int(part_of[there])
             if child in placed:  # reached meanwhile through another branch
                 continue

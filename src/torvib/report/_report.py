@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from ..model._types import Model
 from ._context import Context
@@ -99,6 +100,12 @@ def _environment():
                               lstrip_blocks=True)
 
 
+def _render(**page: Any) -> str:
+    """The report's page (``templates/report.html.j2``) with its inline CSS."""
+    css = (TEMPLATES / "report.css").read_text(encoding="utf-8")
+    return _environment().get_template("report.html.j2").render(css=css, **page)
+
+
 def _read(path: str | Path) -> tuple[Model, dict, str]:
     """(model, the file's data as read, SHA-256 of the file) of a model file."""
     import hashlib
@@ -171,8 +178,7 @@ def html_report(model: Model | str | Path, *, max_mode_shapes: int | None = None
     from datetime import UTC, datetime
 
     start = time.perf_counter()
-    source = sha = None
-    data = None
+    source = sha = data = None
     if isinstance(model, str | Path):
         source = str(model)
         model, data, sha = _read(model)
@@ -180,10 +186,8 @@ def html_report(model: Model | str | Path, *, max_mode_shapes: int | None = None
     sections = [s for s in (build(ctx) for build in SECTIONS) if s is not None]
     stamp = date or datetime.now(UTC).replace(microsecond=0).isoformat()
     version = _version()
-    css = (TEMPLATES / "report.css").read_text(encoding="utf-8")
-    html = _environment().get_template("report.html.j2").render(
-        title=model.name, source=source, sha256=sha, version=version, date=stamp,
-        sections=sections, css=css, notes=ctx.notes, figures=ctx.figures)
+    html = _render(title=model.name, source=source, sha256=sha, version=version, date=stamp,
+                   sections=sections, notes=ctx.notes, figures=ctx.figures)
     return Report(html=html, title=model.name, source=source, sha256=sha, version=version,
                   date=stamp, sections=tuple((s.id, s.title) for s in sections),
                   figures=tuple(f["caption"] for f in ctx.figures), notes=tuple(ctx.notes),
