@@ -8,7 +8,13 @@ helpers keep their words and legends one.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
 from ._common import KIND_COLORS, KIND_LABELS
+
+if TYPE_CHECKING:
+    from ..analysis import Resonance
 
 #: Shading of a margin band [f (1 - m), f (1 + m)] and of an excitation's band over the
 #: speed range.
@@ -16,14 +22,14 @@ MARGIN_ALPHA = 0.10
 BAND_ALPHA = 0.30
 
 
-def speed_title(result) -> str:
+def speed_title(result: Resonance) -> str:
     """The driver and its speed (or speed range) for a figure's title."""
     low, high = result.excitations.speed_range_rpm
     speed = f"{low:g} rpm" if low == high else f"{low:g}..{high:g} rpm"
     return f"{result.excitations.driver} at {speed}"
 
 
-def left_out_text(result) -> str:
+def left_out_text(result: Resonance) -> str:
     """A note of the modes the check left out (above the cut-off, rigid-body), or ''."""
     above = [x.mode for x in result.left_out if x.reason == "above the cut-off"]
     rigid = [x.mode for x in result.left_out if x.reason == "rigid-body mode"]
@@ -42,7 +48,8 @@ def margin_text(margin: float) -> str:
     return "inside" if margin == 0 else f"{100 * margin:+.1f} %"
 
 
-def legend_handles(result, *, speed_lines: bool, extra=()) -> list:
+def legend_handles(result: Resonance, *, speed_lines: bool,
+                   extra: Sequence[Any] = ()) -> list[Any]:
     """Legend entries for the excitation kinds drawn, their bands, and ``extra``.
 
     ``speed_lines``: the figure draws excitations over the speed (Campbell diagram), where

@@ -17,6 +17,8 @@ from ..model._types import GROUND
 from ._lanes import LANE, Lanes
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
     from ..fe import System
 
 SHAFT = "#34495e"
@@ -45,7 +47,7 @@ def _ends(system: System, between, kind: str, name: str) -> list:
             for r in between]
 
 
-def shafts(ax, system: System, lay: Lanes) -> list[Any]:
+def shafts(ax: Axes, system: System, lay: Lanes) -> list[Any]:
     """Every shaft section as a bar (bored ones with the bore dashed), diameters below."""
     from matplotlib.patches import Rectangle
 
@@ -78,7 +80,7 @@ def shafts(ax, system: System, lay: Lanes) -> list[Any]:
     return below
 
 
-def disks(ax, system: System, lay: Lanes) -> list[Any]:
+def disks(ax: Axes, system: System, lay: Lanes) -> list[Any]:
     """Disks on shafts and rigid bodies as blocks of size ~ J^(1/4), named above."""
     from matplotlib.patches import Rectangle
 
@@ -101,7 +103,7 @@ def disks(ax, system: System, lay: Lanes) -> list[Any]:
     return above
 
 
-def springs(ax, system: System, lay: Lanes) -> list[Any]:
+def springs(ax: Axes, system: System, lay: Lanes) -> list[Any]:
     """Springs and couplings as zigzags (to a hatched frame below where grounded)."""
     x, y_of, span = lay.x, lay.y, lay.span
     above = []
@@ -131,7 +133,7 @@ def springs(ax, system: System, lay: Lanes) -> list[Any]:
     return above
 
 
-def dampers(ax, system: System, lay: Lanes) -> list[Any]:
+def dampers(ax: Axes, system: System, lay: Lanes) -> list[Any]:
     """Dampers (issue 9) as dashpots below the lane, to the frame where one end is it."""
     from matplotlib.patches import Rectangle
 
@@ -206,7 +208,7 @@ def _mesh_on_frame(ax, name, mesh, dof: int, lay: Lanes, gear_w: float):
                    ha="left", va="center", fontsize=6.5, color=MESH, zorder=9)
 
 
-def meshes(ax, system: System, lay: Lanes) -> list[Any]:
+def meshes(ax: Axes, system: System, lay: Lanes) -> list[Any]:
     """Every gear mesh: its gears between the lanes of its shafts, or on the frame."""
     gear_w = 0.012 * lay.span
     above = []
