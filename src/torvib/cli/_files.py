@@ -5,10 +5,13 @@ Files are sacred:
 - every output path (``--json``, ``--plot``, ``-o``) is checked before the command starts
   its work: not empty, not a directory, a folder that exists and is writable, a suffix that
   says the format, not the input model, not another output of the same command;
-- an existing file is replaced only with ``--force``;
+- an existing file is replaced only with ``--force``, also one that appears after the check
+  (another program, or a second torvib writing the same new file): without ``--force`` the
+  name is taken at the moment of writing only where no file has it, and the command that
+  finds it taken stops with exit 2 naming the file;
 - a file is written to a temporary file in the same folder, flushed to disk, then renamed
-  over the target (:func:`os.replace`), so that an interrupted or failed write leaves the old
-  file (or none) and never a half-written one.
+  over the target (:func:`os.replace`) or linked to its free name, so that an interrupted
+  or failed write leaves the old file (or none) and never a half-written one.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError
-from ..model._reading._safe_io import write_atomic
+from ..model._reading import _safe_io
 
 __all__ = ["Output", "approved", "check_output", "check_outputs", "write_atomic"]
 
@@ -144,3 +147,33 @@ def approved(text: str) -> Output:
     target = check_output(text, flag="output", what="the output", suffixes=None)
     assert target is not None
     return target
+
+
+def _checked(path: str | Path) -> tuple[str, Output]:
+    """The checked target that writes to ``path``, with its name as the user gave it (checked
+    now if no target does)."""
+    for text, output in _APPROVED.items():
+        if output.path is not None and output.path == Path(path):
+            return text, output
+    return str(path), approved(str(path))
+
+
+def write_atomic(path: str | Path, write: _safe_io.Writer, *, binary: bool = False) -> None:
+    """Write an output file of the command atomically; replace a file only with --force.
+
+    The write of :func:`torvib.model._reading._safe_io.write_atomic`, with ``replace`` from
+    the target's check: without ``--force`` a file that has appeared since the check (made
+    by another program or another torvib) is kept.
+
+    Raises
+    ------
+    ModelError
+        The file exists now and --force was not given, or the write failed.
+    """
+    text, output = _checked(path)
+    try:
+        _safe_io.write_atomic(path, write, binary=binary, replace=output.force)
+    except FileExistsError:
+        raise ModelError(f"{output.flag} {text}: the file exists now (another program made it "
+                         f"after torvib checked the name) and is kept; add --force to replace "
+                         f"it") from None

@@ -4,10 +4,12 @@ Exit status: 0 success, 1 a check failed (``--strict``), 2 bad input (a
 :class:`~torvib.errors.ModelError` in the model file, an
 :class:`~torvib.errors.ArgumentError` in the arguments, an output file that cannot be
 written, a solver that does not converge on the model), with one message on stderr and no
-traceback; 130 interrupted (Ctrl-C). Any other exception is a bug of torvib and keeps its
-traceback.
+traceback; 130 interrupted (Ctrl-C), 143 terminated (SIGTERM), 129 hung up (SIGHUP), each
+with its temporary files removed (:mod:`torvib.cli._signals`). Any other exception is a bug
+of torvib and keeps its traceback.
 
-Every output file is checked before the command's work starts (:mod:`torvib.cli._files`).
+Every output file is checked before the command's work starts, and is written only where no
+file has appeared since, unless ``--force`` (:mod:`torvib.cli._files`).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import sys
 import warnings
 
 from ..errors import ArgumentError, ModelError, ModelWarning
-from . import _files, common
+from . import _files, _signals, common
 
 OWNER = {"modal": "modal", "check": "modal", "resonance": "resonance",
          "sensitivity": "sensitivity", "tune": "tune", "response": "response",
@@ -144,6 +146,14 @@ def _print_warnings(recorded) -> None:
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
+def _say(line: str) -> None:
+    """A last line on stderr, which may be gone (SIGHUP: the terminal was closed)."""
+    try:
+        print(line, file=sys.stderr)
+    except (OSError, ValueError):
+        pass
+
+
 def run(args: argparse.Namespace) -> int:
     """Check the outputs, run the command, print its warnings; exceptions propagate.
 
@@ -175,13 +185,17 @@ def run(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status (also used by the console script)."""
     try:
-        argv = sys.argv[1:] if argv is None else argv
-        parser = build_parser(argv)
-        args = parser.parse_args(argv)  # a usage error: one line, SystemExit(2)
-        return run(args)
+        with _signals.handled():  # SIGTERM and SIGHUP as Ctrl-C: temporary files removed
+            argv = sys.argv[1:] if argv is None else argv
+            parser = build_parser(argv)
+            args = parser.parse_args(argv)  # a usage error: one line, SystemExit(2)
+            return run(args)
     except KeyboardInterrupt:
-        print("torvib: interrupted", file=sys.stderr)
+        _say("torvib: interrupted")
         return 130
+    except _signals.Terminated as stop:
+        _say(f"torvib: terminated ({stop.name})")
+        return stop.status
     except BrokenPipeError:  # output piped into `head` and the like
         _silence_stdout()
         return 0

@@ -222,11 +222,14 @@ def tune_json(result: Tuning, tuned_file: str | None,
 
 
 def run_tune(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
     from .. import load
     from ..model._parameters import expand_groups
     from ..model._units import FRACTION
-    from ..model._writer import write_model, written_values
+    from ..model._writer import model_text, written_values
     from ..tuning._tune import tune
+    from ._files import write_atomic
     model = load(args.model)
 
     def progress(line: str) -> None:
@@ -251,7 +254,9 @@ def run_tune(args: argparse.Namespace) -> int:
                   f" ({'feasible' if result.feasible else 'NOT feasible: best compromise'}):\n"
                   + "\n".join(f"  {path}: {old} -> {new}"
                               for path, (old, new) in written.items()))
-        write_model(args.model, values, args.output, header=header, steps=steps)
+        suffix = Path(args.output).suffix.lower()  # -o: no file that appeared is replaced
+        write_atomic(args.output, model_text(args.model, values, suffix=suffix, header=header,
+                                             steps=steps))
     if args.json:
         write_json(tune_json(result, args.output, model), args.json)
     if args.json != "-":

@@ -4,12 +4,14 @@ Reading: a model file is checked for its suffix, its kind (a regular file: no di
 FIFO or device such as ``/dev/zero``) and its size before a byte is read, and is read with a
 bound; binary and UTF-16 files are named as such. Writing: to a temporary file in the
 target's folder, flushed to disk, then renamed over the target, so that a failed or
-interrupted write never leaves a half-written file.
+interrupted write never leaves a half-written file; or, where a file must not be replaced,
+linked to the target's name, which fails where that name exists at the moment of writing.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import stat
 from collections.abc import Callable
@@ -17,6 +19,10 @@ from pathlib import Path
 from typing import IO, Any
 
 from ...errors import ModelError
+from ._held import held, let_through
+
+Writer = str | Callable[[IO[Any]], object]
+"""What :func:`write_atomic` writes: a text, or a function that writes to the stream given."""
 
 MODEL_SUFFIXES = (".yaml", ".yml", ".toml", ".json")
 
@@ -104,21 +110,43 @@ def decode(data: bytes, *, source: str) -> str:
     return text
 
 
-def _mode_for_new_file() -> int:
+def _mode_for(path: Path, *, replace: bool) -> int:
+    """The permissions of the file written: a replaced file's own, else the umask's."""
+    if replace and path.is_file():
+        return path.stat().st_mode & 0o777
     umask = os.umask(0)
     os.umask(umask)
     return 0o666 & ~umask
 
 
-def write_atomic(path: str | Path, write: str | Callable[[IO[Any]], object], *,
-                 binary: bool = False) -> None:
-    """Write a file by ``write(stream)`` (or a ``str``) to a temporary file, then rename.
+def write_atomic(path: str | Path, write: Writer, *,
+                 binary: bool = False, replace: bool = True) -> None:
+    """Write a file by ``write(stream)`` (or a ``str``) to a temporary file, then place it.
 
     The temporary file sits in the target's folder (a rename within one file system is
-    atomic); an existing target keeps its permissions.
+    atomic) and is flushed to disk before it takes the target's name; an existing target
+    keeps its permissions. A stop signal of the command line (Ctrl-C, SIGTERM) cuts the
+    writing of the body but not the steps around it (:mod:`._held`): the temporary file is
+    always removed or placed.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+    write : str or callable
+        The text to write, or a function that writes the content to the stream it is given.
+    binary : bool, optional
+        The stream takes bytes (a figure), not text (UTF-8).
+    replace : bool, optional
+        Replace a file of that name (the default). With False the name is taken only where
+        no file has it at the moment of writing (a hard link, which fails where the name
+        exists, even as a dangling symbolic link): a file that appeared since any earlier
+        check is kept and FileExistsError raised.
 
     Raises
     ------
+    FileExistsError
+        ``replace=False`` and the name is taken (its ``filename`` is ``path``).
     ModelError
         The folder or the disk refuses the write (nothing is left behind).
     """
@@ -132,20 +160,66 @@ def write_atomic(path: str | Path, write: str | Callable[[IO[Any]], object], *,
     import tempfile  # 6 ms with shutil and random: paid by a command that writes a file
 
     folder = path.parent if str(path.parent) else Path(".")
-    try:
-        mode = path.stat().st_mode & 0o777 if path.is_file() else _mode_for_new_file()
-        fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise ModelError(f"cannot write '{path}': {exc.strerror}") from None
-    try:
-        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")) as stream:
-            write(stream)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.chmod(temporary, mode)
+    with held():  # a stop waits until the temporary file is placed or removed
+        try:
+            mode = _mode_for(path, replace=replace)
+            fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
+                                             dir=folder)
+        except OSError as exc:
+            raise ModelError(f"cannot write '{path}': {exc.strerror}") from None
+        try:
+            with let_through():  # the body may take long: a stop cuts it
+                _fill(fd, write, binary=binary)
+            os.chmod(temporary, mode)
+            _place(temporary, path, replace=replace)
+        except FileExistsError:
+            raise
+        except OSError as exc:
+            raise ModelError(f"cannot write '{path}': {exc.strerror or exc}") from None
+        finally:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(temporary)
+
+
+def _fill(fd: int, write: Callable[[IO[Any]], object], *, binary: bool) -> None:
+    """The temporary file's content, flushed to the disk."""
+    with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")) as stream:
+        write(stream)
+        stream.flush()
+        os.fsync(stream.fileno())
+
+
+_NO_HARD_LINKS = {errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.ENOSYS, errno.EMLINK}
+"""Errors of ``link`` on a file system without hard links (vfat, some FUSE mounts)."""
+
+
+def _place(temporary: str, path: Path, *, replace: bool) -> None:
+    """Give the temporary file the target's name: over any file, or only where none is."""
+    if replace:
         os.replace(temporary, path)
+        return
+    try:
+        os.link(temporary, path)  # the temporary name is removed by the caller
+    except FileExistsError:
+        raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), str(path)) from None
     except OSError as exc:
-        raise ModelError(f"cannot write '{path}': {exc.strerror or exc}") from None
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temporary)
+        if exc.errno not in _NO_HARD_LINKS:
+            raise
+        _claim_and_replace(temporary, path)
+
+
+def _claim_and_replace(temporary: str, path: Path) -> None:
+    """Without hard links: take the name with O_EXCL (exactly one creator wins), then rename
+    the temporary file over the empty file just made."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0),
+                     0o600)
+    except FileExistsError:
+        raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), str(path)) from None
+    os.close(fd)
+    try:
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(path)  # the empty claim is ours
+        raise
