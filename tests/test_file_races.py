@@ -101,6 +101,44 @@ def test_a_symlink_created_after_the_check_is_not_followed_or_replaced(model, tm
     assert target.is_symlink() and victim.read_text() == "precious"
 
 
+def fake_report(monkeypatch, appears=None):
+    """``torvib report`` without its work: an HTML text of its own and a PDF "printer" that
+    writes where it is told; ``appears`` is made by someone else while the report is built."""
+    from types import SimpleNamespace
+
+    def html_report(*args, **kwargs):
+        if appears is not None:
+            appears.write_text("someone else's PDF")
+        return SimpleNamespace(html="<html></html>", sections=(), figures=(),
+                               build_seconds=0.0, notes=())
+
+    def print_pdf(html, pdf):
+        pdf.write_bytes(b"%PDF-1.4 printed")
+
+    monkeypatch.setattr("torvib.report.html_report", html_report)
+    monkeypatch.setattr("torvib.report.print_pdf", print_pdf)
+
+
+def test_a_pdf_created_during_the_report_is_kept(model, tmp_path, capsys, monkeypatch):
+    pdf = tmp_path / "report.pdf"
+    fake_report(monkeypatch, appears=pdf)
+    assert main(["report", str(model), "-o", str(tmp_path / "report.html"), "--pdf"]) == 2
+    [line] = error_lines(capsys.readouterr().err)
+    assert f"--pdf {pdf}:" in line and "add --force to replace it" in line, line
+    assert pdf.read_text() == "someone else's PDF"
+    assert leftovers(tmp_path) == []
+
+
+def test_a_pdf_with_force_replaces_the_old_one(model, tmp_path, monkeypatch):
+    pdf = tmp_path / "report.pdf"
+    pdf.write_text("the old PDF")
+    fake_report(monkeypatch)
+    assert main(["report", str(model), "-o", str(tmp_path / "report.html"), "--pdf",
+                 "--force"]) == 0
+    assert pdf.read_bytes() == b"%PDF-1.4 printed"
+    assert leftovers(tmp_path) == []
+
+
 def test_write_atomic_without_replace_never_replaces(tmp_path):
     target = tmp_path / "result.txt"
     write_atomic(target, "first", replace=False)

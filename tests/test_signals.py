@@ -162,3 +162,40 @@ def test_the_handlers_are_restored_after_main(model, capsys):
     before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     assert main(["check", str(model)]) == 0
     assert {s: signal.getsignal(s) for s in before} == before
+
+
+def test_a_stop_inside_a_held_section_is_raised_at_its_end():
+    from torvib.model._reading._held import defer, held, let_through
+
+    steps = []
+    with pytest.raises(KeyboardInterrupt), held():
+        assert defer(KeyboardInterrupt())  # the handler's exception, kept
+        steps.append("after the stop")  # the section goes on to its end
+        with held():  # a nested section does not raise it: the outer one does
+            pass
+        steps.append("after the nested section")
+    assert steps == ["after the stop", "after the nested section"]
+    assert not defer(KeyboardInterrupt())  # no section runs: the handler raises at once
+    with pytest.raises(KeyboardInterrupt), held():
+        defer(KeyboardInterrupt())
+        with let_through():  # a part a stop may cut: a kept stop is raised on entry
+            steps.append("never")
+    assert "never" not in steps
+
+
+def test_a_held_section_of_another_thread_keeps_no_stop():
+    """Signal handlers run in the main thread only: a worker's write does not hold them."""
+    import threading
+
+    from torvib.model._reading._held import defer, held
+
+    seen = []
+
+    def worker():
+        with held():
+            seen.append(defer(KeyboardInterrupt()))
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    thread.join()
+    assert seen == [False]

@@ -75,6 +75,8 @@ def check_output(text: str | None, *, flag: str, what: str,
                  force: bool = False, stdout: bool = True) -> Output | None:
     """Check one output target before any work; return it (None where not asked for).
 
+    The target is remembered: :func:`write_atomic` to its path takes its flag and ``force``.
+
     Raises
     ------
     ModelError
@@ -84,7 +86,18 @@ def check_output(text: str | None, *, flag: str, what: str,
     if text is None:
         return None
     if text == "-" and stdout:
-        return Output(flag, None, force)
+        target = Output(flag, None, force)
+    else:
+        target = Output(flag, _checked_path(text, flag=flag, what=what, suffixes=suffixes,
+                                            inputs=inputs, others=others, force=force,
+                                            stdout=stdout), force)
+    _APPROVED[text] = target  # its write finds it: the flag for messages, --force
+    return target
+
+
+def _checked_path(text: str, *, flag: str, what: str, suffixes: Sequence[str] | None,
+                  inputs: Iterable[str | None], others: Iterable[tuple[str, Path | None]],
+                  force: bool, stdout: bool) -> Path:
     if not text.strip():
         raise ModelError(f"{flag}: an empty file name; give a file for {what}"
                          + (" or '-' for stdout" if stdout else ""))
@@ -113,7 +126,7 @@ def check_output(text: str | None, *, flag: str, what: str,
             raise ModelError(f"{flag} {text}: exists and is not a regular file")
         if not force:
             raise ModelError(f"{flag} {text}: the file exists; add --force to replace it")
-    return Output(flag, path, force)
+    return path
 
 
 def check_outputs(args: argparse.Namespace) -> None:
@@ -130,10 +143,8 @@ def check_outputs(args: argparse.Namespace) -> None:
             continue
         target = check_output(text, flag=flag, what=what, suffixes=suffixes, inputs=inputs,
                               others=seen, force=force, stdout=(dest == "json"))
-        if target is not None and text is not None:
-            _APPROVED[text] = target
-            if target.path is not None:
-                seen.append((flag, target.path))
+        if target is not None and target.path is not None:
+            seen.append((flag, target.path))
 
 
 def approved(text: str) -> Output:

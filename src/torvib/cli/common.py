@@ -167,15 +167,13 @@ def page_names(target: str, count: int) -> list[str]:
 def save_pages(figures: Sequence[Any], target: str) -> list[str]:
     """Save the pages of a plot (FILE.png, FILE-2.png, ...); return the file names."""
     from ..plot._common import close
-    from ._files import _APPROVED, check_output
+    from ._files import check_output
 
     names = page_names(target, len(figures))
     first = approved(target)
     for name in names[1:]:  # the further pages get the first page's checks (and --force)
-        checked = check_output(name, flag="--plot", what="a page of the plot", suffixes=None,
-                               force=first.force, stdout=False)
-        if checked is not None:
-            _APPROVED[name] = checked
+        check_output(name, flag="--plot", what="a page of the plot", suffixes=None,
+                     force=first.force, stdout=False)
     for figure, name in zip(figures, names, strict=True):
         try:
             save_figure(figure, name)

@@ -33,7 +33,7 @@ def add_parsers(subparsers: Any) -> None:
 
 
 def run_report(args: argparse.Namespace) -> int:
-    from ..report import html_report, print_pdf
+    from ..report import html_report
     from ._files import approved, check_output, write_atomic
 
     target = approved(args.output)
@@ -54,6 +54,22 @@ def run_report(args: argparse.Namespace) -> int:
     for note in result.notes:
         out(f"  note: {note}", args)
     if pdf is not None and pdf.path is not None:
-        print_pdf(target.path, pdf.path)
+        _print_pdf(target.path, pdf.path)
         out(f"PDF written to {pdf.path}", args)
     return 0
+
+
+def _print_pdf(html: Path, pdf: Path) -> None:
+    """Chromium prints into a folder of its own; the PDF then takes its name as every output
+    does (atomically; a file that appeared since the check is kept without --force)."""
+    import shutil
+    import tempfile
+
+    from ..report import print_pdf
+    from ._files import write_atomic
+
+    with tempfile.TemporaryDirectory(prefix="torvib-pdf-") as folder:
+        printed = Path(folder) / pdf.name
+        print_pdf(html, printed)
+        with printed.open("rb") as source:
+            write_atomic(pdf, lambda stream: shutil.copyfileobj(source, stream), binary=True)
