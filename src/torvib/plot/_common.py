@@ -123,6 +123,15 @@ def svg_text(fig: Any, *, salt: str) -> str:
     return text[text.index("<svg"):]
 
 
+def page_title(title: str, page: tuple[int, int] | None, rest: Sequence[int]) -> str:
+    """A paged figure's title: ``title, page i of n (modes a..b on further pages)``."""
+    if page is not None and page[1] > 1:
+        title += f", page {page[0]} of {page[1]}"
+    if rest:
+        title += f" (modes {rest[0]}..{rest[-1]} on further pages)"
+    return title
+
+
 def close(fig: Any) -> None:
     """Release a figure drawn for a file (pyplot keeps a reference otherwise)."""
     pyplot().close(fig)

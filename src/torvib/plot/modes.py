@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..model._refs import ElementRef
-from ._common import figure, settle, spread
+from ._common import figure, page_title, settle, spread
 from ._train import marks, power_path, referred, shape_nodes
 
 if TYPE_CHECKING:
@@ -200,12 +200,7 @@ def mode_shapes(modes: Modes, *, numbers: Sequence[int] | None = None,
     what = ("angle referred to the driver's speed, phi n_ref / n_i" if ratio is not None
             else "raw angle (not referred to one speed)")
     fig.supylabel(f"{what}, peak 1", fontsize=7.5)
-    title = f"{system.model.name}: mode shapes"
-    if page is not None and page[1] > 1:
-        title += f", page {page[0]} of {page[1]}"
-    if left:
-        title += f" (modes {left[0]}..{left[-1]} on further pages)"
-    fig.suptitle(title, fontsize=9.5)
+    fig.suptitle(page_title(f"{system.model.name}: mode shapes", page, left), fontsize=9.5)
     settle(fig, [(texts, "right", ())])
     return fig
 

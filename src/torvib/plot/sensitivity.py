@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._common import figure, settle
+from ._common import figure, page_title, settle
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -117,12 +117,8 @@ def sensitivity_bars(result: Sensitivity, *, numbers: Sequence[int] | None = Non
     fig.legend(handles=[Patch(color=_RAISE, label="S > 0: increasing p raises f"),
                         Patch(color=_LOWER, label="S < 0: increasing p lowers f")],
                loc="outside lower center", ncol=2, fontsize=7, frameon=False)
-    title = f"{result.modes.system.model.name}: sensitivities ({result.method})"
-    if page is not None and page[1] > 1:
-        title += f", page {page[0]} of {page[1]}"
-    if rest:
-        title += f" (modes {rest[0]}..{rest[-1]} on further pages)"
-    fig.suptitle(title, fontsize=9.5)
+    fig.suptitle(page_title(f"{result.modes.system.model.name}: sensitivities ({result.method})",
+                            page, rest), fontsize=9.5)
     settle(fig, [(texts, "updown", ())])
     return fig
 
