@@ -121,7 +121,11 @@ def test_frf_json_and_plot(tmp_path):
     assert main(["response", str(MILL), "--frf", "motor", "--frequencies", "1:300:50",
                  "--json", str(target), "--plot", str(plot)]) == 0
     data = json.loads(target.read_text())
-    assert data["input"] == "motor" and len(data["frequencies_hz"]) == 50
+    # the 50 frequencies of the grid and the damped natural frequencies within 1..300 Hz
+    # (issue 20: the grid gets them added), one list, ascending
+    natural = [m["frequency_hz"] for m in data["natural_frequencies"]]
+    assert data["input"] == "motor" and len(natural) == 5
+    assert data["frequencies_hz"] == sorted([*np.linspace(1, 300, 50), *natural])
     assert 0 <= data["residual_max"] <= 1e-10
     assert {"label", "receptance"} <= set(data["nodes"][0])
     assert {"name", "kind", "torque_per_unit_torque"} <= set(data["elements"][0])

@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .common import out, positive_int, save_figure, write_json
+from ..errors import ArgumentError
+from ._frf_tables import frf_json, frf_table
+from .common import out, positive_int, save_figure, unit_option, write_json
 
 if TYPE_CHECKING:
     from ..forced import FrequencyResponse, Response
+    from ..model._units import Kind
 
 
 def add_parsers(subparsers: Any) -> None:
@@ -25,15 +27,19 @@ def add_parsers(subparsers: Any) -> None:
         "status 1 with --strict when a check fails.")
     p.add_argument("model", metavar="MODEL", help="model file (.yaml, .toml or .json)")
     p.add_argument("--speeds", metavar="LOW:HIGH:N",
-                   help="driver speeds [rpm], e.g. 600:1000:401 (default: the operating "
-                   "range, 201 speeds, or the operating speed)")
+                   help="driver speeds, rpm where no unit is written, e.g. 600:1000:401 or "
+                   "600rpm:1000rpm:401 (default: the operating range, 201 speeds, or the "
+                   "operating speed)")
     p.add_argument("--frf", metavar="NODE",
                    help="frequency response to a unit harmonic torque at NODE")
     p.add_argument("--frequencies", metavar="LOW:HIGH:N",
-                   help="frequencies [Hz] of --frf, e.g. 1:500:1000")
+                   help="frequencies of --frf, Hz where no unit is written, e.g. 1:500:1000 "
+                   "or 1Hz:0.5kHz:1000; the damped natural frequencies in the range are "
+                   "added and the peaks refined between them")
     p.add_argument("--top", type=positive_int, metavar="N",
                    help="show only the N elements closest to their limits (default: all in "
-                   "the table, 6 in the plot)")
+                   "the table, 6 in the plot); with --frf the N largest peaks (default: all "
+                   "in the table; in the plot the driver, each disk, each mesh and spring)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="vibratory torque (or stress over limit) against speed, contributions "
@@ -43,21 +49,42 @@ def add_parsers(subparsers: Any) -> None:
     p.set_defaults(run=run_response)
 
 
-def _range(text: str, flag: str, *, what: str) -> tuple[float, float, int]:
-    from ..errors import ModelError
+_EXAMPLES = {"--speeds": "600:1000:401 or 600rpm:1000rpm:401",
+             "--frequencies": "1:500:1000 or 1Hz:500Hz:1000"}
+
+
+def _range(text: str, flag: str, kind: Kind) -> tuple[float, float, int]:
+    """LOW:HIGH:N of ``--speeds`` (rpm) or ``--frequencies`` (Hz): LOW and HIGH plain numbers
+    in those units or values with a unit (``100rpm``, ``2kHz``), N a whole number.
+
+    Raises
+    ------
+    ArgumentError
+        Naming the option, the value and what is wrong with it.
+    """
+    from ..forced._frf_grid import MAX_FREQUENCIES
 
     parts = text.split(":")
+    if len(parts) != 3 or not all(p.strip() for p in parts):
+        raise ArgumentError(f"{flag} {text}: expected LOW:HIGH:N, e.g. {_EXAMPLES[flag]}")
+    low, high = (unit_option(p.strip(), kind, flag) for p in parts[:2])
     try:
-        low, high, count = float(parts[0]), float(parts[1]), int(parts[2])
-        if len(parts) != 3:
-            raise ValueError
-    except (ValueError, IndexError):
-        raise ModelError(f"{flag} {text}: expected LOW:HIGH:N with {what}, e.g. "
-                         f"{'600:1000:401' if flag == '--speeds' else '1:500:1000'}") from None
-    if not (math.isfinite(low) and math.isfinite(high) and 0 <= low < high and count >= 2):
-        raise ModelError(f"{flag} {text}: need 0 <= LOW < HIGH and N >= 2")
-    if flag == "--frequencies" and low == 0:
-        raise ModelError(f"{flag} {text}: frequencies start above 0 Hz (0 Hz is static)")
+        count = int(parts[2])
+    except ValueError:
+        raise ArgumentError(f"{flag} {text}: N {parts[2].strip()!r} is not a whole number "
+                            f"(e.g. {_EXAMPLES[flag]})") from None
+    unit = "Hz" if flag == "--frequencies" else "rpm"
+    if flag == "--frequencies" and low <= 0:
+        raise ArgumentError(f"{flag} {text}: LOW {parts[0].strip()} is at or below 0 Hz; "
+                            f"frequencies start above 0 Hz (0 Hz is static)")
+    if low < 0:
+        raise ArgumentError(f"{flag} {text}: LOW {parts[0].strip()} is below 0 {unit}")
+    if not low < high:
+        raise ArgumentError(f"{flag} {text}: need LOW < HIGH, got {low:g}..{high:g} {unit}")
+    most = MAX_FREQUENCIES if flag == "--frequencies" else None
+    if count < 2 or (most is not None and count > most):
+        raise ArgumentError(f"{flag} {text}: N must be 2 or more"
+                            + (f" and at most {most:,}" if most else "") + f", not {count}")
     return low, high, count
 
 
@@ -185,37 +212,8 @@ def response_json(result: Response) -> dict[str, Any]:
     }
 
 
-def frf_json(result: FrequencyResponse) -> dict[str, Any]:
-    return {
-        "input": result.input,
-        "frequencies_hz": _floats(result.frequencies_hz),
-        "solver": result.solver,
-        "residual_max": _opt(result.residual_max),
-        "nodes": [{"label": label, "receptance": _floats(np.abs(result.receptance[i])),
-                   "phase_deg": _floats(np.degrees(np.angle(result.receptance[i])))}
-                  for i, label in enumerate(result.labels)],
-        "elements": [{"name": name, "kind": kind,
-                      "torque_per_unit_torque": _floats(result.torque_per_unit_torque[i])}
-                     for i, (name, kind) in enumerate(zip(result.element_names,
-                                                          result.element_kinds, strict=True))],
-    }
-
-
-def frf_table(result: FrequencyResponse, *, top: int | None = None) -> str:
-    f = result.frequencies_hz
-    lines = [f"frequency response to a unit torque at {result.input}, {f[0]:g}..{f[-1]:g} Hz "
-             f"({len(f)} frequencies)", f"  solver: {result.solver}", _residual_line(result),
-             "  element                      peak |T/T_in|  at Hz"]
-    order = np.argsort(-result.torque_per_unit_torque.max(axis=1))
-    for i in order[:top] if top else order:
-        k = int(np.argmax(result.torque_per_unit_torque[i]))
-        lines.append(f"  {result.element_names[i]:<28} {result.torque_per_unit_torque[i, k]:>13.4g}"
-                     f"  {f[k]:.4g}")
-    return "\n".join(lines)
-
-
 def _emit(args: argparse.Namespace, data: dict, table: Callable[[], str], figure: str,
-          result: object) -> None:
+          result: object, top: int | None) -> None:
     """--json, the table (unless the JSON goes to stdout), then --plot with the plot function
     ``figure`` of :mod:`torvib.plot` (imported only when a plot is asked for)."""
     if args.json:
@@ -225,27 +223,27 @@ def _emit(args: argparse.Namespace, data: dict, table: Callable[[], str], figure
     if args.plot:
         from .. import plot
 
-        save_figure(getattr(plot, figure)(result, top=args.top or 6), args.plot)
+        save_figure(getattr(plot, figure)(result, top=top), args.plot)
 
 
 def run_response(args: argparse.Namespace) -> int:
     from .. import load
     from ..errors import ModelError
     from ..forced import frf, response
+    from ..model import _units as units
 
-    model = load(args.model)
     if args.frf is not None or args.frequencies is not None:
         if args.frf is None or args.frequencies is None:
             raise ModelError("--frf NODE and --frequencies LOW:HIGH:N go together")
         if args.speeds is not None:
             raise ModelError("--speeds does not apply to --frf (give --frequencies)")
-        h = frf(model, args.frf, _range(args.frequencies, "--frequencies",
-                                        what="frequencies in Hz"))
-        _emit(args, frf_json(h), lambda: frf_table(h, top=args.top), "frf_plot", h)
+        frequencies = _range(args.frequencies, "--frequencies", units.FREQUENCY)
+        h = frf(load(args.model), args.frf, frequencies)
+        # the plot's default curves are the named ones (driver, disks, meshes, springs)
+        _emit(args, frf_json(h), lambda: frf_table(h, top=args.top), "frf_plot", h, args.top)
         return 0
-    speeds = None if args.speeds is None else _range(args.speeds, "--speeds",
-                                                    what="speeds in rpm")
-    result = response(model, speeds_rpm=speeds)
+    speeds = None if args.speeds is None else _range(args.speeds, "--speeds", units.SPEED)
+    result = response(load(args.model), speeds_rpm=speeds)
     _emit(args, response_json(result), lambda: response_table(result, top=args.top),
-          "response_plot", result)
+          "response_plot", result, args.top or 6)
     return 1 if args.strict and not result.passed else 0

@@ -2,12 +2,12 @@
 (lazy_loader.attach_stub reads the imports below; type checkers read them all)."""
 
 from ._frf import frf
+from ._frf_results import FrequencyResponse, FrfPeak
 from ._loads import HarmonicLoad
 from ._response import response
 from ._results import (
     Contribution,
     ElementResponse,
-    FrequencyResponse,
     LimitCheck,
     ResonanceCrossing,
     Response,
@@ -17,6 +17,7 @@ __all__ = [
     "Contribution",
     "ElementResponse",
     "FrequencyResponse",
+    "FrfPeak",
     "HarmonicLoad",
     "LimitCheck",
     "ResonanceCrossing",

@@ -167,35 +167,3 @@ class Response:
     def passed(self) -> bool:
         return all(c.ok for c in self.checks)
 
-
-@dataclass(frozen=True, eq=False)
-class FrequencyResponse:
-    """Receptance and element torques per unit harmonic torque at one node.
-
-    Attributes
-    ----------
-    input : str
-        The node loaded.
-    frequencies_hz : numpy.ndarray
-    labels : tuple of str
-        DOF labels.
-    receptance : numpy.ndarray
-        Complex ``n_dof x n_freq`` [rad/(N m)].
-    element_names, element_kinds : tuple of str
-    torque_per_unit_torque : numpy.ndarray
-        ``n_elements x n_freq``: largest |T| over each element's rows per unit torque [-].
-    solver : str
-        How Z(omega) x = F was solved (as :attr:`Response.solver`).
-    residual_max : float
-        The worst relative residual ||Z x - F|| / ||F|| [-] over the frequencies.
-    """
-
-    input: str
-    frequencies_hz: np.ndarray
-    labels: tuple[str, ...]
-    receptance: np.ndarray
-    element_names: tuple[str, ...]
-    element_kinds: tuple[str, ...]
-    torque_per_unit_torque: np.ndarray
-    solver: str
-    residual_max: float = float("nan")

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from ..model._refs import ElementRef
 from ._common import pyplot
 
 
@@ -91,29 +92,76 @@ def response_plot(result: Any, *, top: int = 6) -> Any:
     return fig
 
 
-def frf_plot(result: Any, *, top: int = 6) -> Any:
-    """Bode magnitude: every node's receptance and the torque per unit torque of the ``top``
-    elements with the largest peaks, against frequency (log scales)."""
-    plt = pyplot()
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.6))
+def _frf_elements(result, top: int | None) -> list[int]:
+    """The element curves of the FRF plot: the ``top`` largest peaks where given; else each
+    mesh and spring, or where there are none, the largest section of each shaft."""
+    peaks = np.array([p.value for p in result.element_peaks])
+    if top is not None:
+        return [int(i) for i in np.argsort(-peaks)[:top]]
+    kinds = result.element_kinds
+    chosen = [i for i, k in enumerate(kinds) if k in ("gear mesh", "spring")]
+    if chosen:
+        return chosen
+    best: dict[str, int] = {}
+    for i, name in enumerate(result.element_names):
+        shaft = ElementRef.parse(name).name
+        if shaft not in best or peaks[i] > peaks[best[shaft]]:
+            best[shaft] = i
+    return list(best.values()) or [int(i) for i in np.argsort(-peaks)[:6]]
+
+
+def _curve(ax, f, y, peak, i: int, label: str) -> None:
+    """One curve, its peak marked; every other one dashed, so that curves that coincide
+    (the two branches of a symmetric train) both show."""
+    style = {"color": f"C{i % 10}", "ls": "-" if i % 2 == 0 else "--", "lw": 1.2}
+    ax.loglog(f, y, label=label, **style)
+    if np.isfinite(peak.value) and peak.value > 0:
+        ax.plot([peak.frequency_hz], [peak.value], "o", ms=3, color=style["color"])
+
+
+def _natural_lines(ax, result) -> None:
+    """Dotted lines at the natural frequencies added to the sweep, with their mode numbers."""
     f = result.frequencies_hz
-    magnitude = np.abs(result.receptance)
-    order = np.argsort(-magnitude.max(axis=1))[:top]
-    for i in order:
-        left.loglog(f, magnitude[i], lw=1.2, label=result.labels[i])
-    left.set_xlabel("frequency [Hz]")
+    last = -np.inf
+    for n, x in zip(result.natural_modes, result.natural_frequencies_hz, strict=True):
+        ax.axvline(x, color="0.6", lw=0.6, ls=":")
+        if np.log10(x) - last > 0.02 * np.log10(f[-1] / f[0]):  # labels too close: left out
+            ax.text(x, 1.005, str(n), fontsize=6, ha="center", va="bottom", color="0.35",
+                    transform=ax.get_xaxis_transform())
+            last = np.log10(x)
+
+
+def frf_plot(result: Any, *, top: int | None = None) -> Any:
+    """Bode magnitude against frequency (log scales): the receptance of the named nodes (the
+    driver, each disk, the loaded node) and the torque per unit torque of each mesh and
+    spring (the ``top`` largest elements where given), refined peaks marked, the natural
+    frequencies added to a sweep dotted with their mode numbers."""
+    plt = pyplot()
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12.5, 5.2))
+    f = result.frequencies_hz
+    for i, peak in enumerate(result.node_peaks):
+        label = result.named_nodes[peak.name]
+        _curve(left, f, np.abs(result.receptance[result.labels.index(label)]), peak, i,
+               peak.name if label == peak.name else f"{peak.name} ({label})")
     left.set_ylabel("receptance |x / T| [rad/(N*m)]")
-    left.set_title(f"receptance, unit torque at {result.input} ({top} largest)", fontsize=9)
-    left.legend(fontsize=7, frameon=False)
-    torque = result.torque_per_unit_torque
-    order = np.argsort(-torque.max(axis=1))[:top]
-    for i in order:
-        right.loglog(f, torque[i], lw=1.2, label=result.element_names[i])
-    right.set_xlabel("frequency [Hz]")
+    left.set_title(f"receptance, unit torque at {result.input}", fontsize=9, pad=12)
+    for k, i in enumerate(_frf_elements(result, top)):
+        _curve(right, f, result.torque_per_unit_torque[i], result.element_peaks[i], k,
+               result.element_names[i])
     right.set_ylabel("element torque / input torque [-]")
-    right.set_title("element torques per unit torque", fontsize=9)
-    right.legend(fontsize=7, frameon=False)
+    right.set_title("element torques per unit torque" + ("" if top is None else
+                                                         f" ({top} largest)"), fontsize=9,
+                    pad=12)
     for ax in (left, right):
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_xlim(f[0], f[-1])
         ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        _natural_lines(ax, result)
+        ax.plot([], [], "o", ms=3, color="0.3", label="peak" + (" (refined)" if result.refined
+                                                                else ""))
+        if len(result.natural_modes):
+            ax.plot([], [], color="0.6", lw=0.6, ls=":", label="natural frequency (mode)")
+        ax.legend(fontsize=7, frameon=False, loc="upper left", bbox_to_anchor=(0.0, -0.12),
+                  ncol=3)
     fig.tight_layout()
     return fig
