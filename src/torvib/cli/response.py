@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -67,6 +68,13 @@ def _range(text: str, flag: str, kind: Kind) -> tuple[float, float, int]:
     parts = text.split(":")
     if len(parts) != 3 or not all(p.strip() for p in parts):
         raise ArgumentError(f"{flag} {text}: expected LOW:HIGH:N, e.g. {_EXAMPLES[flag]}")
+    for end, part in zip(("LOW", "HIGH"), parts[:2], strict=False):
+        try:
+            number = float(part)
+        except ValueError:
+            continue  # a value with a unit: read below
+        if not math.isfinite(number):
+            raise ArgumentError(f"{flag} {text}: {end} {part.strip()} is not a finite number")
     low, high = (unit_option(p.strip(), kind, flag) for p in parts[:2])
     try:
         count = int(parts[2])
