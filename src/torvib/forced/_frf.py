@@ -20,7 +20,7 @@ from ..fe._assembly import System
 from ..model._origin import located
 from ..model._types import Model
 from ._engine import Engine
-from ._frf_grid import asked, natural_modes, refuse_exact, refuse_undamped, with_natural
+from ._frf_grid import Asked, asked, natural_modes, refuse_exact, refuse_undamped, with_natural
 from ._frf_results import FrequencyResponse, FrfPeak
 from ._inputs import system_of
 from ._peaks import refine as refine_maxima
@@ -45,11 +45,13 @@ def named_nodes(system: System, node: str) -> dict[str, int]:
 
 
 class _Curves:
-    """The element torques and named receptances per unit torque at ``dof``, at any
-    frequency (cached: the peak searches of several curves share their first steps)."""
+    """The element torques and the named nodes' receptances (``named``: name -> DOF) per unit
+    torque at ``dof``, at any frequency (cached: the peak searches of several curves share
+    their first steps)."""
 
-    def __init__(self, engine: Engine, dof: int, named: list[int]) -> None:
-        self.engine, self.dof, self.named = engine, dof, named
+    def __init__(self, engine: Engine, dof: int, named: dict[str, int]) -> None:
+        self.engine, self.dof, self.names = engine, dof, named
+        self.named = list(named.values())
         self._cache: dict[float, np.ndarray] = {}
 
     def solve(self, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -95,6 +97,46 @@ def _warn_incomplete(engine: Engine, high: float) -> None:
             f"modes are undamped); give n_modes to compute more"), stacklevel=3)
 
 
+def _frequencies(engine: Engine, dof: int, node: str, wanted: Asked, refined: bool
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(frequencies to solve [Hz], mode numbers and natural frequencies added [Hz]): where
+    ``refined``, those of the modes in range that have damping, after refusing an undamped
+    mode that ``node`` excites; and any frequency on an undamped mode refused."""
+    f = wanted.values
+    numbers, added = np.zeros(0, dtype=int), np.zeros(0)
+    if refined:
+        low, high = wanted.sweep or (float(f.min()), float(f.max()))
+        found = natural_modes(engine, dof, low, high)
+        refuse_undamped(found, node, (low, high), engine.undamped)
+        numbers, added = found.numbers[~found.undamped], found.frequency_hz[~found.undamped]
+        f = with_natural(f if wanted.sweep else np.unique(f), added)
+        _warn_incomplete(engine, high)
+    refuse_exact(f, natural_modes(engine, dof, float(f.min()), float(f.max()), damped=False))
+    return f, numbers, added
+
+
+def _result(curves: _Curves, node: str, f: np.ndarray, refined: bool, numbers: np.ndarray,
+            added: np.ndarray) -> FrequencyResponse:
+    """The response at ``f`` [Hz] with every curve's peak (refined between the frequencies
+    where ``refined``), the modes ``numbers`` and natural frequencies ``added`` [Hz]."""
+    engine, named = curves.engine, curves.names
+    system = engine.system
+    x, torque = curves.solve(f)
+    best, where = _peaks(f, curves.values(x, torque), curves.at if refined else None)
+    names = tuple(system.element_names[e] for e in engine.elements)
+    peaks = [FrfPeak(n, float(v), float(w))
+             for n, v, w in zip([*names, *named], best, where, strict=True)]
+    return FrequencyResponse(
+        input=node, frequencies_hz=f, labels=system.dof_labels, receptance=x,
+        element_names=names, element_kinds=tuple(system.layout.kinds[e] for e in engine.elements),
+        torque_per_unit_torque=torque, solver=engine.solver_text,
+        residual_max=engine.log.residual_max, natural_frequencies_hz=added,
+        natural_modes=tuple(int(n) for n in numbers), undamped=engine.undamped,
+        named_nodes={name: system.dof_labels[d] for name, d in named.items()},
+        element_peaks=tuple(peaks[:len(names)]), node_peaks=tuple(peaks[len(names):]),
+        refined=refined)
+
+
 @located
 def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
         method: str = "auto", n_modes: int | None = None,
@@ -134,29 +176,24 @@ def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
     Raises
     ------
     ModelError
-        ``node`` names no node of the model; a sweep over the natural frequency of an
-        undamped mode that ``node`` excites (its receptance is infinite); a frequency on
-        the natural frequency of an undamped mode.
+        No such node; a sweep over, or a frequency on, the natural frequency of an undamped
+        mode that ``node`` excites (its receptance is infinite).
     ArgumentError
-        A frequency not finite or at or below 0 Hz; a sweep without 0 < low < high or with n
-        not a whole number from 2 to 100,000.
+        A frequency not finite or at or below 0 Hz; a bad sweep (low, high, n).
 
     Examples
     --------
-    One inertia J = 2 kg m^2 on a spring k = 8e5 N m/rad with loss factor 0.05: at its
-    natural frequency k |x| / T = 1 / eta.
+    One inertia J = 2 kg m^2 on a spring k = 8e5 N m/rad, loss factor 0.05: at its natural
+    frequency k |x| / T = 1 / eta.
 
-    >>> import math
     >>> model = torvib.model_from_dict({"name": "one", "disks": {"j": {"inertia": 2.0}},
     ...     "springs": {"k": {"between": ["j", "ground"], "stiffness": 8e5,
     ...                       "loss_factor": 0.05}}})
-    >>> f_n = math.sqrt(8e5 / 2.0) / (2 * math.pi)
-    >>> h = torvib.frf(model, "j", [f_n])
+    >>> h = torvib.frf(model, "j", [(8e5 / 2.0) ** 0.5 / (2 * 3.141592653589793)])
     >>> f"{8e5 * abs(h.receptance[0, 0]):.6g}", h.residual_max < 1e-10
     ('20', True)
 
-    A sweep of the mill from its motor finds the first mode's peak, 50.0 torques per unit
-    torque in the intermediate shaft, between grid frequencies 0.5 Hz apart:
+    A sweep of the mill finds the first peak between frequencies 0.5 Hz apart:
 
     >>> mill = torvib.load("examples/mill-side-drive.yaml")
     >>> h = torvib.frf(mill, "motor", (1.0, 20.0, 39))
@@ -168,32 +205,7 @@ def frf(system_or_model: System | Model, node: str, frequencies_hz: Any, *,
     dof = system.nodes.resolve(node, path="--frf")
     wanted = asked(frequencies_hz)
     engine = Engine(system, method=method, n_modes=n_modes, need_loads=False)
-    f = wanted.values
     refined = wanted.sweep is not None if refine is None else bool(refine)
-    numbers = np.zeros(0, dtype=int)
-    added = np.zeros(0)
-    if refined:
-        low, high = wanted.sweep or (float(f.min()), float(f.max()))
-        found = natural_modes(engine, dof, low, high)
-        refuse_undamped(found, node, (low, high), engine.undamped)
-        numbers, added = found.numbers[~found.undamped], found.frequency_hz[~found.undamped]
-        f = with_natural(f if wanted.sweep else np.unique(f), added)
-        _warn_incomplete(engine, high)
-    refuse_exact(f, natural_modes(engine, dof, float(f.min()), float(f.max()), damped=False))
+    f, numbers, added = _frequencies(engine, dof, node, wanted, refined)
     named = named_nodes(system, node)
-    curves = _Curves(engine, dof, list(named.values()))
-    x, torque = curves.solve(f)
-    best, where = _peaks(f, curves.values(x, torque), curves.at if refined else None)
-    names = tuple(system.element_names[e] for e in engine.elements)
-    kinds = tuple(system.layout.kinds[e] for e in engine.elements)
-    peaks = [FrfPeak(n, float(v), float(w))
-             for n, v, w in zip([*names, *named], best, where, strict=True)]
-    return FrequencyResponse(
-        input=node, frequencies_hz=f, labels=system.dof_labels, receptance=x,
-        element_names=names, element_kinds=kinds, torque_per_unit_torque=torque,
-        solver=engine.solver_text, residual_max=engine.log.residual_max,
-        natural_frequencies_hz=added, natural_modes=tuple(int(n) for n in numbers),
-        undamped=engine.undamped,
-        named_nodes={name: system.dof_labels[d] for name, d in named.items()},
-        element_peaks=tuple(peaks[:len(names)]), node_peaks=tuple(peaks[len(names):]),
-        refined=refined)
+    return _result(_Curves(engine, dof, named), node, f, refined, numbers, added)
