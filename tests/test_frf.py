@@ -163,6 +163,20 @@ def test_mill_readme_sweep_finds_the_first_peak():
     assert curve[i] == pytest.approx(at, rel=1e-8)
 
 
+def test_frequencies_given_one_by_one_are_kept_unless_refined():
+    # an array is evaluated as given; refine=True adds the damped natural frequency between
+    # its ends and finds the peak, as a sweep does (the closed form of the first test)
+    zeta = 0.02
+    given = [0.5 * F_N, 1.5 * F_N]
+    h = torvib.frf(one_inertia(), "j", given)
+    assert list(h.frequencies_hz) == given and not h.refined and not h.natural_modes
+    assert h.element_peaks[0].value == pytest.approx(h.torque_per_unit_torque[0].max())
+    r = torvib.frf(one_inertia(), "j", given, refine=True)
+    assert r.refined and r.natural_modes == (1,) and len(r.frequencies_hz) == 3
+    assert r.element_peaks[0].value == pytest.approx(1 / (2 * zeta * math.sqrt(1 - zeta**2)),
+                                                     rel=1e-10)
+
+
 # -- an undamped resonance -----------------------------------------------------------------
 
 

@@ -95,7 +95,7 @@ def response_plot(result: Any, *, top: int = 6) -> Any:
 def _frf_elements(result, top: int | None) -> list[int]:
     """The element curves of the FRF plot: the ``top`` largest peaks where given; else each
     mesh and spring, or where there are none, the largest section of each shaft."""
-    peaks = np.array([p.value for p in result.element_peaks])
+    peaks = result.torque_per_unit_torque.max(axis=1, initial=0.0)
     if top is not None:
         return [int(i) for i in np.argsort(-peaks)[:top]]
     kinds = result.element_kinds
@@ -111,11 +111,11 @@ def _frf_elements(result, top: int | None) -> list[int]:
 
 
 def _curve(ax, f, y, peak, i: int, label: str) -> None:
-    """One curve, its peak marked; every other one dashed, so that curves that coincide
-    (the two branches of a symmetric train) both show."""
+    """One curve, its peak (None: not known) marked; every other one dashed, so that curves
+    that coincide (the two branches of a symmetric train) both show."""
     style = {"color": f"C{i % 10}", "ls": "-" if i % 2 == 0 else "--", "lw": 1.2}
     ax.loglog(f, y, label=label, **style)
-    if np.isfinite(peak.value) and peak.value > 0:
+    if peak is not None and np.isfinite(peak.value) and peak.value > 0:
         ax.plot([peak.frequency_hz], [peak.value], "o", ms=3, color=style["color"])
 
 
@@ -146,8 +146,8 @@ def frf_plot(result: Any, *, top: int | None = None) -> Any:
     left.set_ylabel("receptance |x / T| [rad/(N*m)]")
     left.set_title(f"receptance, unit torque at {result.input}", fontsize=9, pad=12)
     for k, i in enumerate(_frf_elements(result, top)):
-        _curve(right, f, result.torque_per_unit_torque[i], result.element_peaks[i], k,
-               result.element_names[i])
+        peak = result.element_peaks[i] if result.element_peaks else None
+        _curve(right, f, result.torque_per_unit_torque[i], peak, k, result.element_names[i])
     right.set_ylabel("element torque / input torque [-]")
     right.set_title("element torques per unit torque" + ("" if top is None else
                                                          f" ({top} largest)"), fontsize=9,
