@@ -18,6 +18,7 @@ import torvib
 from torvib import ArgumentError, ModelError, ModelWarning
 from torvib.cli import main
 from torvib.fe import damping_matrices
+from torvib.model._refs import ElementRef
 
 from .conftest import MILL
 
@@ -335,6 +336,11 @@ def test_default_outputs_are_named_driver_disks_meshes():
     elements = [line.get_label() for line in right.get_lines()
                 if not line.get_label().startswith("_")]
     assert elements[:9] == [*model.springs, *model.gear_meshes]
+    # then each shaft by its section with the largest peak
+    shafts = elements[9:len(elements) - 2]  # the legend's two markers last
+    assert [ElementRef.parse(n).name for n in shafts] == list(model.shafts)
+    largest = h.element_names[int(np.argmax(h.torque_per_unit_torque.max(axis=1)))]
+    assert largest in shafts
     import matplotlib.pyplot as plt
 
     plt.close(fig)

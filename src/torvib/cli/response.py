@@ -40,7 +40,7 @@ def add_parsers(subparsers: Any) -> None:
     p.add_argument("--top", type=positive_int, metavar="N",
                    help="show only the N elements closest to their limits (default: all in "
                    "the table, 6 in the plot); with --frf the N largest peaks (default: all "
-                   "in the table; in the plot the driver, each disk, each mesh and spring)")
+                   "in the table; in the plot the driver, each disk, each spring, mesh and shaft)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="vibratory torque (or stress over limit) against speed, contributions "
@@ -247,7 +247,7 @@ def run_response(args: argparse.Namespace) -> int:
             raise ModelError("--speeds does not apply to --frf (give --frequencies)")
         frequencies = _range(args.frequencies, "--frequencies", units.FREQUENCY)
         h = frf(load(args.model), args.frf, frequencies)
-        # the plot's default curves are the named ones (driver, disks, meshes, springs)
+        # the plot's default curves are the named ones (driver, disks; springs, meshes, shafts)
         _emit(args, frf_json(h), lambda: frf_table(h, top=args.top), "frf_plot", h, args.top)
         return 0
     speeds = None if args.speeds is None else _range(args.speeds, "--speeds", units.SPEED)

@@ -94,20 +94,20 @@ def response_plot(result: Any, *, top: int = 6) -> Any:
 
 def _frf_elements(result, top: int | None) -> list[int]:
     """The element curves of the FRF plot: the ``top`` largest peaks where given; else each
-    mesh and spring, or where there are none, the largest section of each shaft."""
+    spring and mesh, then each shaft by its section with the largest peak (so that the
+    largest torque is never left out)."""
     peaks = result.torque_per_unit_torque.max(axis=1, initial=0.0)
     if top is not None:
         return [int(i) for i in np.argsort(-peaks)[:top]]
     kinds = result.element_kinds
-    chosen = [i for i, k in enumerate(kinds) if k in ("gear mesh", "spring")]
-    if chosen:
-        return chosen
+    chosen = [i for i, k in enumerate(kinds) if k in ("spring", "gear mesh")]
     best: dict[str, int] = {}
     for i, name in enumerate(result.element_names):
-        shaft = ElementRef.parse(name).name
-        if shaft not in best or peaks[i] > peaks[best[shaft]]:
-            best[shaft] = i
-    return list(best.values()) or [int(i) for i in np.argsort(-peaks)[:6]]
+        if kinds[i] == "shaft section":
+            shaft = ElementRef.parse(name).name
+            if shaft not in best or peaks[i] > peaks[best[shaft]]:
+                best[shaft] = i
+    return chosen + list(best.values())
 
 
 def _curve(ax, f, y, peak, i: int, label: str) -> None:
@@ -133,8 +133,8 @@ def _natural_lines(ax, result) -> None:
 
 def frf_plot(result: Any, *, top: int | None = None) -> Any:
     """Bode magnitude against frequency (log scales): the receptance of the named nodes (the
-    driver, each disk, the loaded node) and the torque per unit torque of each mesh and
-    spring (the ``top`` largest elements where given), refined peaks marked, the natural
+    driver, each disk, the loaded node) and the torque per unit torque of each spring, mesh
+    and shaft (the ``top`` largest elements where given), refined peaks marked, the natural
     frequencies added to a sweep dotted with their mode numbers."""
     plt = pyplot()
     fig, (left, right) = plt.subplots(1, 2, figsize=(12.5, 5.2))
