@@ -112,8 +112,10 @@ def _frf_elements(result, top: int | None) -> list[int]:
 
 def _curve(ax, f, y, peak, i: int, label: str) -> None:
     """One curve, its peak (None: not known) marked; every other one dashed, so that curves
-    that coincide (the two branches of a symmetric train) both show."""
-    style = {"color": f"C{i % 10}", "ls": "-" if i % 2 == 0 else "--", "lw": 1.2}
+    that coincide (the two branches of a symmetric train) both show, and no two of the
+    first 40 alike (10 colours, then the styles shift)."""
+    dashes = ("-", "--", "-.", ":")[(i + i // 10) % 2 + 2 * (i // 20 % 2)]
+    style = {"color": f"C{i % 10}", "ls": dashes, "lw": 1.2}
     ax.loglog(f, y, label=label, **style)
     if peak is not None and np.isfinite(peak.value) and peak.value > 0:
         ax.plot([peak.frequency_hz], [peak.value], "o", ms=3, color=style["color"])
