@@ -221,3 +221,15 @@ def test_an_until_met_before_the_first_sample(tmp_path):
     assert run.stopped_by == "until"
     assert 0 < run.final_time_s < 1e-3  # before the first sample of the default step
     assert run.times[-1] == pytest.approx(run.final_time_s)
+
+
+def test_a_ramp_starting_beside_a_sample(tmp_path, capsys):
+    # The surge ramp moved to 0.013 s: its start lies a rounding error before the sample
+    # 13 x 1 ms, where the peak refinement re-integrates; that window held 42 states for 41
+    # times and the command ended in a broadcast traceback (issue 20: any ramp crashed)
+    path = _write(tmp_path, "surge: {at: hp_shaft.impeller, start: 0.2 s",
+                  "surge: {at: hp_shaft.impeller, start: 0.013 s")
+    assert main(["transient", str(path), "--case", "load_step", "--duration", "0.1 s",
+                 "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["final_time_s"] == pytest.approx(0.1)

@@ -119,8 +119,15 @@ def integrate(eq: Equations, solver: Solver, t0: float, t1: float, z0: np.ndarra
               samples: np.ndarray, until: Callable[[float, np.ndarray], float] | None = None,
               progress: Callable[[float], None] | None = None,
               ) -> tuple[np.ndarray, np.ndarray, float | None]:
-    """States at ``samples`` (within [t0, t1]); stops early where ``until(t, z)`` crosses
-    zero upwards. Returns (times, states, stop time or None)."""
+    """States at ``samples`` (increasing, within [t0, t1]): one state per sample, at its
+    own time; stops early where ``until(t, z)`` crosses zero upwards. Returns (times,
+    states, stop time or None).
+
+    The run is integrated piecewise between the breakpoints of the torques; each sample
+    belongs to the piece that ends at or after it (a sample on a breakpoint to the piece
+    before it), so that a sample a rounding error away from a breakpoint is neither lost
+    nor doubled.
+    """
     from scipy.integrate import solve_ivp
 
     edges = [t0] + [b for b in eq.sources.breakpoints if t0 < b < t1] + [t1]
@@ -133,12 +140,13 @@ def integrate(eq: Equations, solver: Solver, t0: float, t1: float, z0: np.ndarra
     events = None if until is None else [_event(until)]
     options = {"jac": _jacobian(eq)} if solver.method == "Radau" else {}
     for a, b in zip(edges[:-1], edges[1:], strict=True):
-        inside = samples[(samples > a) & (samples < b)]
-        at_end = np.any(np.abs(samples - b) <= 1e-9 * max(abs(b), 1e-12))
+        wanted = samples[(samples > a) & (samples <= b)]
+        # the piece's end is integrated to in any case: the next piece starts from it
+        t_eval = wanted if len(wanted) and wanted[-1] == b else np.append(wanted, b)
         # an overflow inside the solver's own steps shows as a non-finite state at the
         # next call of rhs, which stops the run with a ModelError: no warnings as well
         with np.errstate(over="ignore", invalid="ignore"):
-            sol = solve_ivp(rhs, (a, b), z, method=solver.method, t_eval=np.append(inside, b),
+            sol = solve_ivp(rhs, (a, b), z, method=solver.method, t_eval=t_eval,
                             rtol=solver.rtol, atol=solver.atol, events=events, **options)
         if sol.status == -1:
             raise ModelError(f"the integration failed after t = {a:g} s: {sol.message}",
@@ -149,12 +157,12 @@ def integrate(eq: Equations, solver: Solver, t0: float, t1: float, z0: np.ndarra
         y_sol = np.asarray(sol.y, dtype=float).reshape(len(z), len(t_sol))
         if sol.status == 1:  # the `until` event
             t_stop = float(sol.t_events[0][0])
-            times.append(np.append(t_sol, t_stop))
-            states.append(np.vstack([y_sol.T, sol.y_events[0][0][None, :]]))
+            keep = min(len(t_sol), len(wanted))
+            times.append(np.append(t_sol[:keep], t_stop))
+            states.append(np.vstack([y_sol.T[:keep], sol.y_events[0][0][None, :]]))
             return np.concatenate(times), np.concatenate(states), t_stop
-        keep = len(t_sol) if at_end else len(t_sol) - 1
-        times.append(t_sol[:keep])
-        states.append(y_sol.T[:keep])
+        times.append(t_sol[:len(wanted)])
+        states.append(y_sol.T[:len(wanted)])
         z = y_sol[:, -1]
         if progress is not None:
             progress(b)
@@ -246,11 +254,14 @@ def tolerances(sources: Sources, phi_f: np.ndarray, values: np.ndarray, rigid: n
 
 
 def output_samples(t_end: float, step: float) -> np.ndarray:
-    """The output times 0, step, 2 step, ... and ``t_end`` [s]."""
+    """The output times 0, step, 2 step, ... and ``t_end`` [s] (the last one exactly
+    ``t_end``, also where a multiple of ``step`` meets it to rounding)."""
     n = int(np.floor(t_end / step + 1e-9))
     times = np.arange(n + 1) * step
-    if t_end - times[-1] > 1e-9 * step:
+    if n == 0 or t_end - times[-1] > 1e-9 * step:
         times = np.append(times, t_end)
+    else:
+        times[-1] = t_end
     return times
 
 

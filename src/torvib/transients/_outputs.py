@@ -147,8 +147,8 @@ def windows(eq: Equations, solver: Solver, setup: Setup, out: ElementTorques,
         if b <= a:
             return None
         grid = np.linspace(a, b, WINDOW_POINTS)
+        # one state per grid point (integrate), a breakpoint inside the window or not
         _, zs, _ = integrate(eq, solver, a, b, states[max(k - 1, 0)], grid)
-        grid = grid[:len(zs)]
         qs, vs = eq.angles(grid, zs), zs[:, r:2 * r]
         fs = forced_torques(eq, phi_f, grid, qs, vs)
         return Window(times=grid, torques=out.at(qs, vs, fs), driver_rpm=vs @ driver_row / RPM)
