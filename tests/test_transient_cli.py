@@ -109,6 +109,11 @@ BAD = [
      "transient.events.switch_on.amplitudes", "101 values: at most 100"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
+    # a fault after the end of its 1.5 s run was dropped: the case's checks passed on the
+    # steady state (issue 20)
+    ("event after the run", "fault: {at: motor, start: 0.1 s", "fault: {at: motor, start: 2 s",
+     "transient.cases.short_circuit.events.fault.start",
+     "starts at 2 s, at or after the end of the run (1.5 s): it would never act"),
 ]
 
 
@@ -233,3 +238,57 @@ def test_a_ramp_starting_beside_a_sample(tmp_path, capsys):
                  "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["final_time_s"] == pytest.approx(0.1)
+
+
+UNTIL_FIRST = """
+name: until first
+disks:
+  motor: {inertia: 0.5}
+  load: {inertia: 0.5}
+springs:
+  shaft: {between: [motor, load], stiffness: 2.0e4}
+operation: {driver: motor, speed: 1500 rpm}
+transient:
+  duration: 5 s
+  until: {speed: 90 %}
+  motor:
+    kind: synchronous
+    line_frequency: 50 Hz
+    pole_pairs: 2
+    average_torque: {slip: [1, 0], torque: [400 N*m, 300 N*m]}
+  events:
+    jam: {at: load, start: 4 s, torque: -2 kN*m}
+"""
+
+
+def test_an_event_that_until_cut_off_warns_and_fails_strict(tmp_path, capsys):
+    # The pair reaches 90 % of 1500 rpm after J w / T = 1 kg*m^2 x 141 rad/s / (300 to 400
+    # N*m), well before the jam at 4 s: the jam never acts, the run says so (a warning that
+    # names the event's key, the result's events_not_applied, the text and the JSON), and
+    # --strict fails (exit 1) although every check passes
+    path = tmp_path / "until.yaml"
+    path.write_text(UNTIL_FIRST)
+    model = torvib.load(path)
+    with pytest.warns(torvib.ModelWarning, match="before the event 'jam' \\(4 s\\) started"):
+        run = torvib.transient(model)
+    assert run.stopped_by == "until" and run.final_time_s < 1.0
+    assert run.events_not_applied == ("jam",)
+    assert main(["transient", str(path), "--json", "-"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["events_not_applied"] == ["jam"]
+    assert "key 'transient.events.jam.start'" in captured.err
+    assert main(["transient", str(path), "--strict"]) == 1
+    assert "events not applied (the run ended first" in capsys.readouterr().out
+
+
+def test_a_shorter_duration_of_the_call_lists_the_events_it_cut_off(capsys):
+    # --duration 0.6 s leaves out the load step's recovery at 0.7 s: the caller's choice, so
+    # no warning, but the result, the text and the JSON name it, and --strict fails
+    args = ["transient", str(COMPRESSOR), "--case", "load_step", "--duration", "0.6 s"]
+    assert main(args + ["--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["events_not_applied"] == ["recover"] and data["warnings"] == []
+    assert main(args + ["--strict"]) == 1
+    assert "recover at 0.7 s" in capsys.readouterr().out
+    run = torvib.transient(torvib.load(COMPRESSOR), case="load_step", duration=0.75)
+    assert run.events_not_applied == ()  # the recovery started within the run

@@ -58,7 +58,9 @@ def add_parsers(subparsers: argparse._SubParsersAction) -> None:
                    help="draw the driver speed and the most loaded elements' torques")
     p.add_argument("--strict", action="store_true",
                    help="exit 1 when an element exceeds a limit of the model (rated_torque, "
-                   "allowable_shear_stress) or allows fewer events than events_required")
+                   "allowable_transient_shear_stress) or allows fewer events than "
+                   "events_required, or when an event of the run did not act (the run "
+                   "ended first)")
     p.set_defaults(run=run_transient)
 
 
@@ -131,6 +133,8 @@ def summary(result: Transient) -> str:
              f"  loads: {', '.join(result.loads)}" if result.loads else "  loads: none",
              "  torques in the driving sense (positive: as the driver loads the element)",
              peak_table(result)]
+    if result.events_not_applied:
+        lines.append(_not_applied(result))
     for c in result.checks:
         if not c.ok:
             lines.append(f"  check failed: {c.element} {c.criterion}: {c.value:.4g} against "
@@ -138,6 +142,15 @@ def summary(result: Transient) -> str:
     if result.checks and result.ok:
         lines.append(f"  all {len(result.checks)} checks pass")
     return "\n".join(lines)
+
+
+def _not_applied(result: Transient) -> str:
+    """The line naming the events that never acted, with their start times."""
+    assert result.model.transient is not None  # a run has its section
+    events = result.model.transient.case(result.case).events
+    return ("  events not applied (the run ended first; the checks do not cover them): "
+            + ", ".join(f"{name} at {events[name].start:g} s"
+                        for name in result.events_not_applied))
 
 
 def _number(value):
@@ -162,6 +175,7 @@ def transient_json(result: Transient) -> dict:
         "cutoff_hz": result.cutoff_hz,
         "modes_integrated": result.modes_integrated,
         "loads": list(result.loads),
+        "events_not_applied": list(result.events_not_applied),
         "final_state": {
             "driver_speed_rpm": float(result.driver_speed_rpm[-1]),
             "node_speeds_rpm": {label: float(n) for label, n in
@@ -227,6 +241,6 @@ def run_transient(args: argparse.Namespace) -> int:
         from ..plot import transient_history
 
         save_figure(transient_history(result), args.plot)
-    if args.strict and not result.ok:
+    if args.strict and (not result.ok or result.events_not_applied):
         return 1
     return 0

@@ -16,10 +16,11 @@ import warnings
 import numpy as np
 
 from ..errors import ModelWarning
+from ..model._origin import warn
 from ..model._refs import ElementRef
 from ..model._types import Model, TransientSpec
 from ._outputs import Sampled
-from ._result import ElementPeak, TransientCheck
+from ._result import ElementPeak, Transient, TransientCheck
 from ._sources import Sources
 
 BALANCE_LIMIT = 1e-3
@@ -83,3 +84,20 @@ def plausibility(sources: Sources, driver_rpm: np.ndarray, balance: float) -> No
         warnings.warn(ModelWarning(
             f"the energy balance of the run is off by {100 * abs(balance):.2g} %: the "
             f"integration is not accurate; lower rtol", path="transient.rtol"), stacklevel=3)
+
+
+def unreached(result: Transient, spec: TransientSpec, case: str | None) -> None:
+    """Warn where ``until`` ended the run before events of the file started: the run's
+    checks pass without them (an event after the run's ``duration`` is refused on
+    loading; one cut off by a shorter ``duration`` of the call is the caller's choice, and
+    listed in ``events_not_applied`` alone)."""
+    if not result.events_not_applied:
+        return
+    name = result.events_not_applied[0]
+    where = "transient" if case is None else f"transient.cases.{case}"
+    listed = ", ".join(f"'{n}' ({spec.events[n].start:g} s)" for n in result.events_not_applied)
+    warn(f"'until' ended the run at {result.final_time_s:.4g} s, before the event"
+         f"{'s' if len(result.events_not_applied) > 1 else ''} {listed} started: "
+         f"{'they' if len(result.events_not_applied) > 1 else 'it'} never acted, and the "
+         f"checks do not cover {'them' if len(result.events_not_applied) > 1 else 'it'}",
+         model=result.model, path=f"{where}.events.{name}.start", stacklevel=3)

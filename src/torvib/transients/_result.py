@@ -97,6 +97,10 @@ class Transient:
     rtol : float
     loads : tuple of str
         The torque loads of the model's ``loads`` section that acted in the run.
+    events_not_applied : tuple of str
+        The events of the run that start at or after its end (a ``duration`` given to the
+        call, or ``until`` reached first): they never acted, and the checks do not cover
+        them.
     """
 
     model: Model
@@ -122,6 +126,7 @@ class Transient:
     energy: dict
     rtol: float
     loads: tuple[str, ...] = ()
+    events_not_applied: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         freeze_fields(self, "energy")

@@ -20,7 +20,7 @@ from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._types import Model, TransientSpec
 from ..model._validation._transient import check_samples
-from ._checks import energy_balance, limit_checks, plausibility
+from ._checks import energy_balance, limit_checks, plausibility, unreached
 from ._damping import RunDamping, run_damping
 from ._integrator import (
     Equations,
@@ -103,6 +103,8 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     run = _integrated(model, spec, case=case, duration=duration, rtol=rtol, progress=progress)
     result = _results(model, case, run)
     plausibility(run.start.sources, result.driver_speed_rpm, result.energy["balance_error"])
+    if run.t_stop is not None:
+        unreached(result, spec, case)
     return result
 
 
@@ -166,7 +168,9 @@ def _results(model: Model, case: str | None, run: _Integrated) -> Transient:
         cutoff_hz=red.cutoff_hz, modes_integrated=red.n_kept, modes_total=system.n_dof,
         energy=energy_balance(at, run.start.state, red.eigenvalues,
                               running=spec.start == "running"),
-        rtol=float(run.solver.rtol), loads=run.start.sources.load_names)
+        rtol=float(run.solver.rtol), loads=run.start.sources.load_names,
+        events_not_applied=tuple(name for name, e in spec.events.items()
+                                 if e.start >= float(times[-1])))
 
 
 def _run_spec(model: Model, case: str | None, duration: float | None) -> TransientSpec:

@@ -161,10 +161,16 @@ def _until(spec: TransientSpec, model: Model, p: str) -> None:
 
 
 def _events(spec: TransientSpec, nodes: Nodes, p: str) -> None:
-    """Each event's start, node and the values of its kind (a trip needs a motor)."""
+    """Each event's start (within the run: an event after its end would never act, and the
+    run's checks would pass on a train it never loaded), node and the values of its kind (a
+    trip needs a motor)."""
     for name, event in spec.events.items():
         ep = f"{p}.events.{name}"
         check_positive(event.start, f"{ep}.start", "start time", allow_zero=True)
+        if event.start >= spec.duration:
+            raise ModelError(f"the event starts at {event.start:g} s, at or after the end of "
+                             f"the run ({spec.duration:g} s): it would never act; start it "
+                             f"earlier or give a longer 'duration'", path=f"{ep}.start")
         if event.kind == "trip":
             if spec.motor is None:
                 raise ModelError("a trip switches the motor off: the run has no motor",
