@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import ModelError
 from ..model._types import Model, Motor, SpeedTorque, TorqueLoad, TransientSpec
 from ._laws import interpolation, slip_function, speed_function
 
@@ -257,7 +258,9 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
     loads, names = [], []
     for name, load in model.loads.items():
         if isinstance(load, TorqueLoad) and (spec.loads is None or name in spec.loads):
-            loads.append(LoadSource(slot(resolve(load.at, f"loads.{name}.at")), load))
+            dof = resolve(load.at, f"loads.{name}.at")
+            _check_load_speed(name, load, ratio[dof], driven=driver is not None)
+            loads.append(LoadSource(slot(dof), load))
             names.append(name)
     index = np.array(dofs, dtype=np.intp)
     ref = np.abs(ratio[index]) * reference_rpm if len(index) else np.zeros(0)
@@ -268,6 +271,21 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
                                    for s, torque in resisting),
                    steps=tuple(steps), faults=tuple(faults), loads=tuple(loads),
                    load_names=tuple(names), trip_time=trip, running=spec.start == "running")
+
+
+def _check_load_speed(name: str, load: TorqueLoad, ratio: float, *, driven: bool) -> None:
+    """Refuse a load whose angle or amplitude follows a speed its node does not have: an
+    order, or a speed-dependent torque, at a node the driver does not turn (the forced
+    response refuses it alike; in a run it was a constant torque, cos(order x 0))."""
+    if load.order is None and load.torque.constant:
+        return
+    if not driven:
+        raise ModelError("a load at an order or with a speed-dependent torque needs the "
+                         "run's driver (operation.driver or transient.motor.at): its node's "
+                         "speed follows the driver's", path=f"loads.{name}")
+    if not np.isfinite(ratio):
+        raise ModelError(f"node '{load.at}' is not turned by the driver: it has no speed for "
+                         f"the load's order or torque", path=f"loads.{name}")
 
 
 def _events(spec: TransientSpec, resolve: Callable[[str, str], int],
