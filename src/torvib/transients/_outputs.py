@@ -56,6 +56,7 @@ def element_torques(setup: Setup, damping: RunDamping) -> ElementTorques:
     elastic = np.asarray(rows.elastic @ phi)
     residual = np.asarray(rows.elastic @ red.residual)
     row_damping = np.asarray(rows.viscous @ phi) + row_scale[:, None] * elastic
+    row_damping[:, red.rigid] = 0.0  # damping acts on the vibration alone (_damping.py)
     sense = _driving_sense(rows, red, int(setup.sources.dofs[0]), len(system.element_names))
     return ElementTorques(rows=rows, elastic=elastic, residual=residual, damping=row_damping,
                           sense=sense[rows.element])
