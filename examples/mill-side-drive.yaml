@@ -4,7 +4,12 @@
 name: Cement mill side drive, 6 MW (representative)
 
 materials:
-  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3, allowable_shear_stress: 30 MPa}
+  # allowable_shear_stress: the amplitude of continuous vibration (torvib response);
+  # allowable_transient_shear_stress: the peak of a rare event (a start-up, torvib transient),
+  # 2/3 of the shear yield Re / sqrt(3) = 289 MPa of a quenched and tempered 42CrMo4 shaft of
+  # 160-250 mm (EN 10083-3: Re >= 500 MPa)
+  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3, allowable_shear_stress: 30 MPa,
+          allowable_transient_shear_stress: 190 MPa}
 
 shafts:
   input:

@@ -13,7 +13,7 @@ materials:
   steel:
     shear_modulus: 80 GPa
     density: 7850 kg/m^3
-    allowable_shear_stress: 250 MPa      # transient (peak) shear stress limit of the shafts
+    allowable_transient_shear_stress: 250 MPa   # peak shear stress of the shafts in a transient
     fatigue: {stress_amplitude: 200 MPa, cycles: 1e6, exponent: 8, ultimate_strength: 750 MPa}
 
 shafts:

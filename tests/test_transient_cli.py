@@ -109,6 +109,9 @@ BAD = [
      "transient.events.switch_on.amplitudes", "101 values: at most 100"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
+    ("negative peak stress limit", "allowable_transient_shear_stress: 250 MPa",
+     "allowable_transient_shear_stress: -250 MPa",
+     "materials.steel.allowable_transient_shear_stress", "must be positive"),
     # a fault after the end of its 1.5 s run was dropped: the case's checks passed on the
     # steady state (issue 20)
     ("event after the run", "fault: {at: motor, start: 0.1 s", "fault: {at: motor, start: 2 s",
@@ -292,3 +295,40 @@ def test_a_shorter_duration_of_the_call_lists_the_events_it_cut_off(capsys):
     assert "recover at 0.7 s" in capsys.readouterr().out
     run = torvib.transient(torvib.load(COMPRESSOR), case="load_step", duration=0.75)
     assert run.events_not_applied == ()  # the recovery started within the run
+
+
+def test_the_mill_start_up_is_checked_against_its_peak_stress_limit():
+    # The start-up's peaks were checked against the continuous vibratory amplitude limit
+    # (allowable_shear_stress 30 MPa): 11 of 13 shaft sections failed, at up to 154 MPa. The
+    # peak limit of the mill's steel is allowable_transient_shear_stress (190 MPa, 2/3 of the
+    # shear yield, the example's comment): each shaft section is checked against it alone.
+    model = torvib.load(EXAMPLES / "mill-side-drive.yaml")
+    steel = model.materials["steel"]
+    assert steel.allowable_shear_stress == 30e6
+    assert steel.allowable_transient_shear_stress == 190e6
+    run = torvib.transient(model, duration=0.2)  # the peaks come at about 50 ms
+    sections = [e for e in run.elements if e.kind == "shaft section"]
+    stress = {c.element: c for c in run.checks if c.criterion.endswith("shear_stress")}
+    assert set(stress) == {e.name for e in sections}
+    for e in sections:
+        check = stress[e.name]
+        assert check.criterion == "allowable_transient_shear_stress"
+        assert (check.value, check.limit, check.ok) == (e.max_stress, 190e6,
+                                                        e.max_stress <= 190e6)
+    assert max(e.max_stress for e in sections) > 100e6  # a peak far above 30 MPa
+    assert run.ok
+
+
+def test_a_continuous_limit_alone_leaves_the_peaks_unchecked_and_says_so():
+    # A material with allowable_shear_stress (continuous vibration) but no transient limit:
+    # its shafts' peaks are not checked against the continuous one (they would fail as a
+    # matter of course), and the run says that they went unchecked
+    text = (EXAMPLES / "mill-side-drive.yaml").read_text()
+    old = ",\n          allowable_transient_shear_stress: 190 MPa}"
+    assert text.count(old) == 1
+    model = torvib.loads(text.replace(old, "}"))
+    with pytest.warns(torvib.ModelWarning, match="no allowable_transient_shear_stress") as info:
+        run = torvib.transient(model, duration=0.05)
+    assert [w.message.path for w in info if "shear" in str(w.message)] == [
+        "materials.steel.allowable_transient_shear_stress"]
+    assert not [c for c in run.checks if c.criterion.endswith("shear_stress")]

@@ -2,7 +2,9 @@
 itself (its energy balance, a synchronous motor past pull-in).
 
 - a spring's peak torque against its ``rated_torque``; a shaft section's largest stress
-  against its material's ``allowable_shear_stress``; the allowable number of events
+  against its material's ``allowable_transient_shear_stress`` (the peak of a rare event;
+  the continuous ``allowable_shear_stress`` is no limit of it: where a material gives only
+  that one, a warning says the stresses went unchecked); the allowable number of events
   against ``transient.events_required``;
 - the energy balance: the work of the torques (plus, in a running start, the initial
   energy) equals the kinetic and strain energy at the end plus the dissipated energy (of
@@ -39,10 +41,12 @@ def limit_checks(model: Model, peak: ElementPeak, spec: TransientSpec) -> list[T
     if peak.kind == "shaft section" and peak.max_stress is not None:
         shaft = ElementRef.parse(peak.name).shaft(model)
         assert shaft is not None  # a stress is found for shaft sections only
-        limit = model.materials[shaft.material].allowable_shear_stress
+        # the peak of a rare event, against the peak limit: the continuous vibratory
+        # amplitude limit (allowable_shear_stress) is no measure of it (stress_limits)
+        limit = model.materials[shaft.material].allowable_transient_shear_stress
         if limit is not None:
-            out.append(TransientCheck(peak.name, "allowable_shear_stress", peak.max_stress,
-                                      limit, peak.max_stress <= limit))
+            out.append(TransientCheck(peak.name, "allowable_transient_shear_stress",
+                                      peak.max_stress, limit, peak.max_stress <= limit))
     if spec.events_required is not None and peak.damage_per_event is not None:
         allowed = peak.allowable_events if peak.allowable_events is not None else float("inf")
         out.append(TransientCheck(peak.name, "events_required", allowed,
@@ -101,3 +105,27 @@ def unreached(result: Transient, spec: TransientSpec, case: str | None) -> None:
          f"{'they' if len(result.events_not_applied) > 1 else 'it'} never acted, and the "
          f"checks do not cover {'them' if len(result.events_not_applied) > 1 else 'it'}",
          model=result.model, path=f"{where}.events.{name}.start", stacklevel=3)
+
+
+def stress_limits(model: Model, elements: tuple[ElementPeak, ...]) -> None:
+    """Warn, once per material, where the run's shaft sections have a continuous vibratory
+    limit (``allowable_shear_stress``) but no peak limit (``allowable_transient_shear_stress``):
+    their peak stresses go unchecked. Checked against the continuous amplitude limit
+    instead, a start-up's peaks failed as a matter of course (the mill's 154 MPa against 30
+    MPa), and a check that always fails is one nobody reads."""
+    named = []
+    for peak in elements:
+        if peak.kind == "shaft section" and peak.max_stress is not None:
+            shaft = ElementRef.parse(peak.name).shaft(model)
+            assert shaft is not None  # a stress is found for shaft sections only
+            if shaft.material not in named:
+                named.append(shaft.material)
+    for name in named:
+        material = model.materials[name]
+        if material.allowable_shear_stress is not None \
+                and material.allowable_transient_shear_stress is None:
+            warn(f"material '{name}' gives allowable_shear_stress (the amplitude of continuous "
+                 f"vibration) but no allowable_transient_shear_stress (the peak of a rare "
+                 f"event): the run's peak shaft stresses are not checked",
+                 model=model, path=f"materials.{name}.allowable_transient_shear_stress",
+                 stacklevel=3)

@@ -44,8 +44,9 @@ class ElementPeak:
 
 @dataclass(frozen=True)
 class TransientCheck:
-    """One limit check: ``criterion`` is ``rated_torque``, ``allowable_shear_stress`` or
-    ``events_required``; ``value`` against ``limit``."""
+    """One limit check: ``criterion`` is ``rated_torque`` (a spring's peak torque [N m]),
+    ``allowable_transient_shear_stress`` (a shaft section's peak stress [Pa]) or
+    ``events_required`` (the allowable number of events); ``value`` against ``limit``."""
 
     element: str
     criterion: str

@@ -20,7 +20,7 @@ from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._types import Model, TransientSpec
 from ..model._validation._transient import check_samples
-from ._checks import energy_balance, limit_checks, plausibility, unreached
+from ._checks import energy_balance, limit_checks, plausibility, stress_limits, unreached
 from ._damping import RunDamping, run_damping
 from ._integrator import (
     Equations,
@@ -103,6 +103,7 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     run = _integrated(model, spec, case=case, duration=duration, rtol=rtol, progress=progress)
     result = _results(model, case, run)
     plausibility(run.start.sources, result.driver_speed_rpm, result.energy["balance_error"])
+    stress_limits(model, result.elements)
     if run.t_stop is not None:
         unreached(result, spec, case)
     return result

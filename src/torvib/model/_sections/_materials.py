@@ -1,5 +1,7 @@
-"""The ``materials`` section: shear modulus, density, damping and limits of each material,
-with its S-N curve in shear (``fatigue``) for the transient fatigue check."""
+"""The ``materials`` section: shear modulus, density, damping and limits of each material
+(the continuous vibratory amplitude ``allowable_shear_stress``, the transient peak
+``allowable_transient_shear_stress``), with its S-N curve in shear (``fatigue``) for the
+transient fatigue check."""
 
 from __future__ import annotations
 
@@ -23,7 +25,8 @@ def materials(data: dict) -> dict[str, Material]:
 def _material(data, path: Path) -> Material:
     data = as_mapping(data, path)
     check_keys(data, path, required=("shear_modulus", "density"),
-               optional=("loss_factor", "allowable_shear_stress", "fatigue"))
+               optional=("loss_factor", "allowable_shear_stress",
+                         "allowable_transient_shear_stress", "fatigue"))
     return Material(
         shear_modulus=quantity_at(data, "shear_modulus", units.MODULUS, path),
         density=quantity_at(data, "density", units.DENSITY, path),
@@ -31,6 +34,8 @@ def _material(data, path: Path) -> Material:
         allowable_shear_stress=quantity_at(data, "allowable_shear_stress", units.STRESS, path),
         fatigue=_fatigue(data["fatigue"], (*path, "fatigue"))
         if data.get("fatigue") is not None else None,
+        allowable_transient_shear_stress=quantity_at(data, "allowable_transient_shear_stress",
+                                                     units.STRESS, path),
     )
 
 

@@ -19,7 +19,9 @@ class Material:
     ``loss_factor`` eta: hysteretic damping, shaft elements get k (1 + i eta)
     (dynamics.md section 1);
     ``allowable_shear_stress`` [Pa]: the vibratory shear stress amplitude limit of shafts of
-    this material (None: no check).
+    this material in continuous operation (the forced response; None: no check).
+    ``allowable_transient_shear_stress`` [Pa]: the peak shear stress its shafts may carry in
+    a rare transient event (a start-up, a short circuit; None: no check).
     ``fatigue``: its S-N curve in shear for the transient fatigue check (None: no check).
     """
 
@@ -28,6 +30,7 @@ class Material:
     loss_factor: float = 0.0
     allowable_shear_stress: float | None = None
     fatigue: Fatigue | None = None
+    allowable_transient_shear_stress: float | None = None
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,12 @@ from ._values import check_positive
 
 
 def check_transient_values(model: Model, nodes: Nodes) -> None:
-    """The materials' ``fatigue``, the springs' ``rated_torque`` and the ``transient``
-    section, in that order."""
+    """The materials' ``allowable_transient_shear_stress`` and ``fatigue``, the springs'
+    ``rated_torque`` and the ``transient`` section, in that order."""
     for name, material in model.materials.items():
+        check_positive(material.allowable_transient_shear_stress,
+                       f"materials.{name}.allowable_transient_shear_stress",
+                       "allowable transient shear stress")
         if material.fatigue is not None:
             check_fatigue(material.fatigue, f"materials.{name}.fatigue")
     for name, spring in model.springs.items():
