@@ -476,3 +476,19 @@ def test_the_implicit_integrator_agrees():
     run = torvib.transient(model)
     assert "Radau" in run.method
     assert run.element("s").max_torque == pytest.approx(2 * 100 * 3 / 5, rel=1e-4)
+
+
+def test_miner_on_a_steep_curve_without_overflow_warnings():
+    # N = N_ref (tau_ref / tau_a)^m with m = 2000: a cycle at half the reference amplitude
+    # lives 2^2000 N_ref (beyond any float: no damage), one at 1.5 times it 1.5^-2000 N_ref
+    # (below any float: infinite damage); numpy warned of the overflow (an error here)
+    from torvib.model import Fatigue
+
+    curve = Fatigue(stress_amplitude=200e6, cycles=1e6, exponent=2000, ultimate_strength=750e6)
+    below = np.array([[200e6, 0.0, 1.0]])  # range 200 MPa: amplitude 100 MPa, mean 0
+    assert damage(below, curve) == 0.0
+    assert damage(np.vstack([below, [[600e6, 0.0, 0.5]]]), curve) == math.inf
+    # and on a usual curve, the closed form: 0.5 (150 / 200)^8 / 1e6
+    usual = Fatigue(stress_amplitude=200e6, cycles=1e6, exponent=8, ultimate_strength=750e6)
+    assert damage(np.array([[300e6, 0.0, 0.5]]), usual) == pytest.approx(
+        0.5 * 0.75**8 / 1e6, rel=1e-12)

@@ -109,6 +109,18 @@ BAD = [
      "transient.events.switch_on.amplitudes", "101 values: at most 100"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
+    # integers beyond any float were an OverflowError traceback (issue 20); a million pole
+    # pairs (a synchronous speed of 0.0036 rpm) was accepted
+    ("huge events_required", "events_required: 5000 ", "events_required: 1" + "0" * 400 + " ",
+     "transient.events_required", "beyond the range torvib reads"),
+    ("huge fatigue cycles", "cycles: 1e6", "cycles: 1" + "0" * 400,
+     "materials.steel.fatigue.cycles", "beyond the range torvib reads"),
+    ("huge pole pairs", "pole_pairs: 2 ", "pole_pairs: 1" + "0" * 400 + " ",
+     "transient.motor.pole_pairs", "pole_pairs must be at most 500"),
+    ("a million pole pairs", "pole_pairs: 2 ", "pole_pairs: 1000000 ",
+     "transient.motor.pole_pairs", "pole_pairs must be at most 500, got 1000000"),
+    ("half an event", "events_required: 5000 ", "events_required: 0.5 ",
+     "transient.events_required", "events required 0.5 is too small"),
     ("negative peak stress limit", "allowable_transient_shear_stress: 250 MPa",
      "allowable_transient_shear_stress: -250 MPa",
      "materials.steel.allowable_transient_shear_stress", "must be positive"),
@@ -332,3 +344,13 @@ def test_a_continuous_limit_alone_leaves_the_peaks_unchecked_and_says_so():
     assert [w.message.path for w in info if "shear" in str(w.message)] == [
         "materials.steel.allowable_transient_shear_stress"]
     assert not [c for c in run.checks if c.criterion.endswith("shear_stress")]
+
+
+def test_a_steep_s_n_curve_leaks_no_raw_warning(tmp_path, capsys):
+    # An S-N exponent of 100: (tau_ref / tau_a)^100 overflows for the small cycles, and numpy
+    # warned "overflow encountered in power" for each (a raw RuntimeWarning on stderr; an
+    # error under the tests' filter). Their life is infinite, their damage 0.
+    path = _write(tmp_path, "exponent: 8", "exponent: 100")
+    assert main(["transient", str(path), "--case", "load_step", "--duration", "0.3 s"]) == 0
+    err = capsys.readouterr().err
+    assert "RuntimeWarning" not in err and "overflow" not in err

@@ -64,11 +64,13 @@ def damage(counted: np.ndarray, curve: Fatigue) -> float:
     margin = 1.0 - mean / curve.ultimate_strength
     if np.any((margin <= 0) & (amplitude > 0)):
         return float("inf")  # a mean stress at or beyond the ultimate strength
-    with np.errstate(divide="ignore"):
+    # a steep curve (a large exponent m) puts (tau_ref / tau_a,eq)^m beyond any float: an
+    # infinite life (no damage) below the reference amplitude, a zero one (infinite damage)
+    # above it, which is what the curve says; numpy's overflow warning would only leak
+    with np.errstate(divide="ignore", over="ignore"):
         equivalent = np.where(amplitude > 0, amplitude / np.where(margin > 0, margin, 1.0), 0.0)
-    life = curve.cycles * (curve.stress_amplitude / np.where(equivalent > 0, equivalent,
-                                                             np.inf)) ** curve.exponent
-    with np.errstate(divide="ignore"):
+        life = curve.cycles * (curve.stress_amplitude / np.where(equivalent > 0, equivalent,
+                                                                 np.inf)) ** curve.exponent
         return float(np.sum(np.where(equivalent > 0, counted[:, 2] / life, 0.0)))
 
 

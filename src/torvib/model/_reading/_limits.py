@@ -98,6 +98,9 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "mesh_harmonics": (1, MAX_HARMONICS),
     "harmonics": (1, MAX_HARMONICS),
     "modes": (1, MAX_DOF),
+    # n_sync = 60 f / p: the slowest machines on a line (hydro and direct-drive wind
+    # generators, ring motors of gearless mills) have some 20 to 100 pole pairs
+    "pole_pairs": (1, 500),
 }
 
 PLAIN_RANGES: dict[str, tuple[float, float]] = {
@@ -105,6 +108,10 @@ PLAIN_RANGES: dict[str, tuple[float, float]] = {
     "order": (1e-3, 1e3),
     "running_orders": (1e-3, 1e3),
     "weight": (1e-6, 1e6),
+    # counts of a transient's fatigue: events over a life (starts: some 1e5), the reference
+    # cycles of an S-N curve (1e6 to 1e8 in practice)
+    "events_required": (1.0, 1e12),
+    "cycles": (1.0, 1e12),
 }
 
 _REPR = reprlib.Repr()

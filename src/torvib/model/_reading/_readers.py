@@ -150,19 +150,27 @@ def number_at(data: dict, key: str, path: Path, default: float | None = None) ->
 
 
 def finite_at(data: dict, key: str, path: Path, default: Any = None) -> Any:
-    """A finite plain number at ``key`` as a float (``default`` where the key is absent);
-    a number YAML 1.1 read as text (``1e6``) is taken as the number."""
+    """A finite plain number at ``key`` as a float (``default`` where the key is absent),
+    within its range where :data:`limits.PLAIN_RANGES` gives one; a number YAML 1.1 read as
+    text (``1e6``) is taken as the number, an integer is range-checked before its
+    conversion (``float(10**400)`` raises OverflowError)."""
     if key not in data:
         return default
     value = data[key]
+    where = dotted((*path, key))
     if isinstance(value, str):  # YAML 1.1 reads 1e6 as text
         try:
             value = float(value)
         except ValueError:
             pass
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > limits.MAX_NUMBER:
+        raise ModelError(f"the number {limits.short(value)} is beyond the range torvib reads "
+                         f"(magnitudes up to {limits.MAX_NUMBER:g})", path=where)
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ModelError(f"expected a number, got {describe(value)}",
-                         path=dotted((*path, key)))
+        raise ModelError(f"expected a number, got {describe(value)}", path=where)
+    if key in limits.PLAIN_RANGES:
+        low, high = limits.PLAIN_RANGES[key]
+        limits.check_magnitude(float(value), low, high, key.replace("_", " "), where)
     return float(value)
 
 

@@ -19,6 +19,7 @@ from .._reading._readers import (
     quantities_at,
     quantity_at,
     speed_torque,
+    whole_at,
 )
 from .._types import (
     EVENT_KINDS,
@@ -62,10 +63,8 @@ def _motor(data, path: Path) -> Motor:
     optional = ("kind", "at") + (("pulsating_torque", "synchronous_stiffness",
                                   "synchronous_damping") if kind == "synchronous" else ())
     check_keys(data, path, required=required, optional=optional)
-    pairs = data["pole_pairs"]
-    if isinstance(pairs, bool) or not isinstance(pairs, int) or pairs < 1:
-        raise ModelError(f"pole_pairs must be a whole number of 1 or more, got "
-                         f"{describe(pairs)}", path=dotted((*path, "pole_pairs")))
+    # a whole number within a plausible range, compared before any conversion
+    pairs = whole_at(data, "pole_pairs", path)
     return Motor(
         kind=kind, at=node_at(data, "at", path) if "at" in data else None,
         line_frequency_hz=quantity_at(data, "line_frequency", units.FREQUENCY, path),
