@@ -121,6 +121,10 @@ BAD = [
      "transient.motor.pole_pairs", "pole_pairs must be at most 500, got 1000000"),
     ("half an event", "events_required: 5000 ", "events_required: 0.5 ",
      "transient.events_required", "events required 0.5 is too small"),
+    # 1e7 N*m against a motor of at most 63.66 kN*m, at the motor's speed: 1e7 / 63.66e3 =
+    # 157 times; it ran on, and 1e12 went non-finite after 22 s (issue 20)
+    ("absurd resisting torque", "value: 13.26 kN*m", "value: 1e7 N*m",
+     "transient.resisting.compressor.torque", "157 times the driver's rated torque"),
     ("negative peak stress limit", "allowable_transient_shear_stress: 250 MPa",
      "allowable_transient_shear_stress: -250 MPa",
      "materials.steel.allowable_transient_shear_stress", "must be positive"),
@@ -354,3 +358,22 @@ def test_a_steep_s_n_curve_leaks_no_raw_warning(tmp_path, capsys):
     assert main(["transient", str(path), "--case", "load_step", "--duration", "0.3 s"]) == 0
     err = capsys.readouterr().err
     assert "RuntimeWarning" not in err and "overflow" not in err
+
+
+def test_an_output_step_of_a_microsecond(tmp_path, capsys):
+    # The mill's start-up sampled every 1 us: its highest integrated mode (some 390 Hz, the
+    # 500 Hz cutoff) thousands of times a period; 0.1 s of it took 9 s (1.7 s at 1 ms), its
+    # 6 s would have taken minutes. Refused, with the step that would do.
+    text = (EXAMPLES / "mill-side-drive.yaml").read_text()
+    assert text.count("output_step: 1 ms") == 1 and text.count("duration: 6 s") == 1
+    path = tmp_path / "mill.yaml"
+    path.write_text(text.replace("output_step: 1 ms", "output_step: 1 us").replace(
+        "duration: 6 s", "duration: 0.1 s"))
+    assert main(["transient", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "key 'transient.output_step'" in err and str(path) in err
+    assert "times a period: more than 1000 add nothing" in err
+    # the rule, from the modes of the model (its girth gear on the frame; the run's differ
+    # little): 1 us is finer than 1/1000 of the period of the highest mode below 500 Hz
+    f = torvib.modal(torvib.assemble(torvib.load(path))).frequencies_hz
+    assert 1e-6 * 1000 * f[f <= 500.0].max() < 1

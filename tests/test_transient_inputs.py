@@ -55,3 +55,31 @@ def test_a_constant_fixed_frequency_load_on_an_undriven_disk_still_acts():
     w = 2 * math.pi * 20.0
     steady = 1.0e5 * 1e3 / abs(1.0e5 - 1.0 * w * w)
     assert steady < run.element("mount").peak_torque <= 2 * steady * (1 + 1e-3)
+
+
+STALL = """
+name: stall
+disks:
+  a: {inertia: 2.0}
+  b: {inertia: 3.0}
+springs:
+  s: {between: [a, b], stiffness: 1.0e5}
+operation: {driver: a, speed: 300 rpm}
+transient:
+  duration: 0.2 s
+  motor: {kind: table, time: [0 s, 1 s], torque: [100 N*m, 100 N*m]}
+  resisting:
+    brake: {at: b, torque: TORQUE}
+"""
+
+
+def test_a_resisting_torque_within_ten_times_the_rated_one_stalls_the_train():
+    # 950 N*m against 100 N*m: the train cannot start, and the run says so by its speeds:
+    # b creeps where the smoothed sign balances the motor, 950 n / band = 100, n = band /
+    # 9.5 (band 0.1 % of 300 rpm); 1050 N*m, 10.5 times the motor's torque, is refused
+    run = torvib.transient(torvib.loads(STALL.replace("TORQUE", "950 N*m")))
+    band = 1e-3 * 300
+    assert abs(run.node_speeds_rpm[-1, 1]) < band
+    with pytest.raises(torvib.ModelError, match="10.5 times the driver's rated torque") as info:
+        torvib.transient(torvib.loads(STALL.replace("TORQUE", "1050 N*m")))
+    assert info.value.path == "transient.resisting.brake.torque"

@@ -33,6 +33,7 @@ from ._integrator import (
 )
 from ._outputs import element_torques, sampled, windows
 from ._peaks import element_peaks
+from ._plausible import check_output_step, check_resisting
 from ._result import Transient
 from ._setup import Setup, set_up
 from ._sources import RPM
@@ -130,13 +131,15 @@ def _integrated(model: Model, spec: TransientSpec, *, case: str | None,
                 progress: Callable[[float], None] | None) -> _Integrated:
     """Set the run up, from its system to its initial state, and integrate it."""
     setup = set_up(model, spec)
+    where = "transient" if case is None else f"transient.cases.{case}"
+    check_resisting(model, spec, setup, where)
     red = setup.reduction
     damping = run_damping(model, setup.system, red)
     start = initial_state(model, spec, setup)
     atol = tolerances(start.sources, setup.phi_f, red.eigenvalues, red.rigid, rtol=rtol,
                       reference_rpm=setup.reference_rpm, duration=spec.duration)
     solver = Solver(method=spec.integrator, rtol=rtol, atol=atol)
-    samples = _samples(spec, case, duration, setup.forcing_hz)
+    samples = _samples(spec, case, duration, setup)
     eq = equations(start.sources, setup.phi_f, damping.modal, red.eigenvalues,
                    drift=start.drift)
     report = (lambda t: progress(min(t / spec.duration, 1.0))) if progress else None
@@ -188,9 +191,14 @@ def _run_spec(model: Model, case: str | None, duration: float | None) -> Transie
 
 
 def _samples(spec: TransientSpec, case: str | None, duration: float | None,
-             forcing_hz: float) -> np.ndarray:
-    """The output times [s]: every ``output_step``, by default a 1-2-5 step of at most 1 ms
-    and 1/25 of the period of the highest forcing frequency (50 Hz at least)."""
+             setup: Setup) -> np.ndarray:
+    """The output times [s]: every ``output_step`` (no finer than the run's highest
+    frequency can use), by default a 1-2-5 step of at most 1 ms and 1/25 of the period of
+    the highest forcing frequency (50 Hz at least)."""
+    if spec.output_step is not None:
+        check_output_step(spec.output_step, setup,
+                          "transient" if case is None else f"transient.cases.{case}")
+    forcing_hz = setup.forcing_hz
     step = spec.output_step or nice_step(min(1e-3, 1.0 / (25.0 * max(forcing_hz, 50.0))))
     try:
         check_samples(spec.duration, step,
