@@ -76,12 +76,17 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         [rpm], ``element_torques`` [N m] of every element that carries torque, one
         :class:`ElementPeak` per element in ``elements`` (peak torques with their time and
         speed, reversals, stress and fatigue), the limit ``checks``, how the run stopped
-        (``stopped_by``, ``time_to_until_s``), the method, damping and ``energy`` balance.
+        (``stopped_by``, ``time_to_until_s``), the events that never acted
+        (``events_not_applied``: the run ended first), the method, damping and ``energy``
+        balance.
 
     Raises
     ------
     ModelError
-        No transient section, or a run that cannot start (see docs/transient.md).
+        No transient section, or a run that cannot start (see docs/transient.md): a load
+        at an order at a node the driver does not turn, a resisting torque beyond 10 times
+        the driver's rated torque, an ``output_step`` finer than 1/1000 of the period of
+        the run's highest frequency.
     ArgumentError
         A ``duration`` of more output samples than torvib keeps.
 
