@@ -4,12 +4,7 @@
 name: Cement mill side drive, 6 MW (representative)
 
 materials:
-  # allowable_shear_stress: the amplitude of continuous vibration (torvib response);
-  # allowable_transient_shear_stress: the peak of a rare event (a start-up, torvib transient),
-  # 2/3 of the shear yield Re / sqrt(3) = 289 MPa of a quenched and tempered 42CrMo4 shaft of
-  # 160-250 mm (EN 10083-3: Re >= 500 MPa)
-  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3, allowable_shear_stress: 30 MPa,
-          allowable_transient_shear_stress: 190 MPa}
+  steel: {shear_modulus: 80.8 GPa, density: 7850 kg/m^3, allowable_shear_stress: 30 MPa, allowable_transient_shear_stress: 190 MPa}
 
 shafts:
   input:
@@ -114,6 +109,11 @@ resonance:
 # synchronous, 990 rpm at rated load) against the charged mill. The modal model takes the
 # girth gear as the frame; in this run it turns with the mill's inertia (ground_gears), and
 # the mill's charge resists at its own speed. `torvib transient examples/mill-side-drive.yaml`
+# Its peak shaft stresses are checked against the steel's allowable_transient_shear_stress,
+# the peak of a rare event: 190 MPa, 2/3 of the shear yield Re / sqrt(3) = 289 MPa of a
+# quenched and tempered 42CrMo4 shaft of 160-250 mm (EN 10083-3: Re >= 500 MPa); its
+# allowable_shear_stress (30 MPa) is the amplitude limit of continuous vibration, for
+# `torvib response`.
 transient:
   start: rest
   duration: 6 s

@@ -340,7 +340,7 @@ def test_a_continuous_limit_alone_leaves_the_peaks_unchecked_and_says_so():
     # its shafts' peaks are not checked against the continuous one (they would fail as a
     # matter of course), and the run says that they went unchecked
     text = (EXAMPLES / "mill-side-drive.yaml").read_text()
-    old = ",\n          allowable_transient_shear_stress: 190 MPa}"
+    old = ", allowable_transient_shear_stress: 190 MPa}"
     assert text.count(old) == 1
     model = torvib.loads(text.replace(old, "}"))
     with pytest.warns(torvib.ModelWarning, match="no allowable_transient_shear_stress") as info:
