@@ -109,6 +109,30 @@ BAD = [
      "transient.events.switch_on.amplitudes", "101 values: at most 100"),
     ("too many samples", "duration: 10 s", "duration: 10 s\n  output_step: 1 us",
      "transient.duration", "would keep 1e+07 output samples"),
+    # integers beyond any float were an OverflowError traceback (issue 20); a million pole
+    # pairs (a synchronous speed of 0.0036 rpm) was accepted
+    ("huge events_required", "events_required: 5000 ", "events_required: 1" + "0" * 400 + " ",
+     "transient.events_required", "beyond the range torvib reads"),
+    ("huge fatigue cycles", "cycles: 1e6", "cycles: 1" + "0" * 400,
+     "materials.steel.fatigue.cycles", "beyond the range torvib reads"),
+    ("huge pole pairs", "pole_pairs: 2 ", "pole_pairs: 1" + "0" * 400 + " ",
+     "transient.motor.pole_pairs", "pole_pairs must be at most 500"),
+    ("a million pole pairs", "pole_pairs: 2 ", "pole_pairs: 1000000 ",
+     "transient.motor.pole_pairs", "pole_pairs must be at most 500, got 1000000"),
+    ("half an event", "events_required: 5000 ", "events_required: 0.5 ",
+     "transient.events_required", "events required 0.5 is too small"),
+    # 1e7 N*m against a motor of at most 63.66 kN*m, at the motor's speed: 1e7 / 63.66e3 =
+    # 157 times; it ran on, and 1e12 went non-finite after 22 s (issue 20)
+    ("absurd resisting torque", "value: 13.26 kN*m", "value: 1e7 N*m",
+     "transient.resisting.compressor.torque", "157 times the driver's rated torque"),
+    ("negative peak stress limit", "allowable_transient_shear_stress: 250 MPa",
+     "allowable_transient_shear_stress: -250 MPa",
+     "materials.steel.allowable_transient_shear_stress", "must be positive"),
+    # a fault after the end of its 1.5 s run was dropped: the case's checks passed on the
+    # steady state (issue 20)
+    ("event after the run", "fault: {at: motor, start: 0.1 s", "fault: {at: motor, start: 2 s",
+     "transient.cases.short_circuit.events.fault.start",
+     "starts at 2 s, at or after the end of the run (1.5 s): it would never act"),
 ]
 
 
@@ -221,3 +245,135 @@ def test_an_until_met_before_the_first_sample(tmp_path):
     assert run.stopped_by == "until"
     assert 0 < run.final_time_s < 1e-3  # before the first sample of the default step
     assert run.times[-1] == pytest.approx(run.final_time_s)
+
+
+def test_a_ramp_starting_beside_a_sample(tmp_path, capsys):
+    # The surge ramp moved to 0.013 s: its start lies a rounding error before the sample
+    # 13 x 1 ms, where the peak refinement re-integrates; that window held 42 states for 41
+    # times and the command ended in a broadcast traceback (issue 20: any ramp crashed)
+    path = _write(tmp_path, "surge: {at: hp_shaft.impeller, start: 0.2 s",
+                  "surge: {at: hp_shaft.impeller, start: 0.013 s")
+    assert main(["transient", str(path), "--case", "load_step", "--duration", "0.1 s",
+                 "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["final_time_s"] == pytest.approx(0.1)
+
+
+UNTIL_FIRST = """
+name: until first
+disks:
+  motor: {inertia: 0.5}
+  load: {inertia: 0.5}
+springs:
+  shaft: {between: [motor, load], stiffness: 2.0e4}
+operation: {driver: motor, speed: 1500 rpm}
+transient:
+  duration: 5 s
+  until: {speed: 90 %}
+  motor:
+    kind: synchronous
+    line_frequency: 50 Hz
+    pole_pairs: 2
+    average_torque: {slip: [1, 0], torque: [400 N*m, 300 N*m]}
+  events:
+    jam: {at: load, start: 4 s, torque: -2 kN*m}
+"""
+
+
+def test_an_event_that_until_cut_off_warns_and_fails_strict(tmp_path, capsys):
+    # The pair reaches 90 % of 1500 rpm after J w / T = 1 kg*m^2 x 141 rad/s / (300 to 400
+    # N*m), well before the jam at 4 s: the jam never acts, the run says so (a warning that
+    # names the event's key, the result's events_not_applied, the text and the JSON), and
+    # --strict fails (exit 1) although every check passes
+    path = tmp_path / "until.yaml"
+    path.write_text(UNTIL_FIRST)
+    model = torvib.load(path)
+    with pytest.warns(torvib.ModelWarning, match="before the event 'jam' \\(4 s\\) started"):
+        run = torvib.transient(model)
+    assert run.stopped_by == "until" and run.final_time_s < 1.0
+    assert run.events_not_applied == ("jam",)
+    assert main(["transient", str(path), "--json", "-"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["events_not_applied"] == ["jam"]
+    assert "key 'transient.events.jam.start'" in captured.err
+    assert main(["transient", str(path), "--strict"]) == 1
+    assert "events not applied (the run ended first" in capsys.readouterr().out
+
+
+def test_a_shorter_duration_of_the_call_lists_the_events_it_cut_off(capsys):
+    # --duration 0.6 s leaves out the load step's recovery at 0.7 s: the caller's choice, so
+    # no warning, but the result, the text and the JSON name it, and --strict fails
+    args = ["transient", str(COMPRESSOR), "--case", "load_step", "--duration", "0.6 s"]
+    assert main(args + ["--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["events_not_applied"] == ["recover"] and data["warnings"] == []
+    assert main(args + ["--strict"]) == 1
+    assert "recover at 0.7 s" in capsys.readouterr().out
+    run = torvib.transient(torvib.load(COMPRESSOR), case="load_step", duration=0.75)
+    assert run.events_not_applied == ()  # the recovery started within the run
+
+
+def test_the_mill_start_up_is_checked_against_its_peak_stress_limit():
+    # The start-up's peaks were checked against the continuous vibratory amplitude limit
+    # (allowable_shear_stress 30 MPa): 11 of 13 shaft sections failed, at up to 154 MPa. The
+    # peak limit of the mill's steel is allowable_transient_shear_stress (190 MPa, 2/3 of the
+    # shear yield, the example's comment): each shaft section is checked against it alone.
+    model = torvib.load(EXAMPLES / "mill-side-drive.yaml")
+    steel = model.materials["steel"]
+    assert steel.allowable_shear_stress == 30e6
+    assert steel.allowable_transient_shear_stress == 190e6
+    run = torvib.transient(model, duration=0.2)  # the peaks come at about 50 ms
+    sections = [e for e in run.elements if e.kind == "shaft section"]
+    stress = {c.element: c for c in run.checks if c.criterion.endswith("shear_stress")}
+    assert set(stress) == {e.name for e in sections}
+    for e in sections:
+        check = stress[e.name]
+        assert check.criterion == "allowable_transient_shear_stress"
+        assert (check.value, check.limit, check.ok) == (e.max_stress, 190e6,
+                                                        e.max_stress <= 190e6)
+    assert max(e.max_stress for e in sections) > 100e6  # a peak far above 30 MPa
+    assert run.ok
+
+
+def test_a_continuous_limit_alone_leaves_the_peaks_unchecked_and_says_so():
+    # A material with allowable_shear_stress (continuous vibration) but no transient limit:
+    # its shafts' peaks are not checked against the continuous one (they would fail as a
+    # matter of course), and the run says that they went unchecked
+    text = (EXAMPLES / "mill-side-drive.yaml").read_text()
+    old = ", allowable_transient_shear_stress: 190 MPa}"
+    assert text.count(old) == 1
+    model = torvib.loads(text.replace(old, "}"))
+    with pytest.warns(torvib.ModelWarning, match="no allowable_transient_shear_stress") as info:
+        run = torvib.transient(model, duration=0.05)
+    assert [w.message.path for w in info if "shear" in str(w.message)] == [
+        "materials.steel.allowable_transient_shear_stress"]
+    assert not [c for c in run.checks if c.criterion.endswith("shear_stress")]
+
+
+def test_a_steep_s_n_curve_leaks_no_raw_warning(tmp_path, capsys):
+    # An S-N exponent of 100: (tau_ref / tau_a)^100 overflows for the small cycles, and numpy
+    # warned "overflow encountered in power" for each (a raw RuntimeWarning on stderr; an
+    # error under the tests' filter). Their life is infinite, their damage 0.
+    path = _write(tmp_path, "exponent: 8", "exponent: 100")
+    assert main(["transient", str(path), "--case", "load_step", "--duration", "0.3 s"]) == 0
+    err = capsys.readouterr().err
+    assert "RuntimeWarning" not in err and "overflow" not in err
+
+
+def test_an_output_step_of_a_microsecond(tmp_path, capsys):
+    # The mill's start-up sampled every 1 us: its highest integrated mode (some 390 Hz, the
+    # 500 Hz cutoff) thousands of times a period; 0.1 s of it took 9 s (1.7 s at 1 ms), its
+    # 6 s would have taken minutes. Refused, with the step that would do.
+    text = (EXAMPLES / "mill-side-drive.yaml").read_text()
+    assert text.count("output_step: 1 ms") == 1 and text.count("duration: 6 s") == 1
+    path = tmp_path / "mill.yaml"
+    path.write_text(text.replace("output_step: 1 ms", "output_step: 1 us").replace(
+        "duration: 6 s", "duration: 0.1 s"))
+    assert main(["transient", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "key 'transient.output_step'" in err and str(path) in err
+    assert "times a period: more than 1000 add nothing" in err
+    # the rule, from the modes of the model (its girth gear on the frame; the run's differ
+    # little): 1 us is finer than 1/1000 of the period of the highest mode below 500 Hz
+    f = torvib.modal(torvib.assemble(torvib.load(path))).frequencies_hz
+    assert 1e-6 * 1000 * f[f <= 500.0].max() < 1

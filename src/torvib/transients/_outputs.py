@@ -56,6 +56,7 @@ def element_torques(setup: Setup, damping: RunDamping) -> ElementTorques:
     elastic = np.asarray(rows.elastic @ phi)
     residual = np.asarray(rows.elastic @ red.residual)
     row_damping = np.asarray(rows.viscous @ phi) + row_scale[:, None] * elastic
+    row_damping[:, red.rigid] = 0.0  # damping acts on the vibration alone (_damping.py)
     sense = _driving_sense(rows, red, int(setup.sources.dofs[0]), len(system.element_names))
     return ElementTorques(rows=rows, elastic=elastic, residual=residual, damping=row_damping,
                           sense=sense[rows.element])
@@ -147,8 +148,8 @@ def windows(eq: Equations, solver: Solver, setup: Setup, out: ElementTorques,
         if b <= a:
             return None
         grid = np.linspace(a, b, WINDOW_POINTS)
+        # one state per grid point (integrate), a breakpoint inside the window or not
         _, zs, _ = integrate(eq, solver, a, b, states[max(k - 1, 0)], grid)
-        grid = grid[:len(zs)]
         qs, vs = eq.angles(grid, zs), zs[:, r:2 * r]
         fs = forced_torques(eq, phi_f, grid, qs, vs)
         return Window(times=grid, torques=out.at(qs, vs, fs), driver_rpm=vs @ driver_row / RPM)

@@ -44,8 +44,9 @@ class ElementPeak:
 
 @dataclass(frozen=True)
 class TransientCheck:
-    """One limit check: ``criterion`` is ``rated_torque``, ``allowable_shear_stress`` or
-    ``events_required``; ``value`` against ``limit``."""
+    """One limit check: ``criterion`` is ``rated_torque`` (a spring's peak torque [N m]),
+    ``allowable_transient_shear_stress`` (a shaft section's peak stress [Pa]) or
+    ``events_required`` (the allowable number of events); ``value`` against ``limit``."""
 
     element: str
     criterion: str
@@ -97,6 +98,10 @@ class Transient:
     rtol : float
     loads : tuple of str
         The torque loads of the model's ``loads`` section that acted in the run.
+    events_not_applied : tuple of str
+        The events of the run that start at or after its end (a ``duration`` given to the
+        call, or ``until`` reached first): they never acted, and the checks do not cover
+        them.
     """
 
     model: Model
@@ -122,6 +127,7 @@ class Transient:
     energy: dict
     rtol: float
     loads: tuple[str, ...] = ()
+    events_not_applied: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         freeze_fields(self, "energy")

@@ -20,7 +20,7 @@ from ..errors import ArgumentError, ModelError
 from ..model._origin import located
 from ..model._types import Model, TransientSpec
 from ..model._validation._transient import check_samples
-from ._checks import energy_balance, limit_checks, plausibility
+from ._checks import energy_balance, limit_checks, plausibility, stress_limits, unreached
 from ._damping import RunDamping, run_damping
 from ._integrator import (
     Equations,
@@ -33,6 +33,7 @@ from ._integrator import (
 )
 from ._outputs import element_torques, sampled, windows
 from ._peaks import element_peaks
+from ._plausible import check_output_step, check_resisting
 from ._result import Transient
 from ._setup import Setup, set_up
 from ._sources import RPM
@@ -75,12 +76,17 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
         [rpm], ``element_torques`` [N m] of every element that carries torque, one
         :class:`ElementPeak` per element in ``elements`` (peak torques with their time and
         speed, reversals, stress and fatigue), the limit ``checks``, how the run stopped
-        (``stopped_by``, ``time_to_until_s``), the method, damping and ``energy`` balance.
+        (``stopped_by``, ``time_to_until_s``), the events that never acted
+        (``events_not_applied``: the run ended first), the method, damping and ``energy``
+        balance.
 
     Raises
     ------
     ModelError
-        No transient section, or a run that cannot start (see docs/transient.md).
+        No transient section, or a run that cannot start (see docs/transient.md): a load
+        at an order at a node the driver does not turn, a resisting torque beyond 10 times
+        the driver's rated torque, an ``output_step`` finer than 1/1000 of the period of
+        the run's highest frequency.
     ArgumentError
         A ``duration`` of more output samples than torvib keeps.
 
@@ -103,6 +109,9 @@ def transient(model: Model, *, case: str | None = None, duration: float | None =
     run = _integrated(model, spec, case=case, duration=duration, rtol=rtol, progress=progress)
     result = _results(model, case, run)
     plausibility(run.start.sources, result.driver_speed_rpm, result.energy["balance_error"])
+    stress_limits(model, result.elements)
+    if run.t_stop is not None:
+        unreached(result, spec, case)
     return result
 
 
@@ -127,13 +136,15 @@ def _integrated(model: Model, spec: TransientSpec, *, case: str | None,
                 progress: Callable[[float], None] | None) -> _Integrated:
     """Set the run up, from its system to its initial state, and integrate it."""
     setup = set_up(model, spec)
+    where = "transient" if case is None else f"transient.cases.{case}"
+    check_resisting(model, spec, setup, where)
     red = setup.reduction
     damping = run_damping(model, setup.system, red)
     start = initial_state(model, spec, setup)
     atol = tolerances(start.sources, setup.phi_f, red.eigenvalues, red.rigid, rtol=rtol,
                       reference_rpm=setup.reference_rpm, duration=spec.duration)
     solver = Solver(method=spec.integrator, rtol=rtol, atol=atol)
-    samples = _samples(spec, case, duration, setup.forcing_hz)
+    samples = _samples(spec, case, duration, setup)
     eq = equations(start.sources, setup.phi_f, damping.modal, red.eigenvalues,
                    drift=start.drift)
     report = (lambda t: progress(min(t / spec.duration, 1.0))) if progress else None
@@ -166,7 +177,9 @@ def _results(model: Model, case: str | None, run: _Integrated) -> Transient:
         cutoff_hz=red.cutoff_hz, modes_integrated=red.n_kept, modes_total=system.n_dof,
         energy=energy_balance(at, run.start.state, red.eigenvalues,
                               running=spec.start == "running"),
-        rtol=float(run.solver.rtol), loads=run.start.sources.load_names)
+        rtol=float(run.solver.rtol), loads=run.start.sources.load_names,
+        events_not_applied=tuple(name for name, e in spec.events.items()
+                                 if e.start >= float(times[-1])))
 
 
 def _run_spec(model: Model, case: str | None, duration: float | None) -> TransientSpec:
@@ -183,9 +196,14 @@ def _run_spec(model: Model, case: str | None, duration: float | None) -> Transie
 
 
 def _samples(spec: TransientSpec, case: str | None, duration: float | None,
-             forcing_hz: float) -> np.ndarray:
-    """The output times [s]: every ``output_step``, by default a 1-2-5 step of at most 1 ms
-    and 1/25 of the period of the highest forcing frequency (50 Hz at least)."""
+             setup: Setup) -> np.ndarray:
+    """The output times [s]: every ``output_step`` (no finer than the run's highest
+    frequency can use), by default a 1-2-5 step of at most 1 ms and 1/25 of the period of
+    the highest forcing frequency (50 Hz at least)."""
+    if spec.output_step is not None:
+        check_output_step(spec.output_step, setup,
+                          "transient" if case is None else f"transient.cases.{case}")
+    forcing_hz = setup.forcing_hz
     step = spec.output_step or nice_step(min(1e-3, 1.0 / (25.0 * max(forcing_hz, 50.0))))
     try:
         check_samples(spec.duration, step,
