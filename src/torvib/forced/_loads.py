@@ -6,11 +6,12 @@ correction of its mesh's torque:
 
 - a torque at a node: F = T(n_node) e^{i phase} at that node, at a fixed frequency or at
   ``order`` times the node's speed (speeds of the node it acts on);
-- a transmission error e_h of mesh harmonic h (dynamics.md section 2): the load
-  k e_h cos(alpha) cos(beta) (r_p, s r_w) on the pinion and wheel DOFs at
-  f = h z_p |n_p| / 60, and the mesh's pinion torque k (1 + i eta) cos(alpha) cos(beta) r_p
-  delta with delta = cos(alpha) cos(beta) (r_p phi_p + s r_w phi_w) - e: the torque row
-  gives the first part, the excitation adds -k (1 + i eta) cos(alpha) cos(beta) r_p e.
+- a transmission error e_h of mesh harmonic h (dynamics.md section 2): with the mesh
+  deformation delta = cos(alpha) cos(beta) (r_p phi_p + s r_w phi_w) - e and the complex
+  mesh force k (1 + i eta) delta, the load k (1 + i eta) e_h cos(alpha) cos(beta) (r_p, s r_w)
+  on the pinion and wheel DOFs at f = h z_p |n_p| / 60, and the mesh's pinion torque
+  k (1 + i eta) cos(alpha) cos(beta) r_p delta: the torque row gives the angles' part, the
+  excitation adds -k (1 + i eta) cos(alpha) cos(beta) r_p e.
 """
 
 from __future__ import annotations
@@ -123,12 +124,15 @@ def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[st
         g = float(line_of_action_factor(mesh))
         k = float(el.mesh_stiffness(mesh))
         s = el.mesh_sign(mesh)
+        # the complex mesh stiffness k (1 + i eta) acts on the whole deformation delta, the
+        # transmission error's part -e included (H holds eta K_G for the angles' part)
+        k_loss = k * (1 + 1j * mesh.loss_factor)
         dofs: list[int] = []
-        factors: list[float] = []
+        factors: list[complex] = []
         for gear_dof, factor in ((p, r_p), (w, s * r_w)):
             if gear_dof is not None:
                 dofs.append(int(gear_dof))
-                factors.append(k * g * factor)
+                factors.append(k_loss * g * factor)
         phase = np.exp(1j * load.phase)
         f_z = mesh.pinion.teeth * abs(speeds.gear_ratio[f"{load.mesh}.pinion"]) / 60.0
         for h, e in enumerate(load.amplitudes, start=1):
@@ -136,5 +140,5 @@ def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[st
                 load=name, harmonic=h, order=None, fixed_hz=0.0, hz_per_rpm=h * f_z,
                 dofs=np.array(dofs), unit_load=np.array(factors) * phase, amplitude=e,
                 mesh_row=rows_of_mesh[load.mesh],
-                row_correction=-k * (1 + 1j * mesh.loss_factor) * g * r_p * phase))
+                row_correction=-k_loss * g * r_p * phase))
     return tuple(out)
