@@ -12,10 +12,12 @@ than 100 %, adding distinct frequencies as complex amplitudes the sum by tens of
 
 Mutation check (run by hand when the tests were written, each mutant in turn in the source):
 - the TE load without (1 + i eta) (forced/_loads.py, the fault issue 20 found): fails
-  ``test_te_load_carries_the_mesh_loss_factor`` (input 42.696 against 42.909 N m);
+  ``test_te_load_carries_the_mesh_loss_factor`` and the solver tests (input 38.533 against
+  38.725 N m here; 42.696 against 42.909 N m on test_response's geared pair with eta 0.1);
 - the mesh row's correction with its sign flipped (``row_correction=+k ...``): fails
-  ``test_te_load_carries_the_mesh_loss_factor`` (the mesh torque) and
-  ``test_distinct_frequencies_add_as_amplitudes_equal_ones_as_phasors``;
+  ``test_te_load_carries_the_mesh_loss_factor`` (the mesh torque), the solver tests and
+  ``test_distinct_frequencies_add_as_amplitudes_equal_ones_as_phasors`` (test_response.py
+  alone lets it live);
 - distinct frequencies summed as complex amplitudes (``np.abs(grouped.sum(-1))`` in
   Engine.combine): fails ``test_distinct_frequencies_add_as_amplitudes_equal_ones_as_phasors``;
 - one line's excitations added as amplitudes (``np.abs(torques).sum(-1)``): fails it too.
