@@ -22,11 +22,13 @@ F = np.array([3.0, 17.0, 55.0, 140.0])
 NODE = "s.3"
 
 
-def _z(system, w):
+def _z(system, w, n_modes=None):
+    """Z(omega), the modal damping on the ``n_modes`` lowest modes (default all) as the
+    response takes it: the modes not computed are undamped."""
     k, m = system.dense()
     c, h = damping_matrices(system).dense()
     if system.model.damping.has_modal:
-        c = c + modal_damping(torvib.modal(system)).matrix()
+        c = c + modal_damping(torvib.modal(system, n_modes=n_modes)).matrix()
     return k + 1j * h + 1j * w * c - w * w * m
 
 
@@ -41,12 +43,12 @@ def _independent(system, node, f):
     return np.array(x).T, np.array(cond)
 
 
-def _residuals(system, node, f, x):
+def _residuals(system, node, f, x, n_modes=None):
     """||Z x - e_node|| / ||e_node|| of every column, evaluated here."""
     i = system.nodes.resolve(node, path="")
     out = []
     for col, w in enumerate(2 * np.pi * np.asarray(f)):
-        z = _z(system, w)
+        z = _z(system, w, n_modes)
         out.append(np.linalg.norm(z @ x[:, col] - np.eye(len(z))[i]))
     return np.array(out)
 
@@ -100,12 +102,15 @@ def test_a_wrong_fast_solver_is_caught_and_replaced(monkeypatch):
 
 
 def test_the_residual_of_a_solver_that_is_not_exact_is_reported_not_hidden():
-    # modal superposition on 3 of 7 modes neglects the others: it is not re-solved, and its
-    # residual says how far off it is (evaluated here: the same)
+    # modal superposition on 3 of 7 modes takes the others statically (static correction),
+    # not exactly: it is not re-solved, and its residual says how far off it is (evaluated
+    # here: the same, with the modal damping on the 3 computed modes, as the response has
+    # it; the static part of x lies outside their span, where the modal damping of all 7
+    # would differ)
     system = torvib.assemble(_damped_model())
     h = torvib.frf(system, NODE, F, method="modal", n_modes=3)
-    assert "modes left out neglected" in h.solver and "frequencies" not in h.solver
-    mine = _residuals(system, NODE, F, h.receptance)
+    assert "static correction of the 4 left out" in h.solver and "frequencies" not in h.solver
+    mine = _residuals(system, NODE, F, h.receptance, n_modes=3)
     assert h.residual_max == pytest.approx(mine.max(), rel=1e-6)
     assert h.residual_max > 1e-3
 
