@@ -110,7 +110,6 @@ class Engine:
         kinds = system.layout.kinds
         self.elements = [e for e, k in enumerate(kinds) if k in _KINDS]
         self.starts = np.array([self.rows.spans[e][0] for e in self.elements], dtype=np.intp)
-        self._cache: dict[float, np.ndarray] = {}
 
     # -- the damped modes and the state space, each solved once -----------------------
 
@@ -238,15 +237,7 @@ class Engine:
         """Largest over each response element's rows: ``(n_elements, ...)``."""
         return np.maximum.reduceat(rows, self.starts, axis=0)
 
-    def remember(self, speeds: np.ndarray, amplitudes: np.ndarray) -> None:
-        """Keep element amplitudes ``(n_elements, n_speeds)`` evaluated at ``speeds``."""
-        for i, n in enumerate(speeds):
-            self._cache[float(n)] = amplitudes[:, i]
-
-    def at(self, speed: float) -> np.ndarray:
-        """Element amplitudes at one speed (cached)."""
-        key = float(speed)
-        if key not in self._cache:
-            amplitude, _ = self.combine(self.torques(np.array([key])))
-            self._cache[key] = self.per_element(amplitude)[:, 0]
-        return self._cache[key]
+    def amplitudes(self, speeds: np.ndarray) -> np.ndarray:
+        """Element amplitudes ``(n_elements, len(speeds))`` at driver speeds [rpm]."""
+        amplitude, _ = self.combine(self.torques(speeds))
+        return self.per_element(amplitude)

@@ -25,7 +25,7 @@ from ..model._types import Model, SpeedRange
 from ._elements import element_checks, element_response
 from ._engine import Engine
 from ._inputs import linear_grid, system_of
-from ._peaks import crossings
+from ._peaks import breakpoints, crossings
 from ._peaks import refine as refine_maxima
 from ._results import ElementResponse, ResonanceCrossing, Response
 
@@ -52,10 +52,11 @@ def _speeds(model: Model, speeds_rpm: Any) -> tuple[np.ndarray, bool]:
 
 
 def _evaluated(engine: Engine, grid: np.ndarray, refined: bool
-               ) -> tuple[np.ndarray, list[ResonanceCrossing]]:
-    """(speeds to evaluate: the grid and the resonance crossings, the crossings)."""
+               ) -> tuple[np.ndarray, np.ndarray, list[ResonanceCrossing]]:
+    """(speeds to evaluate: the grid and the marks, the marks' indices among them, the
+    crossings); the marks are the resonance crossings and the torque tables' breakpoints."""
     if not refined:
-        return grid, []
+        return grid, np.zeros(0, dtype=np.intp), []
     numbers, f_n = engine.natural_frequencies()
     found = crossings(engine.excitations, numbers, f_n, grid[0], grid[-1])
     if engine.undamped and found:
@@ -64,8 +65,11 @@ def _evaluated(engine: Engine, grid: np.ndarray, refined: bool
             f"crossings of an excitation with a natural frequency in the speed range (first "
             f"at {found[0].speed_rpm:.6g} rpm); the maxima are those of the speed grid",
             path="damping"), stacklevel=3)
-        return grid, found
-    return np.unique(np.concatenate([grid, [c.speed_rpm for c in found]])), found
+        return grid, np.zeros(0, dtype=np.intp), found
+    marks = np.array([c.speed_rpm for c in found]
+                     + breakpoints(engine.excitations, grid[0], grid[-1]), dtype=float)
+    union = np.unique(np.concatenate([grid, marks]))
+    return union, np.searchsorted(union, marks), found
 
 
 @located
@@ -87,8 +91,8 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     method : str
         ``"auto"`` (the complete state-space expansion up to 200 DOF, dense LU up to 400,
         sparse LU above), ``"state space"``, ``"dense"``, ``"sparse"`` or ``"modal"``
-        (superposition on the computed modes). All but ``"modal"`` on a truncated basis are
-        exact.
+        (superposition on the computed modes, with static correction of the modes left out:
+        dynamics.md section 2). All but ``"modal"`` on a truncated basis are exact.
     n_modes : int, optional
         Undamped modes to compute (modal damping, crossings, modal superposition); default
         all for a small model, 20 for a large one (see :func:`torvib.modal`).
@@ -131,10 +135,10 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
     engine = Engine(system, method=method, n_modes=n_modes, damped=damped,
                     synthesis=synthesis)
     grid, sweep = _speeds(system.model, speeds_rpm)
-    union, found = _evaluated(engine, grid, sweep and refine)
+    union, marks, found = _evaluated(engine, grid, sweep and refine)
     refined = bool(sweep and refine and not engine.undamped)
     static = _static(engine)
-    elements = _elements(engine, *_sweep(engine, grid, union, refined), static)
+    elements = _elements(engine, *_sweep(engine, grid, union, marks, refined), static)
     return Response(model=system.model.name, speeds_rpm=grid, elements=tuple(elements),
                     checks=tuple(element_checks(elements)), excitations=engine.excitations,
                     crossings=tuple(found), static=static, solver=engine.solver_text,
@@ -142,17 +146,17 @@ def response(system_or_model: System | Model, *, speeds_rpm: Any = None, method:
                     residual_max=engine.log.residual_max)
 
 
-def _sweep(engine: Engine, grid: np.ndarray, union: np.ndarray, refined: bool
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+def _sweep(engine: Engine, grid: np.ndarray, union: np.ndarray, marks: np.ndarray,
+           refined: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
     """(maximum of every element, the speed there, its amplitudes on the grid, its waveform
-    peaks on the grid or None) from the speeds ``union`` (the grid and the crossings)."""
+    peaks on the grid or None) from the speeds ``union`` (the grid and the marks at
+    ``marks``: crossings and breakpoints)."""
     amplitude, grouped = engine.combine(engine.torques(union))
     element_amp = engine.per_element(amplitude)
     on_grid = np.searchsorted(union, grid)
     element_peak = engine.element_peaks(amplitude[:, on_grid], grouped[:, on_grid])
-    engine.remember(union, element_amp)
-    best, best_at = (refine_maxima(engine.at, union, element_amp) if refined else
-                     (element_amp.max(axis=1), union[element_amp.argmax(axis=1)]))
+    best, best_at = (refine_maxima(engine.amplitudes, union, element_amp, marks) if refined
+                     else (element_amp.max(axis=1), union[element_amp.argmax(axis=1)]))
     return best, best_at, element_amp[:, on_grid], element_peak
 
 
