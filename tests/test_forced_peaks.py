@@ -5,15 +5,14 @@ The random damped chains come from a seeded generator (numpy's default_rng with 
 per case): the same models on every run and machine. The reference is the element amplitudes
 evaluated at 20,001 evenly spaced speeds (the engine's own evaluation at given speeds, no
 refinement); the refined maximum is itself such a value at some speed, so it can only fall
-below the sampled maximum if a peak was missed. Tolerances: 1e-9 relative for the lower
-bound (the climb's own stopping rule, xatol 1e-9 of the speed, costs a relative (1e-9)^2 /
-zeta^2 of a peak of damping ratio zeta: nothing at this precision; the bound holds the
-round-off of two evaluations of one amplitude); above, the sampled maximum lies below the
-true peak by less than the drop over half a sampling step, (d n / 2)^2 / 2 relative to the
-squared half-width zeta n of the sharpest peak, under 1e-3 for the ratios drawn here.
+below the sampled maximum if a peak was missed, and it must be the amplitude at the speed
+reported. Tolerances: 1e-9 relative for the lower bound (the search stops within 2e-9 of the
+speed of a peak, which costs a relative (2e-9)^2 / (2 zeta^2) of a smooth peak of damping
+ratio zeta and 2e-9 times the relative slope of a kink at a table's breakpoint: nothing at
+this precision; the bound holds the round-off of two evaluations of one amplitude); 1e-12
+for the value at the reported speed (one evaluation against another of the same speed, in
+another batch).
 """
-
-import math
 
 import numpy as np
 import pytest
@@ -26,7 +25,7 @@ SAMPLES = 20_001
 
 def random_chain(seed: int) -> tuple[torvib.Model, tuple[float, float, int]]:
     """A damped chain of 3 to 7 disks on springs (tied to the frame or free) with 1 to 3
-    torque loads at orders of the driver's speed, and a coarse sweep of 3 to 9 speeds over a
+    torque loads at orders of the driver's speed, a coarse sweep of 3 to 9 speeds over a
     range that crosses its lowest modes."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(3, 8))
@@ -86,10 +85,11 @@ def test_refined_maxima_of_random_damped_chains_against_dense_sampling(seed):
     result = torvib.response(model, speeds_rpm=(low, high, count))
     assert result.refined
     sampled, where = _sampled(model, low, high)
-    got = np.array([e.max_torque_amplitude for e in result.elements])
-    for e, (value, expected) in enumerate(zip(got, sampled, strict=True)):
-        name = result.elements[e].name
-        assert value >= expected * (1 - 1e-9), (name, where[e], result.elements[e]
-                                                .speed_at_max_rpm)
-        assert value <= expected * (1 + 1e-3), name
-        assert low <= result.elements[e].speed_at_max_rpm <= high
+    engine = Engine(torvib.assemble(model))
+    at = engine.amplitudes(np.array([e.speed_at_max_rpm for e in result.elements]))
+    for e, element in enumerate(result.elements):
+        value = element.max_torque_amplitude
+        assert value >= sampled[e] * (1 - 1e-9), (element.name, where[e],
+                                                  element.speed_at_max_rpm)
+        assert value == pytest.approx(at[e, e], rel=1e-12, abs=0), element.name
+        assert low <= element.speed_at_max_rpm <= high

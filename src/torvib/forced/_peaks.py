@@ -8,7 +8,7 @@ mark and from each local maximum of its evaluated values (none left out, however
 - a bracket uphill: the neighbouring evaluated speeds where the start is a local maximum of
   the samples, else steps from the start that double until the value falls;
 - in the bracket, a safeguarded parabolic search (a golden section where the parabola does
-  not help) to 1e-9 of the speed.
+  not help) until the bracket is 4e-9 of the speed wide.
 
 Every search ends at a local maximum of the element's amplitude (or at an end of the range)
 and the largest is the element's maximum. All searches run at once: each step evaluates the
@@ -132,23 +132,25 @@ def _search(probe: _Probe, e: np.ndarray, bracket: tuple[np.ndarray, ...]
             ) -> tuple[np.ndarray, np.ndarray]:
     """(x, f(x)) at a local maximum of f in each bracket (a, b, c, f(a), f(b), f(c)),
     a <= b <= c with f(b) >= f(a), f(c): parabolic steps safeguarded by golden sections
-    (Brent's rule), to 1e-9 of the speed."""
+    (Brent's rule), until the bracket is 4e-9 of the speed wide."""
     a, b, c, fa, fb, fc = (np.array(v, dtype=float) for v in bracket)
     last, before = np.zeros(len(a)), np.zeros(len(a))     # the steps of the two last moves
     active = np.arange(len(a))
     for _ in range(_MAX_STEPS):
         tol = _XTOL * np.maximum(np.abs(b[active]), 1e-3)
-        keep = c[active] - a[active] > 2 * tol
+        keep = c[active] - a[active] > 4 * tol
         active, tol = active[keep], tol[keep]
         if not len(active):
             break
         aa, bb, cc = a[active], b[active], c[active]
         step = _parabola(aa, bb, cc, fa[active], fb[active], fc[active])
-        good = (np.isfinite(step) & (bb + step > aa) & (bb + step < cc)
+        good = (np.isfinite(step) & (bb + step >= aa + tol) & (bb + step <= cc - tol)
                 & (np.abs(step) < 0.5 * np.abs(before[active])))
         golden = np.where(cc - bb > bb - aa, _GOLDEN * (cc - bb), -_GOLDEN * (bb - aa))
         step = np.where(good, step, golden)
-        step = np.where(np.abs(step) < tol, np.copysign(tol, step), step)
+        # at least tol, into the larger side (which is longer than tol): every probe shrinks
+        # the bracket
+        step = np.where(np.abs(step) < tol, np.where(cc - bb > bb - aa, tol, -tol), step)
         before[active] = np.where(good, last[active], np.where(golden > 0, cc - bb, bb - aa))
         last[active] = step
         u = np.clip(bb + step, aa, cc)

@@ -6,7 +6,8 @@ the element torques follow from the torque rows (:class:`._engine.Engine`). Exci
 one frequency add as complex amplitudes; distinct frequencies add as amplitudes
 (``torque_amplitude``), or are synthesised into a waveform where they are multiples of one
 fundamental (``torque_peak``). The maximum of every element over a speed range is refined
-(:mod:`._peaks`), so that it is exact to far below 0.1 % however coarse the grid.
+(:mod:`._peaks`): searched from every resonance crossing, torque-table breakpoint and local
+maximum of the evaluated speeds.
 """
 
 from __future__ import annotations

@@ -41,7 +41,9 @@ class ElementResponse:
         Peak of the synthesised waveform [N m], where the frequencies are multiples of one
         fundamental.
     max_torque_amplitude, speed_at_max_rpm : float
-        The maximum over the speed range (refined: exact to 0.1 %) and the driver speed there.
+        The maximum over the speed range and the driver speed there; refined over a range:
+        the largest local maximum searched from every resonance crossing, torque-table
+        breakpoint and local maximum of the evaluated speeds (dynamics.md section 3).
     max_torque_peak : float or None
         The waveform peak at ``speed_at_max_rpm``.
     static_torque : float or None
