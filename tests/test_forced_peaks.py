@@ -93,3 +93,30 @@ def test_refined_maxima_of_random_damped_chains_against_dense_sampling(seed):
                                                   element.speed_at_max_rpm)
         assert value == pytest.approx(at[e, e], rel=1e-12, abs=0), element.name
         assert low <= element.speed_at_max_rpm <= high
+
+
+def test_a_torque_table_hump_between_the_grid_speeds_is_found_at_its_breakpoint():
+    # A fixed-frequency torque (no crossing) whose table is zero but for a hump of 1 kN*m at
+    # 500 rpm: the grid's speeds (100, 733, 1367, 2000 rpm) all see 0. The maximum is the
+    # breakpoint's, of the closed form for one inertia on a spring with modal damping zeta:
+    # |k x| = T / sqrt((1 - r^2)^2 + (2 zeta r)^2), r = f / f_n (dynamics.md section 2)
+    j, k, zeta, f = 2.0, 8.0e5, 0.02, 50.0
+    model = torvib.loads(f"""
+name: hump
+damping: {{modal: {zeta}}}
+disks: {{j: {{inertia: {j} kg*m^2}}}}
+springs: {{k: {{between: [j, ground], stiffness: {k} N*m/rad}}}}
+operation: {{driver: j, speed: {{min: 100 rpm, max: 2000 rpm}}}}
+loads:
+  t:
+    at: j
+    frequency: {f} Hz
+    torque: {{speeds: [0 rpm, 400 rpm, 500 rpm, 600 rpm], values: [0 N*m, 0 N*m, 1 kN*m, 0 N*m]}}
+""")
+    r = (2 * np.pi * f) / np.sqrt(k / j)
+    expected = 1e3 / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
+    result = torvib.response(model, speeds_rpm=(100, 2000, 4))
+    spring = result.element("k")
+    assert np.all(spring.torque_amplitude == 0)
+    assert spring.max_torque_amplitude == pytest.approx(expected, rel=1e-9)
+    assert spring.speed_at_max_rpm == pytest.approx(500.0, rel=1e-12)
