@@ -67,20 +67,26 @@ class _Curves:
         """Every curve: the element torques, then the named nodes' |x|."""
         return np.vstack([torque, np.abs(x[self.named])])
 
-    def at(self, f: float) -> np.ndarray:
-        key = float(f)
-        if key not in self._cache:
-            x, torque = self.solve(np.array([key]))
-            self._cache[key] = self.values(x, torque)[:, 0]
-        return self._cache[key]
+    def at(self, f: np.ndarray) -> np.ndarray:
+        """Every curve at the frequencies ``f`` [Hz], ``(n_curves, len(f))``, each frequency
+        solved once (the peak search probes a frequency more than once)."""
+        keys = [float(v) for v in np.atleast_1d(f)]
+        new = [k for k in dict.fromkeys(keys) if k not in self._cache]
+        if new:
+            x, torque = self.solve(np.array(new))
+            for k, column in zip(new, self.values(x, torque).T, strict=True):
+                self._cache[k] = column
+        return np.column_stack([self._cache[k] for k in keys])
 
 
-def _peaks(f: np.ndarray, values: np.ndarray, at: Callable[[float], np.ndarray] | None
-           ) -> tuple[np.ndarray, np.ndarray]:
-    """(peak, frequency there) of every curve: refined by ``at`` where given."""
+def _peaks(f: np.ndarray, values: np.ndarray, at: Callable[[np.ndarray], np.ndarray] | None,
+           added: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(peak, frequency there) of every curve: refined by ``at`` where given, searching from
+    every sampled local maximum and from every natural frequency ``added`` to the grid."""
     if at is None or len(f) < 2:
         return values.max(axis=1), f[np.argmax(values, axis=1)]
-    return refine_maxima(at, f, values)
+    marks = np.flatnonzero(np.isin(f, added))
+    return refine_maxima(at, f, values, marks)
 
 
 def _warn_incomplete(engine: Engine, high: float) -> None:
@@ -122,7 +128,8 @@ def _result(curves: _Curves, node: str, f: np.ndarray, refined: bool, numbers: n
     engine, named = curves.engine, curves.names
     system = engine.system
     x, torque = curves.solve(f)
-    best, where = _peaks(f, curves.values(x, torque), curves.at if refined else None)
+    best, where = _peaks(f, curves.values(x, torque), curves.at if refined else None,
+                         np.asarray(added, dtype=float))
     names = tuple(system.element_names[e] for e in engine.elements)
     peaks = [FrfPeak(n, float(v), float(w))
              for n, v, w in zip([*names, *named], best, where, strict=True)]
