@@ -1,6 +1,14 @@
 """Shared test fixtures: paths to the bundled examples."""
 
+import os
 from pathlib import Path
+
+# One BLAS thread for the suite (and the commands it starts): its matrices are small, where
+# a second thread only adds hand-over costs, and on a busy machine a spinning thread that
+# waits for a core made single solves 60 times slower. Set before NumPy loads; a value the
+# caller set is kept.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 import pytest
 
