@@ -92,6 +92,17 @@ CASES = [
     ("radii against teeth", "    pinion: {at: input.pinion, teeth: 27}",
      "    pinion: {at: input.pinion, teeth: 27, radius: 200 mm}",
      "gear_meshes.stage_1.wheel.radius", "do not match the teeth", None),
+    # issue 20: an integer beyond 1.8e308 raised OverflowError (a traceback) in float()
+    ("order beyond any float", "motor_2f: {at: motor, torque: 290 N*m, frequency: 100 Hz}",
+     "motor_2f: {at: motor, torque: 290 N*m, order: 1" + "0" * 400 + "}",
+     "loads.motor_2f.order", "beyond the range torvib reads", "motor_2f:"),
+    # a load's order is bounded as every order (resonance.orders): 1e-3 .. 1e3
+    ("order out of range", "motor_2f: {at: motor, torque: 290 N*m, frequency: 100 Hz}",
+     "motor_2f: {at: motor, torque: 290 N*m, order: 5000}",
+     "loads.motor_2f.order", "too large to be physical", "motor_2f:"),
+    # issue 20: 1e9 Hz integrated every mode of the mill (17 kHz) and ran past 30 s
+    ("modes up to 1e9 Hz", "  output_step: 1 ms\n", "  output_step: 1 ms\n  modes_up_to: 1e9 Hz\n",
+     "transient.modes_up_to", "at most 10000 Hz", "modes_up_to"),
 ]
 
 

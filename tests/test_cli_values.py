@@ -127,3 +127,61 @@ def test_compare_steps_suit_an_ill_conditioned_parameter(tmp_path, capsys):
     for key, r in rows.items():  # no value that mattered got worse
         if abs(r["analytic"]) >= 0.01:
             assert r["central difference"] <= old[key]["central difference"] * 1.01 + 1e-12
+
+
+def test_a_damping_entry_beyond_the_computed_modes_gets_a_note(tmp_path, capsys):
+    # issue 20: `modal --modes 3` refused the entry for mode 13 (an error with no file or
+    # line); the entry is right for a run of more modes: it gets a located note, and it
+    # changes nothing of the three modes computed (the same run without the entry)
+    text = MILL.read_text()
+    assert text.count("damping: {modal: 1.5 %}") == 1
+    path = tmp_path / "mill.yaml"
+    path.write_text(text.replace("damping: {modal: 1.5 %}",
+                                 "damping:\n  modal:\n    default: 1.5 %\n"
+                                 "    modes: {13: 3 %}"))
+    line = path.read_text().splitlines().index("    modes: {13: 3 %}") + 1
+    few, plain = tmp_path / "few.json", tmp_path / "plain.json"
+    assert main(["modal", str(path), "--modes", "3", "--json", str(few)]) == 0
+    err = capsys.readouterr().err
+    assert (f"torvib: warning: {path}:{line}, key 'damping.modal.modes.13': the damping "
+            f"ratio of mode 13 is not used: only the 3 lowest modes were computed") in err
+    assert "error" not in err
+    data = json.loads(few.read_text())
+    assert [w["path"] for w in data["warnings"]] == ["damping.modal.modes.13"]
+    assert main(["modal", str(MILL), "--modes", "3", "--json", str(plain)]) == 0
+    without = json.loads(plain.read_text())["modes"]
+    assert len(data["modes"]) == len(without) == 3
+    for ours, other in zip(data["modes"], without, strict=True):
+        assert ours["damping_ratio"] == pytest.approx(other["damping_ratio"], rel=1e-12)
+
+
+def test_a_damping_entry_for_a_rigid_body_mode_is_a_located_error(tmp_path, capsys):
+    # the propeller drive turns freely: its mode 1 is a rigid-body rotation
+    propeller = EXAMPLES / "propeller-drive.yaml"
+    text = propeller.read_text()
+    assert text.count("  modal: 1 %\n") == 1
+    path = tmp_path / "propeller.yaml"
+    path.write_text(text.replace("  modal: 1 %\n", "  modal: {default: 1 %, modes: {1: 5 %}}\n"))
+    assert main(["modal", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"torvib: error: {path}:8, key 'damping.modal.modes.1': mode 1 is a rigid-body" in err
+
+
+@pytest.mark.parametrize(("written", "warned", "hint"), [
+    ("60 %", True, ""), ("0.6", True, "did you mean '0.6 %'?"), ("99 %", True, ""),
+    ("30 %", False, ""), ("1.5 %", False, ""),
+])
+def test_an_implausible_modal_damping_ratio_is_warned(tmp_path, written, warned, hint):
+    # 50-99 % passed without a word; drivetrains show 0.5 % to some 10 %, up to about 30 %
+    # in a mode that a torsional damper is tuned to
+    path = tmp_path / "mill.yaml"
+    path.write_text(MILL.read_text().replace("damping: {modal: 1.5 %}",
+                                             f"damping: {{modal: {written}}}"))
+    if not warned:
+        torvib.load(path)
+        return
+    with pytest.warns(torvib.ModelWarning, match="implausible") as record:
+        torvib.load(path)
+    (warning,) = [w.message for w in record if "damping ratio" in str(w.message)]
+    assert warning.path == "damping.modal" and warning.line is not None
+    assert hint in warning.message

@@ -85,3 +85,74 @@ def test_echoed_values_are_cut():
         torvib.loads(f"name: [{', '.join([huge] * 50)}]\n")
     assert len(str(info.value)) < 300
     assert text.startswith("['xxx")
+
+
+HUGE = "1" + "0" * 400  # an integer beyond the largest float (1.8e308)
+
+
+@pytest.mark.parametrize(("old", "new", "path"), [
+    # each integer read as a float is range-checked before float() (OverflowError before)
+    ("resonance: {mesh_harmonics: 3}",
+     "operation: {driver: s.0, speed: 1000 rpm}\n"
+     f"loads:\n  l: {{at: s.4, torque: 1 kN*m, order: {HUGE}}}",
+     "loads.l.order"),
+    ("resonance: {mesh_harmonics: 3}",
+     f"transient: {{duration: 1 s, rtol: {HUGE}, events: {{e: {{at: s.0, start: 0 s, "
+     f"torque: 1 N*m}}}}}}",
+     "transient.rtol"),
+    ("resonance: {mesh_harmonics: 3}", f"damping: {{modal: {{modes: {{{HUGE}: 2 %}}}}}}",
+     f"damping.modal.modes.{HUGE}"),
+])
+def test_integers_beyond_any_float_are_refused_before_conversion(old, new, path):
+    text = BASE.format(length="1 m", n=4, h=3).replace(old, new)
+    with pytest.raises(ModelError) as info:
+        torvib.loads(text, source="m.yaml")
+    assert info.value.path == path
+    assert info.value.line is not None
+    assert "beyond the range" in info.value.message or "at most 100000" in info.value.message
+
+
+def test_a_gear_rim_beyond_any_float_is_refused():
+    text = BASE.format(length="1 m", n=4, h=3).replace("resonance: {mesh_harmonics: 3}", f"""\
+disks:
+  b: {{inertia: 1 kg*m^2}}
+gear_meshes:
+  g:
+    pinion: {{at: s.4, teeth: 20, radius: 50 mm, inertia: auto, rim: {HUGE}}}
+    wheel: {{at: b, teeth: 40, radius: 100 mm}}
+    mesh_stiffness: 1 GN/m""")
+    with pytest.raises(ModelError, match="beyond the range") as info:
+        torvib.loads(text)
+    assert info.value.path == "gear_meshes.g.pinion.rim"
+
+
+def test_the_element_limit_agrees_with_the_dof_limit():
+    # 20,000 elements in one section are 20,001 DOF, well inside the 100,000-DOF limit (a
+    # 10,000-element limit of its own refused them); the DOF limit alone bounds a section
+    assert limits.MAX_SECTION_ELEMENTS == limits.MAX_DOF
+    model = load(n=20_000)
+    assert torvib.validate(model).n_dof == 20_001
+    with pytest.raises(ModelError, match="100001 degrees of freedom; at most 100000") as info:
+        load(n=100_000)
+    assert info.value.path == "shafts.s.sections"
+    with pytest.raises(ModelError, match="at most 100000") as info:
+        load(n=100_001)
+    assert info.value.path == "shafts.s.sections.0.elements"
+
+
+@pytest.mark.parametrize(("value", "refused"), [
+    ("1e9 Hz", True), ("10.001 kHz", True), ("10 kHz", False), ("600 Hz", False),
+])
+def test_modes_up_to_has_a_plausible_range(value, refused):
+    # the mill's 6 s start: 7 s with modes up to 1 kHz, 90 s with all 55 up to 17 kHz;
+    # above 10 kHz (200 x a 50 Hz line) a cut-off adds time and nothing else
+    text = BASE.format(length="1 m", n=4, h=3).replace(
+        "resonance: {mesh_harmonics: 3}",
+        f"transient: {{duration: 1 s, modes_up_to: {value}, events: {{e: {{at: s.0, "
+        f"start: 0 s, torque: 1 N*m}}}}}}")
+    if not refused:
+        assert torvib.loads(text).transient.modes_up_to_hz <= 10e3
+        return
+    with pytest.raises(ModelError, match="at most 10000 Hz") as info:
+        torvib.loads(text, source="m.yaml")
+    assert info.value.path == "transient.modes_up_to" and info.value.line == 7

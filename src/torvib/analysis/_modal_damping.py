@@ -8,6 +8,7 @@ modes), the modes left out get no modal damping: they are undamped.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import ModelError
 from ..fe._assembly import System
+from ..model._origin import located, warn
 from ._modal import DENSE_LIMIT, Modes
 
 
@@ -68,6 +70,29 @@ def _mass_times(system, x: np.ndarray) -> np.ndarray:
     return system.mass @ x
 
 
+def _check_mode_entries(modes: Modes, entries: Mapping[int, float]) -> None:
+    """The per-mode entries of ``damping.modal.modes`` against the computed modes.
+
+    An entry for a mode beyond those computed (``modal --modes 3`` with an entry for mode
+    13) damps nothing that was computed: a located note (a ModelWarning), not an error, as
+    the same file is right for a run that computes more modes. An entry for a computed
+    rigid-body mode is an error of the model: a rigid-body mode has no damping ratio.
+    """
+    n = len(modes.eigenvalues)
+    beyond = sorted(number for number in entries if number > n)
+    if beyond:
+        listed = ", ".join(map(str, beyond))
+        why = (f"the model has {n} modes" if n == modes.system.n_dof else
+               f"only the {n} lowest modes were computed")
+        warn(f"the damping ratio of mode{'s' if len(beyond) > 1 else ''} {listed} is not used: "
+             f"{why}", model=modes, path=f"damping.modal.modes.{beyond[0]}", stacklevel=3)
+    for number in sorted(entries):
+        if number <= n and modes.rigid[number - 1]:
+            raise ModelError(f"mode {number} is a rigid-body mode: it has no damping ratio",
+                             path=f"damping.modal.modes.{number}")
+
+
+@located
 def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping:
     """Modal damping on computed modes.
 
@@ -91,7 +116,12 @@ def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping
     Raises
     ------
     ModelError
-        A ratio is given for a rigid-body mode or for a mode that was not computed.
+        A ratio is given for a rigid-body mode (the file and line named).
+
+    Warns
+    -----
+    ModelWarning
+        A ratio is given for a mode beyond those computed: it is not used.
 
     Examples
     --------
@@ -108,13 +138,7 @@ def modal_damping(modes: Modes, ratios: ArrayLike | None = None) -> ModalDamping
     n = len(modes.eigenvalues)
     if ratios is None:
         spec = modes.system.model.damping
-        for number in spec.modal_modes:
-            path = f"damping.modal.modes.{number}"
-            if number > n:
-                raise ModelError(f"mode {number} was not computed ({n} modes)", path=path)
-            if modes.rigid[number - 1]:
-                raise ModelError(f"mode {number} is a rigid-body mode: it has no damping "
-                                 f"ratio", path=path)
+        _check_mode_entries(modes, spec.modal_modes)
         zeta = np.array([spec.modal_ratio(i + 1) for i in range(n)])
     else:
         zeta = np.broadcast_to(np.asarray(ratios, dtype=float), (n,)).copy()

@@ -10,11 +10,13 @@ keeps every matrix entry finite. The limits, checked before anything is allocate
   or mapping of more than :data:`MAX_ITEMS` entries, no text of more than
   :data:`MAX_TEXT` characters;
 - every number finite, and every nonzero magnitude within :data:`HARD_RANGES` of its kind
-  (the plausibility warnings lie well inside these ranges); whole-number fields whole and
-  within :data:`WHOLE_RANGES`; a number written as a unit string at most
+  (the plausibility warnings lie well inside these ranges), and within :data:`KEY_RANGES`
+  where its key has one (``modes_up_to``); whole-number fields whole and within
+  :data:`WHOLE_RANGES`; every integer range-checked before its conversion to a float; a
+  number written as a unit string at most
   :data:`MAX_UNIT_TEXT` characters, with no power of a plain number (``10 ** 400``);
-- at most :data:`MAX_DOF` degrees of freedom and :data:`MAX_SECTION_ELEMENTS` elements per
-  shaft section (counted from the model before the nodes are numbered), and at most
+- at most :data:`MAX_DOF` degrees of freedom, counted from the model before the nodes are
+  numbered (the elements of one shaft section are bounded by them alone), and at most
   :data:`MAX_EXCITATION_LINES` excitation lines (counted before they are built).
 
 Every value echoed in a message goes through :func:`short`, so that a huge value (an expanded
@@ -52,8 +54,10 @@ MAX_NUMBER = 1e300
 MAX_DOF = 100_000
 """Most degrees of freedom of a model."""
 
-MAX_SECTION_ELEMENTS = 10_000
-"""Most finite elements of one shaft section."""
+MAX_SECTION_ELEMENTS = MAX_DOF
+"""Most finite elements of one shaft section: the degrees of freedom bound them (a section of
+n elements has n + 1 nodes, counted against :data:`MAX_DOF` before the nodes are numbered). A
+lower limit of its own refused a chain the DOF limit allows (20,000 elements in one section)."""
 
 MAX_HARMONICS = 100
 """Most harmonics of a mesh frequency or of a fixed excitation."""
@@ -89,6 +93,18 @@ HARD_RANGES: dict[str, tuple[float, float]] = {
     units.POWER.name: (1e-30, 1e13),
     units.STRESS.name: (1e-30, 1e13),
     # angles and fractions: finite only here; validation gives their ranges (0-90 deg...)
+}
+
+KEY_RANGES: dict[str, tuple[float, float, str, str]] = {
+    # key (the last of its path) -> (smallest, largest) value in SI, the SI unit, and why:
+    # refused beyond, as values that no analysis of a drivetrain needs and that only cost time
+    "modes_up_to": (0.0, 10e3, "Hz",
+                    "a transient integrates the modes up to 10 kHz at most (200 times a 50 Hz "
+                    "line frequency; the default is 5 times the highest forcing frequency, at "
+                    "least 500 Hz): the modes above respond quasi-statically and are kept as "
+                    "the static correction, and every mode integrated shortens the time step "
+                    "(the mill's 6 s start takes 7 s with modes up to 1 kHz, 90 s with all "
+                    "its modes up to 17 kHz)"),
 }
 
 WHOLE_RANGES: dict[str, tuple[int, int]] = {
@@ -285,6 +301,18 @@ def quantity(value: object, kind: units.Kind, *, path: str) -> float:
                          f"{type(exc).__name__}", path=path) from None
     low, high = HARD_RANGES.get(kind.name, (0.0, MAX_NUMBER))
     return check_magnitude(float(number), low, high, kind.name, path, written=value)
+
+
+def check_key_range(number: float, key: str, *, path: str) -> float:
+    """``number`` where it lies within the range :data:`KEY_RANGES` gives ``key`` (any number
+    where it gives none)."""
+    if key not in KEY_RANGES:
+        return number
+    low, high, unit, why = KEY_RANGES[key]
+    if not low <= number <= high:
+        side = f"at most {high:g} {unit}" if number > high else f"at least {low:g} {unit}"
+        raise ModelError(f"{key} {number:g} {unit} is out of range ({side}): {why}", path=path)
+    return number
 
 
 def whole(value: object, field: str, *, path: str) -> int:

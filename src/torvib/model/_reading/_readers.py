@@ -62,7 +62,7 @@ def plausible_quantity(value: object, kind: units.Kind, *, key: str, where: str)
     """``value`` (with a unit, or a plain SI number) as a checked SI float
     (:func:`torvib.model._reading._limits.quantity`), with a warning where it is implausible for
     ``key`` (:func:`torvib.model._units.plausibility`); ``where`` is its key path."""
-    number = limits.quantity(value, kind, path=where)
+    number = limits.check_key_range(limits.quantity(value, kind, path=where), key, path=where)
     warning = units.plausibility(value, number, kind, key=key, path=where)
     if warning is not None:
         warnings.warn(warning, stacklevel=3)
@@ -146,6 +146,15 @@ def number_at(data: dict, key: str, path: Path, default: float | None = None) ->
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ModelError(f"expected a number, got {describe(value)}", path=dotted((*path, key)))
+    return _as_float(value, (*path, key))
+
+
+def _as_float(value: int | float, path: Path) -> float:
+    """A number read as a float: an integer is range-checked before its conversion (an
+    integer beyond 1.8e308 has no float and would raise OverflowError)."""
+    if isinstance(value, int) and abs(value) > limits.MAX_NUMBER:
+        raise ModelError(f"the number {limits.short(value)} is beyond the range torvib reads "
+                         f"(magnitudes up to {limits.MAX_NUMBER:g})", path=dotted(path))
     return float(value)
 
 
@@ -160,10 +169,14 @@ def finite_at(data: dict, key: str, path: Path, default: Any = None) -> Any:
             value = float(value)
         except ValueError:
             pass
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, int | float):
         raise ModelError(f"expected a number, got {describe(value)}",
                          path=dotted((*path, key)))
-    return float(value)
+    number = _as_float(value, (*path, key))
+    if not math.isfinite(number):
+        raise ModelError(f"expected a number, got {describe(value)}",
+                         path=dotted((*path, key)))
+    return number
 
 
 def quantities_at(data: dict, key: str, kind: units.Kind, path: Path, *, least: int = 1,

@@ -12,7 +12,6 @@ from .._reading._readers import (
     check_keys,
     dotted,
     node_refs,
-    number_at,
     plausible_quantity,
     quantity_at,
     speed_torque,
@@ -50,7 +49,10 @@ def _load(data, path: Path) -> TorqueLoad | TransmissionError:
     if ("frequency" in data) == ("order" in data):
         raise ModelError("give either 'frequency' (a fixed frequency) or 'order' (of the "
                          "speed of the node it acts on)", path=dotted((*path, "frequency")))
+    # an order within the limits of every order (resonance.orders): 1e-3 .. 1e3
+    order = (limits.plain(data["order"], "order", path=dotted((*path, "order")))
+             if "order" in data else None)
     return TorqueLoad(at=node_refs(data["at"], (*path, "at"))[0],
                       torque=speed_torque(data["torque"], (*path, "torque")),
                       frequency_hz=quantity_at(data, "frequency", units.FREQUENCY, path),
-                      order=number_at(data, "order", path), phase=phase)
+                      order=order, phase=phase)
