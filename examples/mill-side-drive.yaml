@@ -84,10 +84,14 @@ gear_meshes:
     <<: *girth
     pinion: {at: pinion_b, teeth: 19}
 
+# The 6 MW induction motor runs direct on line from the 50 Hz grid (3 pole pairs: see the
+# transient below): its air-gap torque has components at 1x and 2x the line frequency, which
+# the resonance check takes as excitations (`line 1x`, `line 2x`).
 operation:
   driver: motor
   speed: 990 rpm
   power: 6 MW
+  line_frequency: 50 Hz
 
 damping: {modal: 1.5 %}
 

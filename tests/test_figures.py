@@ -190,6 +190,8 @@ def test_frequency_chart_is_clean_and_explains_every_line(mill_check):
     texts = [t.get_text() for t in drawn_texts(fig)]
     for c in mill_check.violations:
         assert f"{100 * c.margin:+.1f} %" in texts
+    # mode 2 lies within the margin of the 50 Hz line too (+9.9 %): named beside it
+    assert "line 1x +9.9 %" in texts
     assert len([t for t in fig.axes[0].get_yticklabels() if t.get_text()]) >= 5
     linear = frequency_chart(mill_check, yscale="linear")
     assert linear.axes[0].get_yscale() == "linear"

@@ -23,7 +23,7 @@ def test_reprs_are_one_short_line(results):
         text = repr(result)
         assert len(text) < 200 and "\n" not in text, name
     assert repr(results["resonance"]) == ("<Resonance: 6 of 13 checked modes violate the 10 % "
-                                          "margin (15 excitations, cut-off 1470 Hz)>")
+                                          "margin (17 excitations, cut-off 1470 Hz)>")
 
 
 def test_records_and_html(results):

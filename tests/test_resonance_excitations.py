@@ -1,16 +1,20 @@
-"""Excitation lines: mesh frequencies, running orders, user orders and frequencies."""
+"""Excitation lines: mesh frequencies, running orders, user orders and frequencies, and the
+electrical lines of a motor fed from the grid."""
 
 from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
+import scipy.linalg
 from numpy.testing import assert_allclose
 
 import torvib
 from torvib.model._load import from_data
 
 from .conftest import MILL
+from .test_reference_assembly import reference_matrices
 
 
 def two_stage(speed="1500 rpm", **resonance):
@@ -111,8 +115,9 @@ def test_identical_meshes_and_bodies_give_one_line():
     assert_allclose(lines["girth_a/girth_b mesh x1"].high_hz,
                     19 * 990 * 27 / 83 * 23 / 41 / 60, rtol=1e-9)
     assert not any(name.startswith("stage_2a mesh") for name in lines)
-    # 3 mesh groups x 3 harmonics + 3 speed groups x 2 running orders.
-    assert len(lines) == 15
+    # 3 mesh groups x 3 harmonics + 3 speed groups x 2 running orders + 1x and 2x of the
+    # 50 Hz line (the motor runs direct on line: operation.line_frequency).
+    assert len(lines) == 17
 
 
 def test_order_of_a_ground_gear():
@@ -170,3 +175,74 @@ def test_order_lists_harmonics_vfd_and_frequency_lists():
         torvib.loads(_in_resonance("  orders:\n    x: {of: motor}\n"))
     with pytest.raises(torvib.ModelError, match="poles must be an even"):
         torvib.loads(_in_resonance("  orders:\n    x: {of: motor, poles: 3}\n"))
+
+
+def test_line_frequency_gives_electrical_lines_at_1x_and_2x():
+    # operation.line_frequency: fixed lines at 1x and 2x the line frequency, after every
+    # other line (the indices of the others are those of a model without it)
+    plain = lines_of(two_stage())
+    model = two_stage()
+    model = dataclasses.replace(model, operation=dataclasses.replace(model.operation,
+                                                                     line_frequency_hz=60.0))
+    lines = lines_of(model)
+    assert list(lines)[:len(plain)] == list(plain)
+    assert list(lines)[len(plain):] == ["line 1x", "line 2x"]
+    for name, f in (("line 1x", 60.0), ("line 2x", 120.0)):
+        line = lines[name]
+        assert (line.kind, line.fixed_hz, line.low_hz, line.high_hz) == ("electrical", f, f, f)
+        assert line.hz_per_rpm == 0.0 and line.sources == ("operation.line_frequency",)
+    # fixed over a speed range too
+    assert lines_of(model, speed_range_rpm=(600, 1500))["line 2x"].low_hz == 120.0
+
+
+def test_the_mill_mode_2_lies_within_the_margin_of_the_50_hz_line():
+    # The mill's motor runs direct on line from 50 Hz (the example says so). Its mode 2,
+    # from an independent dense assembly (test_reference_assembly) and scipy's eigh, lies
+    # (f2 - 50) / 50 = +9.86 % above the line: inside the 10 % margin, a real finding that
+    # the check must show beside the nearer girth mesh (-4.0 %).
+    model = torvib.load(MILL)
+    assert model.operation.line_frequency_hz == 50.0
+    k, m = reference_matrices(model)
+    f2 = float(np.sqrt(scipy.linalg.eigh(k, m, eigvals_only=True)[1]) / (2 * np.pi))
+    expected = (f2 - 50.0) / 50.0
+    assert 0.09 < expected < 0.1
+    result = torvib.resonance(model)
+    hits = dict(result.violated_by(2))
+    assert list(hits) == ["girth_a/girth_b mesh x1", "line 1x"]  # nearest first
+    assert hits["line 1x"] == pytest.approx(expected, rel=1e-9)  # eigenvalues to 1e-10
+    assert result.check_of(2).nearest_excitation == "girth_a/girth_b mesh x1"
+    # a mode that keeps the margin is violated by nothing
+    assert result.check_of(1).ok and result.violated_by(1) == ()
+
+
+@pytest.mark.parametrize(("value", "fragment"), [
+    ("-50 Hz", "line frequency must be positive"), ("50 kg", "not a frequency"),
+])
+def test_bad_line_frequencies_name_the_key(tmp_path, value, fragment):
+    path = tmp_path / "mill.yaml"
+    path.write_text(MILL.read_text().replace("line_frequency: 50 Hz", f"line_frequency: {value}"))
+    with pytest.raises(torvib.ModelError, match=fragment) as info:
+        torvib.load(path)
+    assert info.value.path == "operation.line_frequency" and info.value.line is not None
+
+
+@pytest.mark.parametrize(("value", "hint"), [
+    ("50 kHz", "did you mean '50 Hz'?"), ("5 Hz", "check the value and its unit"),
+])
+def test_an_implausible_line_frequency_is_warned(tmp_path, value, hint):
+    # grids run at 50 or 60 Hz, railways at 16.7 Hz, aircraft at 400 Hz: 10 .. 500 Hz
+    path = tmp_path / "mill.yaml"
+    path.write_text(MILL.read_text().replace("line_frequency: 50 Hz", f"line_frequency: {value}"))
+    with pytest.warns(torvib.ModelWarning, match="10 Hz .. 500 Hz") as record:
+        torvib.load(path)
+    (warning,) = [w.message for w in record if "line_frequency" in str(w.message)]
+    assert warning.path == "operation.line_frequency" and hint in warning.message
+
+
+def test_a_user_excitation_may_not_take_an_electrical_line_name():
+    text = MILL.read_text().replace(
+        "  separation_margin: 10 %\n",
+        "  separation_margin: 10 %\n  frequencies: {line 2x: 100 Hz}\n")
+    with pytest.raises(torvib.ModelError, match="names an electrical line") as info:
+        torvib.loads(text)
+    assert info.value.path == "resonance.frequencies.line 2x"

@@ -69,7 +69,7 @@ def test_case2_a_mode_is_cleared_only_with_an_unambiguous_pairing(monkeypatch):
     # Two inertias on a spring, one fixed excitation: tuning clears mode 2 (test_tuning's
     # closed form). With the pairing made ambiguous (MAC 0.5 < MAC_CLEARED), the same tuned
     # model must not count as cleared.
-    from torvib.tuning import _tune
+    from torvib.tuning import _tune, _verdict
 
     j1, j2, f_exc = 2.0, 3.0, 100.0
     k = (2 * math.pi * 1.05 * f_exc) ** 2 * j1 * j2 / (j1 + j2)
@@ -79,13 +79,13 @@ def test_case2_a_mode_is_cleared_only_with_an_unambiguous_pairing(monkeypatch):
                   resonance=ResonanceSpec(frequencies={"exc": Excitation(f_exc)}))
     vary = {"springs.k.stiffness": Variable(0.5 * k, 2 * k)}
     assert _tune.tune(model, vary=vary).feasible
-    real = _tune.paired_mac
+    real = _verdict.paired_mac
 
     def ambiguous(a, b):
         index, quality = real(a, b)
         return index, np.minimum(quality, 0.5)
 
-    monkeypatch.setattr(_tune, "paired_mac", ambiguous)
+    monkeypatch.setattr(_verdict, "paired_mac", ambiguous)
     result = _tune.tune(model, vary=vary)
     assert not result.feasible
     (left,) = result.uncleared

@@ -247,3 +247,94 @@ tuning:
     with pytest.raises(torvib.ModelError, match="below the high bound") as info:
         torvib.load(path)
     assert info.value.path == "tuning.vary.springs.k.stiffness.low"
+
+
+def _reference_modes(model):
+    """Frequencies [Hz] and M-normalised shapes from the independent dense assembly."""
+    from .test_reference_assembly import reference_index
+
+    k_ref, m_ref = reference_matrices(model)
+    values, shapes = scipy.linalg.eigh(k_ref, m_ref)
+    return (np.sqrt(np.maximum(values, 0.0)) / (2 * np.pi), shapes, m_ref,
+            reference_index(model))
+
+
+def _converged_hz(model, number: int) -> float:
+    """Richardson's estimate of mode ``number``'s converged frequency, computed here: the
+    reference assembly (theory.md alone) of the model and of the model with every shaft
+    element halved (theory.md section 2: f_h = f + C h^2, so f ~ f_h/2 + (f_h/2 - f_h) / 3),
+    the refined mode found by its shape (MAC, mass-weighted, on the nodes both share)."""
+    from torvib.model._discretise import doubled
+
+    f_h, phi_h, m_h, index_h = _reference_modes(model)
+    f_half, phi_half, _, index_half = _reference_modes(doubled(model))
+    rows = []
+    for ref, row in sorted(index_h.items(), key=lambda item: item[1]):
+        shaft, _, node = ref.rpartition(".")
+        if shaft in model.shafts and node.isdigit():
+            rows.append((row, index_half[f"{shaft}.{2 * int(node)}"]))
+        elif ref in model.disks and model.disks[ref].at is None:
+            rows.append((row, index_half[ref]))
+    rows = sorted(set(rows))
+    coarse = np.array([r for r, _ in rows])
+    fine = np.array([r for _, r in rows])
+    v = phi_h[coarse, number - 1]
+    w = phi_half[fine, :]
+    m = m_h[np.ix_(coarse, coarse)]
+    mac = (v @ m @ w) ** 2 / ((v @ m @ v) * np.einsum("ij,ik,kj->j", w, m, w))
+    j = int(np.argmax(mac))
+    assert mac[j] > 0.9  # a clear counterpart
+    return float(f_half[j] + (f_half[j] - f_h[number - 1]) / 3)
+
+
+def test_feasible_means_cleared_with_the_converged_estimate(mill_model):
+    # issue 20: `tune --modes 13 --vary stage_1.face_width` said FEASIBLE at +10.01 % while
+    # the converged frequency of the tuned mode lay at +9.7 %, inside the stage_1 mesh x3
+    # band. The verdict now includes the estimate: feasible means the tuned stage_1 mode
+    # clears the band [1336.5 (1 - 0.1), 1336.5 (1 + 0.1)] Hz (by hand: 3 x 27 teeth x
+    # 990 rpm / 60) at its frequency and at its converged frequency, both computed here.
+    result = tune(mill_model, modes=[13], vary={
+        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+    assert result.feasible
+    pair = int(result.pairing[12]) + 1
+    f_h = _reference_modes(result.model)[0][pair - 1]
+    f_x = _converged_hz(result.model, pair)
+    lo, hi = 3 * 445.5 * (1 - 0.1), 3 * 445.5 * (1 + 0.1)
+    for f in (f_h, f_x):
+        assert not lo <= f <= hi, f
+    # the result reports the same converged estimate (Richardson, both halvings the same)
+    assert_allclose(result.after_converged_hz[pair - 1], f_x, rtol=1e-9)
+    # and its margin is that of the band from f_h to f_x: the nearer edge, f_x here
+    check = result.after.check_of(pair)
+    assert_allclose(check.margin, (min(f_h, f_x) - hi / 1.1) / (hi / 1.1), rtol=1e-9)
+
+
+def test_verdict_table_and_chart_title_agree(tmp_path, capsys):
+    from torvib.cli import main
+    from torvib.plot import tuning_chart
+
+    from .conftest import MILL
+
+    out = tmp_path / "tune.json"
+    assert main(["tune", str(MILL), "--quiet", "--modes", "13", "--vary",
+                 "gear_meshes.stage_1.face_width=150mm:320mm", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    data = json.loads(out.read_text())
+    # every mode left in a band, by the table's result column ...
+    left = [int(row.split()[0].rstrip("*")) for row in text.splitlines()
+            if row.rstrip().endswith(("still violates", "NEW VIOLATION"))]
+    # ... is the JSON's list, is named by the verdict, and by the chart's title
+    assert left == data["still_violating"]
+    assert data["feasible"] is ("FEASIBLE: every chosen mode" in text)
+    others = [n for n in left if n not in data["targets"]]
+    assert f"still violating, not chosen: modes {', '.join(map(str, others))}" in text
+    model = torvib.load(MILL)
+    result = tune(model, modes=[13], vary={
+        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+    assert list(result.still_violating) == left
+    title = tuning_chart(result)._suptitle.get_text()
+    assert ("tuning feasible" in title) is data["feasible"]
+    assert f"modes {', '.join(map(str, others))} still violate (not chosen)" in title
+    # the converged estimates are in the table and in the JSON
+    assert all("converged_hz" in c for c in data["after"])
+    assert " converged " in text.splitlines()[5]

@@ -5,8 +5,12 @@ Every excitation is a line ``f = fixed_hz + hz_per_rpm * n`` over the driver spe
 - the tooth-mesh frequency of every gear mesh and its harmonics, h z_p |n_p| / 60;
 - running orders (default 1x and 2x) of every shaft and rigid body, o |n| / 60;
 - orders of a node's or a gear's speed that the user names (``resonance.orders``);
-- fixed frequencies the user lists (``resonance.frequencies``, e.g. line frequency), with
-  their harmonics; these do not move with the speed.
+- fixed frequencies the user lists (``resonance.frequencies``, e.g. a converter's
+  switching frequency), with their harmonics; these do not move with the speed;
+- the air-gap torques of a motor fed from the grid (``operation.line_frequency``), fixed
+  too: ``line 1x`` (the torque of a short circuit or a switching event, oscillating at the
+  line frequency while it decays) and ``line 2x`` (the pulsating torque of an unbalanced
+  supply's negative-sequence currents).
 
 At a fixed speed a line is one frequency; over a speed range [n_min, n_max] it covers the band
 [f(n_min), f(n_max)]. Sources that turn at one speed give one line: bodies joined rigidly (a
@@ -42,8 +46,9 @@ class ExcitationLine:
     name : str
         Readable name: ``"stage_1 mesh x2"``, ``"intermediate 1x"``, ``"line x2"``.
     kind : str
-        ``"mesh"``, ``"running"``, ``"order"`` (a user's order of a node's speed) or
-        ``"frequency"`` (a user's fixed frequency).
+        ``"mesh"``, ``"running"``, ``"order"`` (a user's order of a node's speed),
+        ``"frequency"`` (a user's fixed frequency) or ``"electrical"`` (1x and 2x the line
+        frequency of a motor fed from the grid).
     sources : tuple of str
         Meshes, bodies (shafts and rigid bodies) or the user's key behind the line.
     harmonic : float
@@ -81,7 +86,8 @@ class Excitations(Tabular):
     Attributes
     ----------
     lines : tuple of ExcitationLine
-        In the order meshes, running orders, user orders, user frequencies.
+        In the order meshes, running orders, user orders, user frequencies, electrical
+        lines.
     driver : str
         The driving node whose speed the lines are given against.
     speed_range_rpm : tuple of float
@@ -268,6 +274,22 @@ def _frequency_lines(system: System) -> list[ExcitationLine]:
     return lines
 
 
+ELECTRICAL_HARMONICS = (1, 2)
+"""Multiples of the line frequency that a motor fed from the grid excites: 1x and 2x."""
+
+
+def _electrical_lines(system: System) -> list[ExcitationLine]:
+    """``line 1x`` and ``line 2x`` of ``operation.line_frequency`` (none where it is not given)."""
+    op = system.model.operation
+    if op is None or op.line_frequency_hz is None:
+        return []
+    return [ExcitationLine(name=f"line {h}x", kind="electrical",
+                           sources=("operation.line_frequency",), harmonic=float(h),
+                           hz_per_rpm=0.0, fixed_hz=h * op.line_frequency_hz,
+                           low_hz=h * op.line_frequency_hz, high_hz=h * op.line_frequency_hz)
+            for h in ELECTRICAL_HARMONICS]
+
+
 def _speeds(kin: Kinematics, speed_rpm, speed_range_rpm) -> tuple[float, float]:
     if speed_rpm is not None and speed_range_rpm is not None:
         raise ArgumentError("give speed_rpm or speed_range_rpm, not both")
@@ -307,7 +329,8 @@ def excitations(system: System, *, speed_rpm: float | None = None,
         band [Hz] over the speeds, for: every mesh (merged where mesh frequencies are equal),
         harmonics 1..``mesh_harmonics``; every running order of every driven body (merged
         where bodies turn at one speed); every user order; every user frequency and its
-        harmonics.
+        harmonics; 1x and 2x the line frequency (``line 1x``, ``line 2x``) where
+        ``operation.line_frequency`` is given.
 
     Raises
     ------
@@ -334,5 +357,6 @@ def excitations(system: System, *, speed_rpm: float | None = None,
     spec = system.model.resonance
     lines = (*_mesh_lines(kin, spec.mesh_harmonics, speeds),
              *_running_lines(system, kin, spec.running_orders, speeds),
-             *_order_lines(system, kin, speeds), *_frequency_lines(system))
+             *_order_lines(system, kin, speeds), *_frequency_lines(system),
+             *_electrical_lines(system))
     return Excitations(lines=tuple(lines), driver=kin.driver, speed_range_rpm=speeds)

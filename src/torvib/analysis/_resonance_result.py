@@ -140,6 +140,23 @@ class Resonance(Tabular):
         """True when every checked mode keeps the margin (and the check is complete)."""
         return self.complete and not self.violations
 
+    def violated_by(self, mode: int) -> tuple[tuple[str, float], ...]:
+        """Every excitation whose margin a checked mode violates, as (name, signed margin),
+        nearest first (the first is the check's ``nearest_excitation`` where it fails);
+        empty for a mode that keeps the margin or was left out.
+
+        A mode may lie within the margin of several excitations (the mill's mode 2: 4.0 %
+        below the girth mesh and 9.9 % above the 50 Hz line); the check names the nearest.
+        """
+        for k, c in enumerate(self.checks):
+            if c.mode == mode:
+                row = self.margins[k]
+                names = self.excitations.names
+                failing = np.flatnonzero(np.abs(row) <= self.separation_margin)
+                order = sorted(failing, key=lambda j: (abs(row[j]), j))
+                return tuple((names[j], float(row[j])) for j in order)
+        return ()
+
     def check_of(self, mode: int) -> ModeCheck | None:
         """The check of a 1-based mode number, None where it was left out."""
         for c in self.checks:

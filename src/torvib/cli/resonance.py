@@ -112,10 +112,11 @@ def _header(result, model_name: str) -> list[str]:
 
 def _excitation_table(exc) -> list[str]:
     width = max([len(line.name) for line in exc] + [10])
+    kinds = max([len(line.kind) for line in exc] + [9])  # "electrical" is the longest
     head = "f [Hz]" if exc.fixed_speed else "band f_lo..f_hi [Hz]"
-    lines = [f"excitations ({len(exc)}):", f"  {'name':<{width}}  {'kind':<9}  {head}"]
+    lines = [f"excitations ({len(exc)}):", f"  {'name':<{width}}  {'kind':<{kinds}}  {head}"]
     for line in exc:
-        lines.append(f"  {line.name:<{width}}  {line.kind:<9}  "
+        lines.append(f"  {line.name:<{width}}  {line.kind:<{kinds}}  "
                      f"{_band(line.low_hz, line.high_hz)}")
     return lines
 
@@ -152,6 +153,20 @@ def _check_table(result) -> list[str]:
                      f"{c.nearest_excitation:<{exc_width}}  {c.excitation_hz:>9.3f}{speed}  "
                      f"{_margin(c.margin):>8}  {'ok' if c.ok else 'FAIL':<6}  {dominant}")
     return lines
+
+
+def _several(result) -> list[str]:
+    """The failing modes that lie within the margin of more than their nearest excitation:
+    each with every excitation it violates (the check table names the nearest only)."""
+    rows = []
+    for c in result.violations:
+        hits = result.violated_by(c.mode)
+        if len(hits) > 1:
+            rows.append(f"  {c.mode:>4}: " + ", ".join(f"{name} {_margin(margin)}"
+                                                      for name, margin in hits))
+    if not rows:
+        return []
+    return ["modes within the margin of more than one excitation (nearest first):", *rows]
 
 
 def _left_out(result) -> list[str]:
@@ -211,7 +226,7 @@ def resonance_text(result: Resonance) -> str:
     """The human-readable report: header, excitations, checks (violations first), critical
     speeds over a speed range."""
     parts = [_header(result, result.modes.system.model.name), _excitation_table(result.excitations),
-             _check_table(result), _crossing_table(result), _left_out(result)]
+             _check_table(result), _several(result), _crossing_table(result), _left_out(result)]
     return "\n\n".join("\n".join(p) for p in parts if p)
 
 
@@ -229,7 +244,15 @@ def check_json(result: Resonance, k: int, c: ModeCheck) -> dict[str, Any]:
             "excitation_high_hz": c.excitation_high_hz, "margin": c.margin, "ok": c.ok,
             "min_mac": float(result.bands.min_mac[c.mode - 1]),
             "dominant_strain_energy": {name: share for name, share in c.dominant},
-            "margins": [float(x) for x in result.margins[k]]}
+            "margins": [float(x) for x in result.margins[k]],
+            "violated_by": [{"excitation": name, "margin": margin}
+                            for name, margin in result.violated_by(c.mode)]}
+
+
+def _line_frequency(result: Resonance) -> float | None:
+    """``operation.line_frequency`` [Hz] of the model checked (None where not given)."""
+    op = result.modes.system.model.operation
+    return None if op is None else op.line_frequency_hz
 
 
 def resonance_json(result: Resonance) -> dict[str, Any]:
@@ -241,6 +264,7 @@ def resonance_json(result: Resonance) -> dict[str, Any]:
         "driver": exc.driver,
         "speed_rpm": low if exc.fixed_speed else None,
         "speed_range_rpm": None if exc.fixed_speed else [low, high],
+        "line_frequency_hz": _line_frequency(result),
         "separation_margin": result.separation_margin,
         "margin_definition": result.definition,
         "max_frequency_hz": result.max_frequency_hz,

@@ -131,7 +131,6 @@ def _margin(x: float) -> str:
 
 def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> str:
     from ..model._parameters import FIELD_KINDS, Parameter, parameters
-    from ..tuning._tune import MAC_CLEARED
 
     shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
@@ -149,9 +148,27 @@ def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> st
         lines.append(f"{c.path:<40} {_value(c.initial, p):>14} {_value(c.tuned, p):>14} "
                      f"{100 * c.relative:>+7.1f}%  {_value(c.low, p)} .. "
                      f"{_value(c.high, p)}{step}{bound}")
-    lines += ["", "modes before and after (paired by shape, MAC):",
-              f"{'mode':>4} {'before [Hz]':>12} {'margin':>8}   {'mode':>4} {'after [Hz]':>11} "
-              f"{'margin':>18} {'MAC':>5}  nearest excitation after   result"]
+    lines += ["", *_mode_table(result), "", *_verdict(result)]
+    return "\n".join(lines)
+
+
+def _converged(values, index: int) -> str:
+    """A mode's converged estimate [Hz], or '-' where it was not estimated."""
+    import math
+
+    value = float(values[index])
+    return f"{value:.3f}" if math.isfinite(value) else "-"
+
+
+def _mode_table(result: Tuning) -> list[str]:
+    """The modes before and after, paired by shape, with their converged estimates."""
+    from ..tuning._verdict import MAC_CLEARED
+
+    lines = ["modes before and after (paired by shape, MAC; margins with the converged "
+             "estimate included):",
+             f"{'mode':>4} {'before [Hz]':>12} {'converged':>10} {'margin':>8}   {'mode':>4} "
+             f"{'after [Hz]':>11} {'converged':>10} {'margin':>18} {'MAC':>5}  "
+             f"nearest excitation after   result"]
     for check in result.before.checks:
         after_index = int(result.pairing[check.mode - 1])
         after = result.after.check_of(after_index + 1)
@@ -164,15 +181,25 @@ def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> st
                   check.ok else "ok" if ok else "NEW VIOLATION")
         target = "*" if check.mode in result.targets else " "
         lines.append(f"{check.mode:>3}{target} {check.frequency_hz:>12.3f} "
+                     f"{_converged(result.before_converged_hz, check.mode - 1):>10} "
                      f"{_margin(check.margin):>8}   {after_index + 1:>4} {f_after:>11.3f} "
+                     f"{_converged(result.after_converged_hz, after_index):>10} "
                      f"{_margin(margin):>18} {result.pairing_mac[check.mode - 1]:>5.2f}  "
                      f"{(after.nearest_excitation if after else '-'):<25} {status}")
     lines.append(f"(* a mode to clear; a mode counts as cleared only where the MAC of its pair "
-                 f"is {MAC_CLEARED:g} or more)")
-    lines.append("")
+                 f"is {MAC_CLEARED:g} or more; converged: every shaft element halved, "
+                 f"Richardson's estimate, and a margin is that of the band from the frequency "
+                 f"to it)")
+    return lines
+
+
+def _verdict(result: Tuning) -> list[str]:
+    """FEASIBLE or NOT FEASIBLE, the modes left in a band and why."""
+    lines = []
     if result.feasible:
-        lines.append("FEASIBLE: every chosen mode clears the margin in the exact re-analysis "
-                     "of the tuned model, and no other mode was pushed into a band.")
+        lines.append("FEASIBLE: every chosen mode clears the margin, its converged estimate "
+                     "included, in the exact re-analysis of the tuned model, and no other mode "
+                     "was pushed into a band.")
     else:
         lines.append("NOT FEASIBLE: the best compromise is shown (fewest violations, then the "
                      "largest worst margin).")
@@ -182,7 +209,11 @@ def tune_text(result: Tuning, model_name: str, model: Model | None = None) -> st
         if result.new_violations:
             lines.append("  new violations in the tuned model: modes "
                          + ", ".join(map(str, result.new_violations)))
-    return "\n".join(lines)
+    others = [n for n in result.still_violating if n not in result.targets]
+    if others:
+        lines.append(f"  still violating, not chosen: mode{'s' if len(others) > 1 else ''} "
+                     + ", ".join(map(str, others)))
+    return lines
 
 
 def tune_json(result: Tuning, tuned_file: str | None,
@@ -192,8 +223,10 @@ def tune_json(result: Tuning, tuned_file: str | None,
 
     shown = {p.path: p for p in parameters(model)} if model is not None else {}
 
-    def checks(res):
-        return [check_json(res, k, c) for k, c in enumerate(res.checks)]
+    def checks(res, converged):
+        # each check with its mode's converged estimate (null where not estimated)
+        return [{**check_json(res, k, c), "converged_hz": float(converged[c.mode - 1])}
+                for k, c in enumerate(res.checks)]
 
     return {
         "feasible": result.feasible,
@@ -208,8 +241,9 @@ def tune_json(result: Tuning, tuned_file: str | None,
                                                 "unit": shown[c.path].display_unit}}
                                    if c.path in shown else {})}
                        for c in result.changes},
-        "before": checks(result.before),
-        "after": checks(result.after),
+        "before": checks(result.before, result.before_converged_hz),
+        "after": checks(result.after, result.after_converged_hz),
+        "still_violating": list(result.still_violating),
         "pairs": [{"before": i + 1, "after": int(j) + 1, "mac": float(result.pairing_mac[i])}
                   for i, j in enumerate(result.pairing)],
         "uncleared_modes": [{"mode": u.mode, "frequency_hz": u.frequency_hz,
@@ -236,12 +270,13 @@ def run_tune(args: argparse.Namespace) -> int:
     margin = unit_option(args.margin, FRACTION, "--margin") if args.margin else None
     result = tune(model, vary=_vary(model, args.vary, args.weight), modes=args.modes,
                   margin=margin, progress=progress)
-    # the verdict is about the tuned model's checked modes: their discretisation error
+    # the verdict includes each mode's converged estimate; a mode whose discretisation
+    # error exceeds the tolerance still gets the warning of `torvib check`
     from ..analysis._convergence import convergence, convergence_warnings
 
     convergence_warnings(convergence(result.after.modes,
                                      numbers=[c.mode for c in result.after.checks]),
-                         resonance=result.after, source=args.model)
+                         source=args.model)
     if args.output:
         # a parameter group is written as its members' values
         values = expand_groups(model, {c.path: c.tuned for c in result.changes})

@@ -9,9 +9,10 @@ import numpy as np
 
 #: Colours of the excitation kinds and of the verdicts, shared by every figure.
 KIND_COLORS = {"mesh": "#1f77b4", "running": "#2ca02c", "order": "#9467bd",
-               "frequency": "#ff7f0e"}
+               "frequency": "#ff7f0e", "electrical": "#8c564b"}
 KIND_LABELS = {"mesh": "gear-mesh frequency and harmonics", "running": "running-speed order",
-               "order": "order of a part's speed", "frequency": "fixed frequency (line)"}
+               "order": "order of a part's speed", "frequency": "fixed frequency (line)",
+               "electrical": "electrical: 1x and 2x line frequency"}
 FAIL = "#d62728"
 PASS = "#1f3b73"
 

@@ -5,9 +5,8 @@ Used by :func:`torvib.tune`; see :mod:`torvib.tuning._tune` for the formulation.
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from functools import cached_property
 
 import numpy as np
@@ -20,14 +19,12 @@ from ..model._parameters import Parameter, with_values
 from ..model._types import Model, Variable
 from ..sensitivities._analytic import sensitivity
 from ._gaps import Gaps
+from ._sides import classify
 
 INSIDE = 1e-4
 """Relative distance kept from a band edge (a mode exactly on an edge fails the check): a
 tuned mode keeps at least 0.01 % more than the margin, which survives rounding and reads
 unambiguously (10.01 %, not 10.00 %)."""
-
-ABOVE_CUTOFF = 3
-"""Modes just above the cut-off that are kept above it (they must not fall into a band)."""
 
 
 class Problem:
@@ -38,7 +35,8 @@ class Problem:
     """
 
     def __init__(self, model: Model, variables: Sequence[tuple[Parameter, Variable]],
-                 before: Resonance, gaps: Gaps, targets: Sequence[int]) -> None:
+                 before: Resonance, gaps: Gaps, targets: Sequence[int],
+                 errors: Mapping[int, float] | None = None) -> None:
         self.model = model
         self.variables = variables
         self.paths = [p.path for p, _ in variables]
@@ -49,36 +47,25 @@ class Problem:
         self.before = before
         self.gaps = gaps
         self.targets = tuple(targets)
+        # estimated discretisation errors (f_h - f_x) / f_x by mode number: a constrained
+        # mode's frequency and its converged estimate f_h / (1 + e) must both lie in its gap
+        self.errors: dict[int, float] = dict(errors or {})
         self.evaluations = 0
         self._cache: dict[bytes, tuple[np.ndarray, np.ndarray | None]] = {}
         self.initial_modes = before.modes
-        self.numbers, self.fixed, self.options = self._classify()
+        self.sides = classify(before, gaps, self.targets, self.errors)
+        self.numbers, self.fixed, self.options = (self.sides.numbers, self.sides.fixed,
+                                                  self.sides.options)
         sens = sensitivity(before.modes, parameters=self.paths, numbers=list(self.numbers))
         f = before.modes.frequencies_hz[self.numbers - 1]
         self.initial_relative = sens.derivatives * self.initial_values / f[:, None]
+        for n in list(self.options):
+            for side in ("down", "up"):
+                self.sides.cross_where_held(n, side, self.first_order_reach)
 
-    def _classify(self):
-        """Constrained modes, the gap of each that must stay put, the options of the rest."""
-        modes = self.before.modes
-        checked = [c.mode for c in self.before.checks]
-        flexible = [i + 1 for i in range(len(modes.eigenvalues)) if not modes.rigid[i]]
-        above = [n for n in flexible if n not in checked
-                 and modes.frequencies_hz[n - 1] > self.before.max_frequency_hz]
-        numbers = np.array(sorted(checked + above[:ABOVE_CUTOFF]), dtype=int)
-        fixed: dict[int, tuple[float, float]] = {}
-        options: dict[int, dict[str, tuple[float, float]]] = {}
-        for n in numbers:
-            f = float(modes.frequencies_hz[n - 1])
-            check = self.before.check_of(int(n))
-            interval = self.gaps.interval_containing(f)
-            if interval is None:
-                # outside every band at its nominal value (a band over parameter ranges may
-                # still make it fail): it stays in its gap
-                fixed[int(n)] = self.gaps.gap_of(f)
-            elif check is not None and not check.ok and int(n) in self.targets:
-                options[int(n)] = self.gaps.neighbours(interval)
-            # a violating mode that is not a target is left free: it cannot newly violate
-        return numbers, fixed, options
+    def pass_one_more(self, number: int, side: str) -> str | None:
+        """:meth:`Sides.pass_one_more <torvib.tuning._sides.Sides.pass_one_more>`."""
+        return self.sides.pass_one_more(number, side)
 
     def row_of(self, number: int) -> int:
         return int(np.flatnonzero(self.numbers == number)[0])
@@ -98,20 +85,8 @@ class Problem:
         ``sides`` maps each mode to the sides to try (default both, for every violating
         chosen mode). Choices that the order of the modes rules out are dropped.
         """
-        sides = sides if sides is not None else {n: ("down", "up") for n in self.options}
-        modes = sorted(sides)
-        choices = []
-        for picked in itertools.product(*(sides[n] for n in modes)):
-            choice = dict(zip(modes, picked, strict=True))
-            bounds = self._bounds(choice)
-            lows = [bounds[n][0] for n in sorted(bounds)]
-            highs = [bounds[n][1] for n in sorted(bounds)]
-            # f_i <= f_j for i < j: a lower bound above a later mode's upper bound is
-            # impossible; so is leaving downwards from a band that starts at 0 Hz
-            if any(lows[i] >= min(highs[i + 1:], default=math.inf) for i in range(len(lows)))\
-                    or any(hi <= 0 for hi in highs):
-                continue
-            choices.append(choice)
+        sides = sides if sides is not None else {n: tuple(self.options[n]) for n in self.options}
+        choices = self.sides.choices(sides)
         return sorted(choices, key=self._estimate)
 
     def first_order_reach(self, number: int) -> tuple[float, float]:
@@ -128,9 +103,11 @@ class Problem:
         f0 = float(self.initial_modes.frequencies_hz[number - 1])
         least, most = self.first_order_reach(number)
         out = []
-        for side, (lo, hi) in self.options[number].items():
-            need = hi / f0 - 1 if side == "down" else lo / f0 - 1
-            if (side == "down" and 2 * least <= need) or (side == "up" and 2 * most >= need):
+        for side in self.options[number]:
+            lo, hi = self.gap(number, side)
+            down = side.startswith("down")
+            need = hi / f0 - 1 if down else lo / f0 - 1
+            if (down and 2 * least <= need) or (not down and 2 * most >= need):
                 out.append(side)
         return tuple(out)
 
@@ -156,11 +133,13 @@ class Problem:
         kinetic = float(self.initial_modes.kinetic_energy[number - 1, idx].sum())
         return max(strain, kinetic)
 
-    def _bounds(self, choice: dict[int, str]) -> dict[int, tuple[float, float]]:
-        out = dict(self.fixed)
-        for n, side in choice.items():
-            out[n] = self.options[n][side]
-        return out
+    def gap(self, number: int, side: str) -> tuple[float, float]:
+        """The gap a violating chosen mode may leave its band into, narrowed by its error."""
+        return self.sides.gap(number, side)
+
+    def _bounds(self, choice: dict[int, str], errors: Mapping[int, float] | None = None
+                ) -> dict[int, tuple[float, float]]:
+        return self.sides.bounds(choice, errors)
 
     def _estimate(self, choice: dict[int, str]) -> float:
         """First-order cost: least weighted norm moving each mode to its target edge."""
@@ -168,8 +147,8 @@ class Problem:
         for n, side in choice.items():
             row = self.initial_relative[self.row_of(n)]
             f = float(self.initial_modes.frequencies_hz[n - 1])
-            lo, hi = self.options[n][side]
-            edge = hi if side == "down" else lo
+            lo, hi = self.gap(n, side)
+            edge = hi if side.startswith("down") else lo
             need = edge / f - 1
             reach = float(np.sum(row * row / self.weights))
             total += need * need / reach if reach > 0 else math.inf
@@ -228,10 +207,10 @@ class Problem:
         """A first-order guess: least weighted-norm x moving the chosen modes to their edges."""
         rows, need = [], []
         for n, side in choice.items():
-            lo, hi = self.options[n][side]
+            lo, hi = self.gap(n, side)
             f = float(self.initial_modes.frequencies_hz[n - 1])
             rows.append(self.initial_relative[self.row_of(n)])
-            need.append((hi if side == "down" else lo) / f - 1)
+            need.append((hi if side.startswith("down") else lo) / f - 1)
         if not rows:
             return np.zeros(len(self.paths))
         a = np.array(rows) / np.sqrt(self.weights)
@@ -268,11 +247,21 @@ class Problem:
                 break
         return high * x
 
-    def solve(self, choice: dict[int, str]) -> np.ndarray:
-        """Parameter values [SI] of the best point found for one side choice."""
+    def meets(self, choice: dict[int, str], values: np.ndarray,
+              errors: Mapping[int, float] | None = None) -> bool:
+        """Whether parameter values [SI] keep every constrained mode in its narrowed gap (the
+        sub-problem's own constraints, by the frequencies the optimiser saw)."""
+        fun = self._constraints(self._bounds(choice, errors))["fun"]
+        return bool(np.min(fun(values / self.initial_values - 1), initial=0.0) >= 0)
+
+    def solve(self, choice: dict[int, str],
+              errors: Mapping[int, float] | None = None) -> np.ndarray:
+        """Parameter values [SI] of the best point found for one side choice, each
+        constrained mode in its gap with its converged estimate (``errors`` by mode number:
+        default those of the original model)."""
         from scipy.optimize import minimize
 
-        constraint = self._constraints(self._bounds(choice))
+        constraint = self._constraints(self._bounds(choice, errors))
         box = list(zip(self.lower, self.upper, strict=True))
         best, best_key = None, None
         for x0 in (np.clip(np.zeros(len(self.paths)), self.lower, self.upper),

@@ -63,14 +63,17 @@ class Tuning(Tabular):
     ----------
     feasible : bool
         True when the exact re-analysis of the tuned model shows every chosen mode outside
-        every exclusion band and no new violation.
+        every exclusion band, its converged estimate included, and no new violation.
     model : Model
         The tuned model (the best compromise when not feasible).
     changes : tuple of Change
     targets : tuple of int
         The chosen modes (1-based numbers of the original model).
     before, after : Resonance
-        Exact resonance checks of the original and the tuned model.
+        Exact resonance checks of the original and the tuned model, with the discretisation
+        estimate included: each checked mode's band (``low_hz``, ``high_hz``) reaches from
+        its frequency to its converged estimate, and its margin is that band's
+        (:mod:`torvib.tuning._estimate`).
     pairing : numpy.ndarray
         For each mode of ``before`` (0-based), the index of the same mode (by shape, MAC) in
         ``after``; ``pairing_mac`` the MAC of each pair.
@@ -82,6 +85,9 @@ class Tuning(Tabular):
         sum_j w_j x_j^2 of the tuned values.
     problems : int
         Side choices solved; ``evaluations``: exact modal analyses done by the optimiser.
+    before_converged_hz, after_converged_hz : numpy.ndarray
+        Richardson's estimate of each mode's converged frequency [Hz] (every shaft element
+        halved), per mode of ``before.modes`` and ``after.modes``; NaN where not estimated.
     """
 
     feasible: bool
@@ -97,6 +103,8 @@ class Tuning(Tabular):
     objective: float
     problems: int
     evaluations: int
+    before_converged_hz: np.ndarray
+    after_converged_hz: np.ndarray
 
     def __repr__(self) -> str:
         return self.short_repr()
@@ -111,6 +119,14 @@ class Tuning(Tabular):
         return [{"parameter": c.path, "initial": c.initial, "tuned": c.tuned, "unit": c.unit,
                  "relative_change": c.relative, "low": c.low, "high": c.high,
                  "at_bound": c.at_bound} for c in self.changes]
+
+    @property
+    def still_violating(self) -> tuple[int, ...]:
+        """Checked modes of the original model (1-based) whose tuned counterparts violate the
+        margin, chosen or not (the new violations of modes without a checked counterpart are
+        ``new_violations``)."""
+        return tuple(c.mode for c in self.before.checks
+                     if (after := self.after_of(c.mode)) is not None and not after.ok)
 
     def after_of(self, mode: int) -> ModeCheck | None:
         """The check of the tuned model's counterpart of original mode ``mode`` (1-based)."""

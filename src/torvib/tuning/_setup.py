@@ -13,6 +13,7 @@ from ..errors import ArgumentError, ModelError
 from ..model._parameters import Parameter, check_start, resolve
 from ..model._types import Model, Variable
 from ..model._validation._values import variable_problem
+from ._estimate import Estimated, with_estimate
 from ._gaps import exclusion_gaps
 from ._problem import Problem
 
@@ -53,12 +54,14 @@ def variables_of(model: Model,
 
 @dataclass(frozen=True, eq=False)
 class Setup:
-    """What every phase of a tuning shares: the model, its variables, the original check,
-    the chosen modes, the cut-off kept for the re-analyses, the sub-problems, the report."""
+    """What every phase of a tuning shares: the model, its variables, the original check
+    (with the discretisation estimate included: ``before`` is ``estimate.result``), the chosen
+    modes, the cut-off kept for the re-analyses, the sub-problems, the report."""
 
     model: Model
     variables: tuple[tuple[Parameter, Variable], ...]
     before: Resonance
+    estimate: Estimated
     targets: tuple[int, ...]
     cutoff: float
     problem: Problem
@@ -75,7 +78,8 @@ def set_up(model: Model, vary: Mapping[str, Variable] | None, modes: Sequence[in
     report = progress or (lambda _text: None)
     variables = tuple(variables_of(model, vary))
     margin = margin if margin is not None else model.tuning.margin
-    before = resonance(model, margin=margin)
+    estimate = with_estimate(resonance(model, margin=margin))
+    before = estimate.result
     checked = {c.mode for c in before.checks}
     targets = tuple(modes if modes is not None else
                     model.tuning.modes if model.tuning.modes is not None else
@@ -91,8 +95,10 @@ def set_up(model: Model, vary: Mapping[str, Variable] | None, modes: Sequence[in
     # Modes pushed just above the default cut-off stay in the tuned model's table (there is
     # no band above it, so this cannot add violations); a cut-off the user set is kept.
     cutoff = before.max_frequency_hz * (1.25 if before.max_frequency_default else 1.0)
-    problem = Problem(model, variables, before, exclusion_gaps(before), targets)
+    errors = {n: estimate.error_of(n) for n in range(1, len(before.modes.eigenvalues) + 1)
+              if estimate.error_of(n) != 0.0}
+    problem = Problem(model, variables, before, exclusion_gaps(before), targets, errors)
     report(f"{len(variables)} parameter(s), {len(targets)} mode(s) to clear "
            f"({', '.join(map(str, targets)) or 'none'}), margin "
            f"{100 * before.separation_margin:g} %")
-    return Setup(model, variables, before, targets, cutoff, problem, report)
+    return Setup(model, variables, before, estimate, targets, cutoff, problem, report)

@@ -18,126 +18,50 @@ way through a band. Each problem is solved by SLSQP (``scipy.optimize.minimize``
 exact analytic gradients df_i/dx_j = p_j0 df_i/dp_j (:func:`torvib.sensitivity`). Every
 candidate is then re-analysed exactly (:func:`torvib.resonance`), discrete steps are
 honoured by rounding and a further exact check, and the verdict comes from that exact
-re-analysis only, with the modes of the tuned model paired to the original ones by shape (MAC).
+re-analysis only, with the modes of the tuned model paired to the original ones by shape (MAC)
+and each mode judged together with its converged estimate (the discretisation error of the
+shaft elements, Richardson): a mode clears where its frequency and its converged estimate
+both keep the margin.
 
-Here: the candidates, their verdict and the phases of the search. The set-up (variables, the
-original check, the modes to clear) is in :mod:`._setup`, the smooth sub-problems in
-:mod:`._problem`, the rounding of values to steps and file digits in :mod:`._rounding`, the
-reasons for a mode left in a band in :mod:`._reasons`.
+Here: the phases of the search and the outcome. The set-up (variables, the original check,
+the modes to clear) is in :mod:`._setup`, the discretisation estimate in :mod:`._estimate`,
+the gaps and sides of the modes in :mod:`._sides`, the smooth sub-problems in
+:mod:`._problem`, one side choice solved and refined in :mod:`._refine`, the rounding of
+values to steps and file digits in :mod:`._rounding`, the verdict on a candidate in
+:mod:`._verdict`, the reasons for a mode left in a band in :mod:`._reasons`.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 
-import numpy as np
-
-from ..analysis._pairing import paired_mac
-from ..analysis._resonance import resonance
-from ..analysis._resonance_result import Resonance
-from ..errors import ModelError
 from ..model._origin import located
 from ..model._parameters import with_values
 from ..model._types import Model, Variable
 from ._gaps import Gaps
 from ._reasons import explain
+from ._refine import solve_choice
 from ._results import Change, Tuning, Uncleared
-from ._rounding import as_written, roundings
 from ._setup import Setup, set_up
+from ._verdict import Candidate, judge
 
 MAX_STARTS = 16
 """Most side choices (smooth sub-problems) solved; the cheapest by a first-order estimate go
 first."""
 
-MAC_CLEARED = 0.8
-"""The least MAC between a chosen mode and its tuned counterpart for the mode to count as
-cleared: below it the pairing is ambiguous (the mode may have become another one)."""
 
-
-@dataclass(frozen=True, eq=False)
-class _Candidate:
-    values: np.ndarray
-    objective: float
-    result: Resonance
-    pairing: np.ndarray
-    pairing_mac: np.ndarray
-    target_fails: tuple[int, ...]
-    new_violations: tuple[int, ...]
-    worst_target_margin: float
-    choice: dict[int, str] = field(default_factory=dict)  # {} for the original model
-
-    @property
-    def rank(self) -> tuple:
-        """Fewest violations (chosen modes left in a band plus new ones), then fewer new
-        ones, then (where some are left) the largest worst margin of the chosen modes, then
-        the smallest change."""
-        violations = len(self.target_fails) + len(self.new_violations)
-        return (violations, len(self.new_violations),
-                -self.worst_target_margin if violations else 0.0, self.objective)
-
-
-def _judge(setup: Setup, result: Resonance, values: np.ndarray,
-           choice: dict[int, str] | None = None) -> _Candidate:
-    """The verdict on one exactly re-analysed candidate, against the original modes (MAC)."""
-    before, targets, separation = setup.before, setup.targets, setup.separation
-    pairing, pairing_mac = paired_mac(before.modes, result.modes)
-    fails, margins = [], []
-    for number in targets:
-        check = result.check_of(int(pairing[number - 1]) + 1)
-        margin = check.margin if check is not None else math.inf
-        margins.append(abs(margin) - separation)
-        # A mode counts as cleared only where its tuned counterpart is certain: MAC of the
-        # pair at least MAC_CLEARED (above 0.5 no other mode can pair as well).
-        if (check is not None and not check.ok) or pairing_mac[number - 1] < MAC_CLEARED:
-            fails.append(number)
-    inverse = {int(after): i for i, after in enumerate(pairing)}
-    new = []
-    for check in result.violations:
-        original = before.check_of(inverse.get(check.mode - 1, -1) + 1)
-        if original is None or original.ok:
-            if inverse.get(check.mode - 1, -1) + 1 not in targets:
-                new.append(check.mode)
-    return _Candidate(values, setup.problem.objective(values), result, pairing, pairing_mac,
-                      tuple(fails), tuple(new), min(margins) if margins else math.inf,
-                      choice or {})
-
-
-def _ambiguous(candidate: _Candidate, number: int) -> str:
-    """The reason a mode is not cleared where its pairing is ambiguous (else '')."""
-    value = float(candidate.pairing_mac[number - 1])
-    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
-    if value >= MAC_CLEARED or (check is not None and not check.ok):
-        return ""
-    return (f"its tuned counterpart is ambiguous: the best pairing by shape has MAC "
-            f"{value:.2f}, below {MAC_CLEARED:g}, so it may have turned into another mode")
-
-
-def _solve(setup: Setup, choices: list[dict[int, str]], tag: str) -> list[_Candidate]:
-    """Solve the sub-problem of each side choice, round to the steps, re-analyse exactly."""
-    problem, out = setup.problem, []
+def _solve(setup: Setup, choices: list[dict[int, str]], tag: str) -> list[Candidate]:
+    """Solve the sub-problem of each side choice, round to the steps, re-analyse exactly,
+    refine (:func:`~torvib.tuning._refine.solve_choice`)."""
+    out = []
     for k, choice in enumerate(choices, start=1):
         setup.report(f"{tag} {k}/{len(choices)}: "
                      + ", ".join(f"mode {n} {side}" for n, side in choice.items()))
-        values = problem.solve(choice)
-        for rounded in roundings(values, setup.variables):
-            rounded = as_written(rounded, setup.variables)
-            tuned = with_values(setup.model, dict(zip(problem.paths, rounded, strict=True)))
-            try:
-                result = resonance(tuned, margin=setup.separation, max_frequency_hz=setup.cutoff)
-            except ModelError:
-                continue  # an invalid geometry (e.g. a bore beyond the outer diameter)
-            candidate = _judge(setup, result, rounded, choice)
-            out.append(candidate)
-            left = candidate.rank[0]
-            setup.report(f"  exact check: "
-                         f"{'clears all' if not left else f'{left} violation(s) left'}, "
-                         f"change {math.sqrt(candidate.objective):.3f}")
+        out += solve_choice(setup, choice)
     return out
 
 
-def _alone(setup: Setup) -> list[_Candidate]:
+def _alone(setup: Setup) -> list[Candidate]:
     """Phase 1: each violating chosen mode alone, each side it can reach: which modes can be
     cleared at all, and how."""
     problem = setup.problem
@@ -146,7 +70,7 @@ def _alone(setup: Setup) -> list[_Candidate]:
     return _solve(setup, choices, "mode alone")
 
 
-def _clearable_sides(alone: list[_Candidate]) -> dict[int, list[str]]:
+def _clearable_sides(alone: list[Candidate]) -> dict[int, list[str]]:
     """The sides by which each mode cleared alone, without a new violation."""
     sides: dict[int, list[str]] = {}
     for c in alone:
@@ -156,19 +80,19 @@ def _clearable_sides(alone: list[_Candidate]) -> dict[int, list[str]]:
     return sides
 
 
-def _together(setup: Setup, sides: dict[int, list[str]]) -> list[_Candidate]:
+def _together(setup: Setup, sides: dict[int, list[str]]) -> list[Candidate]:
     """Phase 2: the clearable modes together, over the sides that worked alone."""
     choices = setup.problem.side_choices({n: tuple(v) for n, v in sides.items()})
     return _solve(setup, choices[:MAX_STARTS], "together")
 
 
 def _one_by_one(setup: Setup, sides: dict[int, list[str]],
-                alone: list[_Candidate]) -> list[_Candidate]:
+                alone: list[Candidate]) -> list[Candidate]:
     """Phase 3, where the modes conflict: add them one by one, cheapest first, keeping each
     that can join the others without a new violation."""
     cost = {n: min(c.objective for c in alone if c.choice.get(n) in sides[n]) for n in sides}
     accepted: dict[int, str] = {}
-    out: list[_Candidate] = []
+    out: list[Candidate] = []
     for n in sorted(sides, key=lambda m: cost[m]):
         trials = setup.problem.side_choices({**{m: (s,) for m, s in accepted.items()},
                                              n: tuple(sides[n])})
@@ -181,14 +105,8 @@ def _one_by_one(setup: Setup, sides: dict[int, list[str]],
     return out
 
 
-def _margin_after(candidate: _Candidate, number: int) -> float:
-    """The margin of the counterpart of original mode ``number`` (inf: above the cut-off)."""
-    check = candidate.result.check_of(int(candidate.pairing[number - 1]) + 1)
-    return check.margin if check is not None else math.inf
-
-
-def _outcome(setup: Setup, candidates: list[_Candidate]) -> Tuning:
-    """The best candidate (:attr:`_Candidate.rank`) as the result, with reasons for the modes
+def _outcome(setup: Setup, candidates: list[Candidate]) -> Tuning:
+    """The best candidate (:attr:`Candidate.rank`) as the result, with reasons for the modes
     it leaves in a band."""
     best = min(candidates, key=lambda c: c.rank)
     problem, before = setup.problem, setup.before
@@ -197,8 +115,8 @@ def _outcome(setup: Setup, candidates: list[_Candidate]) -> Tuning:
     uncleared = tuple(
         Uncleared(number, float(before.modes.frequencies_hz[number - 1]),
                   float(best.result.modes.frequencies_hz[best.pairing[number - 1]]),
-                  _margin_after(best, number),
-                  _ambiguous(best, number) or explain(setup, number))
+                  best.margin_after(number),
+                  best.ambiguous(number) or explain(setup, number))
         for number in best.target_fails)
     feasible = not best.target_fails and not best.new_violations
     setup.report("feasible" if feasible else "not feasible: best compromise kept")
@@ -208,7 +126,9 @@ def _outcome(setup: Setup, candidates: list[_Candidate]) -> Tuning:
                   changes=changes, targets=setup.targets, before=before, after=best.result,
                   pairing=best.pairing, pairing_mac=best.pairing_mac, uncleared=uncleared,
                   new_violations=best.new_violations, objective=best.objective,
-                  problems=len(candidates) - 1, evaluations=problem.evaluations)
+                  problems=len(candidates) - 1, evaluations=problem.evaluations,
+                  before_converged_hz=setup.estimate.converged_hz,
+                  after_converged_hz=best.estimate.converged_hz)
 
 
 @located
@@ -274,7 +194,7 @@ def tune(model: Model, *, vary: Mapping[str, Variable] | None = None,
     110.01 Hz
     """
     setup = set_up(model, vary, modes, margin, progress)
-    candidates = [_judge(setup, setup.before, setup.problem.initial_values)]
+    candidates = [judge(setup, setup.estimate, setup.problem.initial_values)]
     alone = _alone(setup)
     candidates += alone
     sides = _clearable_sides(alone)

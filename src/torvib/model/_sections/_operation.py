@@ -1,5 +1,5 @@
 """The ``operation`` section: the driver, its speed or speed range, the power and where it
-leaves the train."""
+leaves the train, and the line frequency of a motor fed from the grid."""
 
 from __future__ import annotations
 
@@ -23,7 +23,8 @@ def operation(data: dict) -> Operation | None:
 
 def _operation(data, path: Path) -> Operation:
     data = as_mapping(data, path)
-    check_keys(data, path, required=("driver", "speed"), optional=("power", "absorbed"))
+    check_keys(data, path, required=("driver", "speed"),
+               optional=("power", "absorbed", "line_frequency"))
     speed = data["speed"]
     if isinstance(speed, dict):
         check_keys(speed, (*path, "speed"), required=("min", "max"))
@@ -41,4 +42,6 @@ def _operation(data, path: Path) -> Operation:
             absorbed[str(node)] = limits.quantity(raw[node], units.FRACTION,
                                                   path=dotted((*path, "absorbed", node)))
     return Operation(driver=node_refs(data["driver"], (*path, "driver"))[0], speed_rpm=speed_rpm,
-                     power=quantity_at(data, "power", units.POWER, path), absorbed=absorbed)
+                     power=quantity_at(data, "power", units.POWER, path), absorbed=absorbed,
+                     line_frequency_hz=quantity_at(data, "line_frequency", units.FREQUENCY,
+                                                   path))

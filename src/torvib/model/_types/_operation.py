@@ -24,13 +24,16 @@ class Operation:
 
     ``power`` [W] is transmitted by the driver (static torques in every element);
     ``absorbed`` maps the nodes where it leaves a free (ungrounded) train to their shares
-    (fractions summing to 1).
+    (fractions summing to 1). ``line_frequency_hz`` [Hz]: the supply frequency of a motor
+    fed from the grid; its electrical torques at 1x and 2x the line frequency are
+    excitations of the resonance check (None: no electrical lines).
     """
 
     driver: str
     speed_rpm: float | SpeedRange
     power: float | None = None
     absorbed: dict[str, float] = field(default_factory=FrozenDict)
+    line_frequency_hz: float | None = None
 
     def __post_init__(self) -> None:
         freeze_fields(self, "absorbed")

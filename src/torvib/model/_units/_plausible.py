@@ -55,6 +55,15 @@ PLAUSIBLE: dict[str, Plausible] = {
 }
 
 
+#: Plausible ranges of single values by key path, before those by key: the same key may mean
+#: another thing elsewhere (``transient.motor.line_frequency`` keeps the range of every
+#: frequency, where a test runs a motor on a 60 uHz line on purpose).
+PLAUSIBLE_AT: dict[str, Plausible] = {
+    # grids run at 50 or 60 Hz, railways at 16.7 Hz, aircraft and ships at up to 400 Hz
+    "operation.line_frequency": Plausible(10.0, 500.0, "10 Hz .. 500 Hz", ("Hz",)),
+}
+
+
 def _field(key: str, kind: Kind) -> str:
     return "speed" if kind is SPEED else "frequency" if kind is FREQUENCY else key
 
@@ -78,8 +87,8 @@ def plausibility(value: object, si: float, kind: Kind, *, key: str,
 
     Zero and negative values are left to the checks of the model's values.
     """
-    field = _field(key, kind)
-    limits = PLAUSIBLE.get(field)
+    field = key if path in PLAUSIBLE_AT else _field(key, kind)
+    limits = PLAUSIBLE_AT.get(path) or PLAUSIBLE.get(field)
     if limits is None or not si > 0:
         return None
     magnitude = abs(si)

@@ -10,7 +10,7 @@ from ._values import check_positive
 
 
 def check_speeds(model: Model) -> None:
-    """The operating speed or speed range."""
+    """The operating speed or speed range, and the line frequency."""
     op = model.operation
     if op is None:
         return
@@ -22,6 +22,7 @@ def check_speeds(model: Model) -> None:
                              f"{op.speed_rpm.max:g} rpm", path="operation.speed.min")
     else:
         check_positive(op.speed_rpm, "operation.speed", "speed")
+    check_positive(op.line_frequency_hz, "operation.line_frequency", "line frequency")
 
 
 def check_power(model: Model, nodes: Nodes) -> None:

@@ -37,6 +37,13 @@ def check_resonance(model: Model) -> None:
             raise ModelError(f"'{name}' names both a frequency and an order; each excitation "
                              f"needs a name of its own", path=path)
         check_positive(order.order, f"{path}.order", "order")
+    if model.operation is not None and model.operation.line_frequency_hz is not None:
+        for group in ("frequencies", "orders"):
+            for name in ("line 1x", "line 2x"):
+                if name in getattr(spec, group):
+                    raise ModelError(f"'{name}' names an electrical line of "
+                                     f"operation.line_frequency: give the excitation another "
+                                     f"name", path=f"resonance.{group}.{name}")
     check_positive(spec.max_frequency_hz, "resonance.max_frequency", "maximum frequency")
     _excitation_count(model)
     for name, (low, high) in spec.ranges.items():
@@ -51,9 +58,10 @@ def _excitation_count(model: Model) -> None:
     """Excitation lines counted (an upper bound) before any is built."""
     spec = model.resonance
     bodies = len(model.shafts) + sum(1 for d in model.disks.values() if d.at is None)
+    electrical = model.operation is not None and model.operation.line_frequency_hz is not None
     count = (len(model.gear_meshes) * spec.mesh_harmonics
              + bodies * len(spec.running_orders) + len(spec.orders)
-             + sum(exc.harmonics for exc in spec.frequencies.values()))
+             + sum(exc.harmonics for exc in spec.frequencies.values()) + 2 * electrical)
     if count > MAX_EXCITATION_LINES:
         raise ModelError(f"the resonance check would have up to {count} excitation lines; at "
                          f"most {MAX_EXCITATION_LINES} are checked (fewer harmonics or orders)",
