@@ -345,9 +345,12 @@ def excitations(system: System, *, speed_rpm: float | None = None,
     >>> system = torvib.assemble(torvib.load("examples/mill-side-drive.yaml"))
     >>> lines = torvib.excitations(system)
     >>> print(lines.summary())
-    15 lines, driver motor at 990 rpm
+    17 lines, driver motor at 990 rpm
     >>> lines.names[:4]
     ('stage_1 mesh x1', 'stage_1 mesh x2', 'stage_1 mesh x3', 'stage_2a/stage_2b mesh x1')
+    >>> line = lines.line("line 2x")     # the motor runs direct on line from 50 Hz
+    >>> line.kind, line.fixed_hz, line.hz_per_rpm
+    ('electrical', 100.0, 0.0)
     >>> line = torvib.excitations(system, speed_range_rpm=(600, 990)).line("stage_1 mesh x1")
     >>> line.hz_per_rpm, line.low_hz, line.high_hz      # z_p / 60 per rpm of the pinion
     (0.45, 270.0, 445.5)

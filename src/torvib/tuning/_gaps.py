@@ -65,13 +65,13 @@ def exclusion_gaps(result: Resonance) -> Gaps:
 
     Examples
     --------
-    The mill's mode 2 (54.93 Hz) lies in the band of the girth gear mesh (57.2 Hz, margin
-    10 %):
+    The mill's mode 2 (54.93 Hz) lies in the bands of the 50 Hz line and of the girth gear
+    mesh (57.2 Hz), merged (margin 10 %: 45 Hz to 57.2 x 1.1 Hz):
 
     >>> check = torvib.resonance(torvib.load("examples/mill-side-drive.yaml"))
     >>> gaps = torvib.exclusion_gaps(check)
     >>> [round(f, 2) for f in gaps.interval_containing(54.93)]
-    [51.49, 62.93]
+    [45.0, 62.93]
     """
     m = result.separation_margin
     exc = result.excitations
