@@ -98,6 +98,36 @@ def test_json_contract(capsys):
     assert {x["reason"] for x in data["left_out"]} == {"above the cut-off"}
 
 
+def test_electrical_lines_in_the_table_the_json_and_every_violation_named(capsys, tmp_path):
+    # The mill's motor runs direct on line from 50 Hz: lines at 50 and 100 Hz (closed form:
+    # 1x and 2x the line frequency); its mode 2 violates the girth mesh (-4.0 %) and the
+    # 50 Hz line (+9.9 %), and the report says both, not only the nearer
+    target = tmp_path / "r.json"
+    assert main(["resonance", str(MILL), "--json", str(target)]) == 0
+    text = capsys.readouterr().out
+    assert "  line 1x                    electrical  50.000" in text
+    assert "  line 2x                    electrical  100.000" in text
+    assert ("modes within the margin of more than one excitation (nearest first):\n"
+            "     2: girth_a/girth_b mesh x1 -4.0%, line 1x +9.9%") in text
+    data = json.loads(target.read_text())
+    assert data["line_frequency_hz"] == 50.0
+    lines = {x["name"]: x for x in data["excitations"]}
+    assert (lines["line 1x"]["kind"], lines["line 1x"]["frequency_hz"]) == ("electrical", 50.0)
+    assert lines["line 2x"]["fixed_hz"] == 100.0 and lines["line 2x"]["hz_per_rpm"] == 0.0
+    by_mode = {c["mode"]: c for c in data["checks"]}
+    hits = by_mode[2]["violated_by"]
+    assert [h["excitation"] for h in hits] == ["girth_a/girth_b mesh x1", "line 1x"]
+    f2 = by_mode[2]["frequency_hz"]
+    assert hits[1]["margin"] == pytest.approx((f2 - 50.0) / 50.0, rel=1e-12)
+    assert all(c["violated_by"] == [] for c in data["checks"] if c["ok"])
+    # a model without a line frequency keeps its lines, and says so in the JSON
+    assert main(["resonance", str(CONVEYOR), "--json", str(target), "--force"]) == 0
+    capsys.readouterr()
+    data = json.loads(target.read_text())
+    assert data["line_frequency_hz"] is None
+    assert not any(x["kind"] == "electrical" for x in data["excitations"])
+
+
 def test_speed_written_without_space_matches_the_model(capsys):
     assert main(["resonance", str(MILL), "--json", "-"]) == 0
     model_speed = json.loads(capsys.readouterr().out)

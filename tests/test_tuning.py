@@ -338,3 +338,36 @@ def test_verdict_table_and_chart_title_agree(tmp_path, capsys):
     # the converged estimates are in the table and in the JSON
     assert all("converged_hz" in c for c in data["after"])
     assert " converged " in text.splitlines()[5]
+
+
+def test_a_side_that_passes_a_neighbour_constrains_the_next_eigenvalue():
+    # Bookkeeping of the sides, by hand: mode 2 lies in the band [90, 110] Hz, mode 3 (105 Hz)
+    # too and cannot move; "up past 1" puts eigenvalue 3 above max(110, 105 (1 + PASSED)) and
+    # leaves eigenvalue 2 free (mode 3 was free: a violating mode that is not chosen); mode 4
+    # keeps its gap. With an estimated error e of eigenvalue 3, its bound narrows by (1 + e).
+    from torvib.tuning._sides import PASSED, Sides, narrowed
+
+    frequencies = np.array([0.0, 100.0, 105.0, 150.0])
+    sides = Sides(numbers=np.array([2, 3, 4]), fixed={4: (110.0, 200.0)},
+                  options={2: {"down": (0.0, 90.0), "up": (110.0, 200.0)}},
+                  frequencies=frequencies, errors={})
+    sides.cross_where_held(2, "up", reach=lambda m: (0.0, 0.0))  # mode 3 cannot move
+    assert set(sides.options[2]) == {"down", "up past 1"}
+    bounds = sides.bounds({2: "up past 1"})
+    assert bounds == {3: (110.0, 200.0), 4: (110.0, 200.0)}
+    assert 105.0 * (1 + PASSED) < 110.0  # the band edge binds here
+    assert sides.bounds({2: "up past 1"}, {3: 0.004}) == {3: (110.0 * 1.004, 200.0),
+                                                          4: (110.0, 200.0)}
+    assert narrowed((110.0, 200.0), -0.01) == (110.0, 200.0 * 0.99)
+    # a neighbour that the parameters can move along is not passed
+    movable = Sides(numbers=np.array([2, 3, 4]), fixed={4: (110.0, 200.0)},
+                    options={2: {"down": (0.0, 90.0), "up": (110.0, 200.0)}},
+                    frequencies=frequencies, errors={})
+    movable.cross_where_held(2, "up", reach=lambda m: (-0.5, 0.5))
+    assert set(movable.options[2]) == {"down", "up"}
+    # one more neighbour to pass, where the pairing stays ambiguous: eigenvalue 4, beyond
+    # mode 4's 150 Hz by PASSED
+    assert sides.pass_one_more(2, "up past 1") == "up past 2"
+    bounds = sides.bounds({2: "up past 2"})
+    assert bounds[4] == (150.0 * (1 + PASSED), 200.0) and bounds[3] == (110.0, 200.0)
+    assert 2 not in bounds
