@@ -287,14 +287,20 @@ def _converged_hz(model, number: int) -> float:
     return float(f_half[j] + (f_half[j] - f_h[number - 1]) / 3)
 
 
-def test_feasible_means_cleared_with_the_converged_estimate(mill_model):
+@pytest.fixture(scope="module")
+def mill_tuned(mill_model):
+    """The mill's mode 13 tuned by the stage_1 face width (the README's tuning), once."""
+    return tune(mill_model, modes=[13], vary={
+        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+
+
+def test_feasible_means_cleared_with_the_converged_estimate(mill_tuned):
     # issue 20: `tune --modes 13 --vary stage_1.face_width` said FEASIBLE at +10.01 % while
     # the converged frequency of the tuned mode lay at +9.7 %, inside the stage_1 mesh x3
     # band. The verdict now includes the estimate: feasible means the tuned stage_1 mode
     # clears the band [1336.5 (1 - 0.1), 1336.5 (1 + 0.1)] Hz (by hand: 3 x 27 teeth x
     # 990 rpm / 60) at its frequency and at its converged frequency, both computed here.
-    result = tune(mill_model, modes=[13], vary={
-        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+    result = mill_tuned
     assert result.feasible
     pair = int(result.pairing[12]) + 1
     f_h = _reference_modes(result.model)[0][pair - 1]
@@ -309,7 +315,7 @@ def test_feasible_means_cleared_with_the_converged_estimate(mill_model):
     assert_allclose(check.margin, (min(f_h, f_x) - hi / 1.1) / (hi / 1.1), rtol=1e-9)
 
 
-def test_verdict_table_and_chart_title_agree(tmp_path, capsys):
+def test_verdict_table_and_chart_title_agree(mill_tuned, tmp_path, capsys):
     from torvib.cli import main
     from torvib.plot import tuning_chart
 
@@ -328,9 +334,8 @@ def test_verdict_table_and_chart_title_agree(tmp_path, capsys):
     assert data["feasible"] is ("FEASIBLE: every chosen mode" in text)
     others = [n for n in left if n not in data["targets"]]
     assert f"still violating, not chosen: modes {', '.join(map(str, others))}" in text
-    model = torvib.load(MILL)
-    result = tune(model, modes=[13], vary={
-        "gear_meshes.stage_1.face_width": Variable(0.150, 0.320)})
+    result = mill_tuned  # the same tuning from Python
+    assert result.feasible is data["feasible"]
     assert list(result.still_violating) == left
     title = tuning_chart(result)._suptitle.get_text()
     assert ("tuning feasible" in title) is data["feasible"]
