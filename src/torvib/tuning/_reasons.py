@@ -22,8 +22,10 @@ def explain(setup: Setup, number: int) -> str:
         return (f"the allowed parameters can hardly move it: the elements they touch hold "
                 f"only {100 * share:.0f}% of its energy, which sits in {holders}")
     f0 = float(modes.frequencies_hz[number - 1])
-    lo, hi = problem.gaps.interval_containing(f0) or (f0, f0)
-    need_down, need_up = lo / f0 - 1, hi / f0 - 1
+    e = problem.errors.get(number, 0.0)  # its converged estimate f0 / (1 + e) must clear too
+    lo, hi = (problem.gaps.interval_containing(f0)
+              or problem.gaps.interval_containing(f0 / (1 + e)) or (f0, f0))
+    need_down, need_up = lo * min(1.0, 1.0 + e) / f0 - 1, hi * max(1.0, 1.0 + e) / f0 - 1
     least, most = problem.first_order_reach(number)
     if least > need_down and most < need_up:
         row = problem.initial_relative[problem.row_of(number)]
