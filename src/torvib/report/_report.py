@@ -194,8 +194,7 @@ def mode_shapes_section(ctx: Context) -> Section:
 
 
 def interference_section(ctx: Context) -> Section | None:
-    from ..plot.campbell import campbell_diagram
-    from ..plot.resonance import frequency_chart
+    from ..plot import campbell_diagram, frequency_chart
 
     if ctx.resonance is None:
         return None
@@ -247,7 +246,7 @@ def sensitivities_section(ctx: Context) -> Section | None:
 
 
 def tuning_section(ctx: Context) -> Section | None:
-    from ..plot.tuning import tuning_chart
+    from ..plot import tuning_chart
     from ..tuning._tune import tune
 
     if not ctx.model.tuning.vary or ctx.resonance is None:
