@@ -48,9 +48,13 @@ def margin_text(margin: float) -> str:
     return "inside" if margin == 0 else f"{100 * margin:+.1f} %"
 
 
-def legend_handles(result: Resonance, *, speed_lines: bool,
-                   extra: Sequence[Any] = ()) -> list[Any]:
+def legend_handles(result: Resonance, *, speed_lines: bool, extra: Sequence[Any] = (),
+                   band_label: str = "mode's band over the parameter ranges",
+                   min_band: float = 0.0) -> list[Any]:
     """Legend entries for the excitation kinds drawn, their bands, and ``extra``.
+
+    A mode's band (``band_label``) is explained where some mode's band is wider than
+    ``min_band`` (relative), as the figure draws it.
 
     ``speed_lines``: the figure draws excitations over the speed (Campbell diagram), where
     fixed frequencies are dashed and a mode's parameter band is a shaded stripe; else
@@ -77,10 +81,9 @@ def legend_handles(result: Resonance, *, speed_lines: bool,
     if not result.excitations.fixed_speed and not speed_lines:
         handles.append(Patch(facecolor="0.5", alpha=BAND_ALPHA,
                              label="excitation over the speed range"))
-    if any(c.low_hz != c.high_hz for c in result.checks):
-        label = "mode's band over the parameter ranges"
-        handles.append(Patch(facecolor="0.3", alpha=0.22, label=label) if speed_lines else
-                       Line2D([], [], color="0.3", lw=2.2, marker="_", ms=12,
-                              markeredgewidth=2.0, alpha=0.6, label=label))
+    if any(c.high_hz > c.low_hz * (1 + min_band) for c in result.checks):
+        handles.append(Patch(facecolor="0.3", alpha=0.22, label=band_label) if speed_lines
+                       else Line2D([], [], color="0.3", lw=2.2, marker="_", ms=12,
+                                   markeredgewidth=2.0, alpha=0.6, label=band_label))
     handles.extend(extra)
     return handles

@@ -89,18 +89,28 @@ def _line_names(ax, result) -> list:
     return texts
 
 
-def _stars(ax, result, *, x_of, marker: str, filled: bool) -> list:
-    """Modes as markers at x_of(check); violations labelled with their margin."""
+def _stars(ax, result, *, x_of, marker: str, filled: bool, min_band: float = 0.0,
+           every_hit: bool = False) -> list:
+    """Modes as markers at x_of(check); violations labelled with their margin (with
+    ``every_hit``, also the further excitations whose margin they violate); a mode's band as
+    a capped bar where it is wider than ``min_band`` (relative)."""
     texts = []
     for c in result.checks:
         x = x_of(c)
         color = PASS if c.ok else FAIL
-        if c.low_hz != c.high_hz:  # the mode's band over parameter ranges, capped
+        if c.high_hz > c.low_hz * (1 + min_band):  # the mode's band, capped
             ax.plot([x, x], [c.low_hz, c.high_hz], color=color, lw=2.2, alpha=0.6, zorder=4,
                     marker="_", ms=12, markeredgewidth=2.0)
         ax.plot(x, c.frequency_hz, marker, ms=11 if marker == "*" else 7.5,
                 markerfacecolor=color if filled else "white", markeredgecolor=color,
                 markeredgewidth=1.3, zorder=6 if filled else 7)
+        others = result.violated_by(c.mode)[1:] if every_hit and not c.ok else ()
+        if others:  # a mode within the margin of more lines says so, beside it (mill: mode 2)
+            texts.append(ax.annotate(
+                "\n".join(f"{name} {margin_text(margin)}" for name, margin in others),
+                (x, c.frequency_hz), xytext=(7, -2), textcoords="offset points", ha="left",
+                va="top", fontsize=6.0, color=FAIL, zorder=8,
+                bbox={"boxstyle": "square,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.8}))
         if not c.ok:
             texts.append(ax.annotate(margin_text(c.margin), (x, c.high_hz),
                                      xytext=(0, 8), textcoords="offset points", rotation=90,
@@ -203,7 +213,8 @@ def frequency_chart(result: Resonance, *, tuned: Resonance | None = None,
     fig, ax, checks = _frequency_axes(result, others, yscale)
     _bands(ax, result)
     offset = 0.18 if tuned is not None else 0.0
-    texts = _stars(ax, result, x_of=lambda c: c.mode - offset, marker="*", filled=True)
+    texts = _stars(ax, result, x_of=lambda c: c.mode - offset, marker="*", filled=True,
+                   every_hit=tuned is None)
     if tuned is not None:
         texts += _stars(ax, tuned, x_of=lambda c: c.mode + offset, marker="o", filled=False)
     _cut_off(ax, result)
@@ -214,6 +225,35 @@ def frequency_chart(result: Resonance, *, tuned: Resonance | None = None,
                              extra=_chart_keys(compared=tuned is not None))
     _finish(fig, ax, result, handles, texts, [c.mode for c in checks] or [1], title)
     return fig
+
+
+MIN_BAND = 2e-3
+"""A mode's band narrower than this (relative) is drawn as its marker alone."""
+
+
+def _modes(numbers) -> str:
+    return f"mode{'s' if len(numbers) > 1 else ''} {', '.join(map(str, numbers))}"
+
+
+def _tuning_title(tuning: Tuning) -> str:
+    """The verdict as the text says it, and every mode the tuned model leaves in a band."""
+    before = tuning.before
+    verdict = "feasible" if tuning.feasible else "NOT feasible (best compromise)"
+    title = (f"{before.modes.system.model.name}: tuning {verdict}, modes "
+             f"{', '.join(map(str, tuning.targets)) or 'none'} to clear, "
+             f"margin {100 * before.separation_margin:g} %")
+    left = tuning.still_violating
+    others = [n for n in left if n not in tuning.targets]
+    uncleared = [n for n in left if n in tuning.targets]
+    notes = []
+    if uncleared:
+        notes.append(f"{_modes(uncleared)} not cleared")
+    if others:
+        notes.append(f"{_modes(others)} still violate{'s' if len(others) == 1 else ''} "
+                     f"(not chosen)")
+    if tuning.new_violations:
+        notes.append(f"new violations: tuned {_modes(tuning.new_violations)}")
+    return title + ("\n" + "; ".join(notes) if notes else "")
 
 
 def tuning_chart(tuning: Tuning, *, yscale: str = "auto") -> Figure:
@@ -233,30 +273,33 @@ def tuning_chart(tuning: Tuning, *, yscale: str = "auto") -> Figure:
     matplotlib.figure.Figure
         The frequency chart [Hz] of the original check with the tuned modes offset to the
         right of their originals; chosen modes are marked (bold) on the axis, margins
-        labelled.
+        labelled (each mode a bar from its frequency to its converged estimate: the verdict
+        includes it). The title gives the verdict and names every mode the tuned model leaves
+        in a band.
     """
     before, after = tuning.before, tuning.after
     fig, ax, _ = _frequency_axes(before, [after], yscale)
     _bands(ax, before)
     original_of = {int(j) + 1: i + 1 for i, j in enumerate(tuning.pairing)}
     offset = 0.2
-    texts = _stars(ax, before, x_of=lambda c: c.mode - offset, marker="*", filled=True)
+    texts = _stars(ax, before, x_of=lambda c: c.mode - offset, marker="*", filled=True,
+                   min_band=MIN_BAND)
     shown = [c for c in after.checks if c.mode in original_of]
     paired = type(after)(**{**after.__dict__, "checks": tuple(shown)})
     texts += _stars(ax, paired, x_of=lambda c: original_of[c.mode] + offset, marker="o",
-                    filled=False)
+                    filled=False, min_band=MIN_BAND)
     for c in before.checks:
         a = tuning.after_of(c.mode)
         if a is not None:
             ax.plot([c.mode - offset, c.mode + offset], [c.frequency_hz, a.frequency_hz],
                     color="0.55", lw=0.7, zorder=5)
     _cut_off(ax, before)
-    verdict = "feasible" if tuning.feasible else "NOT feasible (best compromise)"
-    title = (f"{before.modes.system.model.name}: tuning {verdict}, modes "
-             f"{', '.join(map(str, tuning.targets)) or 'none'} to clear, "
-             f"margin {100 * before.separation_margin:g} %")
-    handles = legend_handles(before, speed_lines=False, extra=_tuning_keys())
-    _finish(fig, ax, before, handles, texts, [c.mode for c in before.checks] or [1], title)
+    band = ("mode's band over the parameter ranges and to its converged estimate"
+            if before.bands.ranges else "mode's band to its converged estimate")
+    handles = legend_handles(before, speed_lines=False, extra=_tuning_keys(), band_label=band,
+                             min_band=MIN_BAND)
+    _finish(fig, ax, before, handles, texts, [c.mode for c in before.checks] or [1],
+            _tuning_title(tuning))
     for label in ax.get_xticklabels():
         if int(float(label.get_text() or 0)) in tuning.targets:
             label.set_fontweight("bold")
