@@ -8,7 +8,7 @@ import pytest
 import torvib
 from torvib import ModelError
 
-from .conftest import MILL
+from .conftest import EXAMPLES, MILL
 
 EXAMPLE = MILL.read_text()
 
@@ -188,3 +188,20 @@ def test_cli_reports_bad_input_with_exit_status_2(tmp_path):
             "'190 kg' is not a length: its unit 'kg' has dimension [mass]; expected a unit "
             "like m (e.g. '190 mm')")
         assert result.stdout == ""
+
+
+@pytest.mark.parametrize("exponent", ["-1e+300", "-1e300", "11", "1e6"])
+def test_a_speed_exponent_beyond_any_machine_is_refused(tmp_path, exponent):
+    # Found by benchmarks/fuzz.py --dynamics: exponent -1e300 made (n / n_ref)^p infinite
+    # below the reference speed, and the response printed 'residual: inf'. A propeller or
+    # fan has p = 2; |p| > 10 is refused where it is written.
+    source = (EXAMPLES / "propeller-drive.yaml").read_text()
+    old = "torque: {value: 60 kN*m, at_speed: 85 rpm, exponent: 2}"
+    assert source.count(old) == 1
+    file = tmp_path / "propeller.yaml"
+    file.write_text(source.replace(old, old.replace("exponent: 2", f"exponent: {exponent}")))
+    with pytest.raises(ModelError) as info:
+        torvib.load(file)
+    assert info.value.path == "loads.blade_pass.torque.exponent"
+    assert "outside -10..10" in info.value.message
+    assert info.value.line == line_of(file, "blade_pass:") + 3

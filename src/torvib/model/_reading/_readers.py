@@ -222,6 +222,10 @@ def node_at(data: dict, key: str, path: Path) -> str:
     return value.strip()
 
 
+MAX_SPEED_EXPONENT = 10.0
+"""Largest magnitude of a power-law torque's speed exponent."""
+
+
 def speed_torque(data: object, path: Path) -> SpeedTorque:
     """A torque amplitude: a number or unit string, ``{value, at_speed, exponent}`` or a
     table ``{speeds: [...], values: [...]}`` (a load's torque, a resisting torque)."""
@@ -246,6 +250,14 @@ def speed_torque(data: object, path: Path) -> SpeedTorque:
     if "exponent" in data and "at_speed" not in data:
         raise ModelError("an 'exponent' needs the reference speed 'at_speed' of the value",
                          path=dotted((*path, "at_speed")))
+    exponent = float(finite_at(data, "exponent", path, 0.0))
+    if abs(exponent) > MAX_SPEED_EXPONENT:
+        # (n / n_ref)^p overflows to inf or underflows to 0 away from n_ref long before such
+        # a p: a propeller or fan has p = 2, a pump up to 3
+        raise ModelError(f"a torque's speed exponent of {limits.short(exponent)} is outside "
+                         f"-{MAX_SPEED_EXPONENT:g}..{MAX_SPEED_EXPONENT:g} (T = value "
+                         f"(n / at_speed)^exponent: a propeller or fan has 2)",
+                         path=dotted((*path, "exponent")))
     return SpeedTorque(value=quantity_at(data, "value", units.TORQUE, path),
                        at_speed_rpm=quantity_at(data, "at_speed", units.SPEED, path),
-                       exponent=float(number_at(data, "exponent", path, 0.0) or 0.0))
+                       exponent=exponent)
