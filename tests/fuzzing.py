@@ -149,12 +149,34 @@ def _structural(rng: random.Random, data: dict) -> str:
     return "top-level value"
 
 
+RISES = ["1 ms", "20 ms", "0.1 ms", "1 us", 0.004, 1e-9, 0, "0 s", "-1 ms", "1e300 s", "5 s"]
+"""Ramp times of a transient's events, drawn for the events moved into the fuzz's short run."""
+
+
+def _ramped(data: dict, rng: random.Random) -> str | None:
+    """The transient's events moved into the first 50 ms (the fuzz runs 0.05 s), each with a
+    ramp: the event shapes (step, ramp, ramp beside a sample) that a short run would miss."""
+    spec = data.get("transient")
+    events = spec.get("events") if isinstance(spec, dict) else None
+    if not isinstance(events, dict) or not events:
+        return None
+    for event in events.values():
+        if isinstance(event, dict):
+            event["start"] = rng.choice(["0 s", "1 ms", "13 ms", "25 ms", 0.0125, "49.9 ms"])
+            event["rise"] = rng.choice(RISES)
+    return "events ramped inside the run"
+
+
 def mutate(data: dict, rng: random.Random, count: int | None = None, *,
            under: tuple[str, ...] | None = None) -> tuple[dict, list]:
     """A mutated deep copy of ``data`` and the list of mutations made; with ``under``, only
     values in those top-level sections change (where the model has any)."""
     data = copy.deepcopy(data)
     done = []
+    if under is not None and "transient" in under and rng.random() < 0.3:
+        ramped = _ramped(data, rng)
+        if ramped:
+            done.append(ramped)
     for _ in range(count or rng.choice([1, 1, 1, 2, 3])):
         paths = list(_paths(data))
         if under is not None:
