@@ -85,6 +85,21 @@ class HarmonicLoad:
         return self.load
 
 
+def check_load_speed(load: TorqueLoad, ratio: float | None, *, path: str, needs: str) -> None:
+    """Refuse a load whose angle or amplitude follows a speed its node does not have: an
+    order, or a speed-dependent torque, where no speed is known (``ratio`` None: the model
+    lacks ``needs``) or at a node the driver does not turn (``ratio`` not finite). The forced
+    response and the transient run refuse it alike."""
+    if load.order is None and load.torque.constant:
+        return
+    if ratio is None:
+        raise ModelError(f"a load at an order or with a speed-dependent torque needs {needs}",
+                         path=path)
+    if not np.isfinite(ratio):
+        raise ModelError(f"node '{load.at}' is not turned by the driver: it has no speed for "
+                         f"the load's order or torque", path=path)
+
+
 def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[str, int]
                 ) -> tuple[HarmonicLoad, ...]:
     """The excitations of the model's loads.
@@ -101,13 +116,8 @@ def excitations(system: System, speeds: Kinematics | None, rows_of_mesh: dict[st
             ratio = 1.0
             if speeds is not None:
                 ratio = float(speeds.ratio[dof])
-            if load.order is not None or not load.torque.constant:
-                if speeds is None:
-                    raise ModelError("a load at an order or with a speed-dependent torque "
-                                     "needs the 'operation' section", path=path)
-                if not np.isfinite(ratio):
-                    raise ModelError(f"node '{load.at}' is not turned by the driver: it has "
-                                     f"no speed for the load's order or torque", path=path)
+            check_load_speed(load, None if speeds is None else ratio, path=path,
+                             needs="the 'operation' section")
             out.append(HarmonicLoad(
                 load=name, harmonic=1, order=load.order,
                 fixed_hz=load.frequency_hz or 0.0,

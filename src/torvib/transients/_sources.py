@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ModelError
+from ..forced._loads import check_load_speed
 from ..model._types import Model, Motor, SpeedTorque, TorqueLoad, TransientSpec
 from ._laws import interpolation, slip_function, speed_function
 
@@ -259,7 +259,8 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
     for name, load in model.loads.items():
         if isinstance(load, TorqueLoad) and (spec.loads is None or name in spec.loads):
             dof = resolve(load.at, f"loads.{name}.at")
-            _check_load_speed(name, load, ratio[dof], driven=driver is not None)
+            check_load_speed(load, float(ratio[dof]) if driver is not None else None,
+                             path=f"loads.{name}", needs=NEEDS_DRIVER)
             loads.append(LoadSource(slot(dof), load))
             names.append(name)
     index = np.array(dofs, dtype=np.intp)
@@ -273,19 +274,10 @@ def build_sources(spec: TransientSpec, model: Model, resolve: Callable[[str, str
                    load_names=tuple(names), trip_time=trip, running=spec.start == "running")
 
 
-def _check_load_speed(name: str, load: TorqueLoad, ratio: float, *, driven: bool) -> None:
-    """Refuse a load whose angle or amplitude follows a speed its node does not have: an
-    order, or a speed-dependent torque, at a node the driver does not turn (the forced
-    response refuses it alike; in a run it was a constant torque, cos(order x 0))."""
-    if load.order is None and load.torque.constant:
-        return
-    if not driven:
-        raise ModelError("a load at an order or with a speed-dependent torque needs the "
-                         "run's driver (operation.driver or transient.motor.at): its node's "
-                         "speed follows the driver's", path=f"loads.{name}")
-    if not np.isfinite(ratio):
-        raise ModelError(f"node '{load.at}' is not turned by the driver: it has no speed for "
-                         f"the load's order or torque", path=f"loads.{name}")
+NEEDS_DRIVER = ("the run's driver (operation.driver or transient.motor.at): its node's "
+                "speed follows the driver's")
+"""What a run lacks for a speed-following load without a driver (in a run such a load was a
+constant torque, cos(order x 0), before it was refused)."""
 
 
 def _events(spec: TransientSpec, resolve: Callable[[str, str], int],
