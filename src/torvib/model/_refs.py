@@ -42,10 +42,6 @@ class ElementRef:
         """The element's name (the inverse of :meth:`parse`)."""
         return self.name if self.section is None else f"{self.name}{SECTIONS}{self.section}"
 
-    @property
-    def is_section(self) -> bool:
-        return self.section is not None
-
     def shaft(self, model: Model) -> Shaft | None:
         """The shaft of a section reference in ``model`` (None if there is none)."""
         return model.shafts.get(self.name) if self.section is not None else None
